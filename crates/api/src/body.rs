@@ -1,0 +1,100 @@
+//! [`Body`]: the collision spheres of a robot state, and [`PointBody`], the end effector
+//! of a task-space state as one sphere.
+
+use nalgebra::{DMatrix, Vector3};
+
+/// The collision geometry of a robot as spheres whose centres depend on the position
+/// part `p ∈ R^d` of a state (task-space coordinates, or joint angles).
+pub trait Body: Send + Sync {
+    /// Number of position coordinates the body reads.
+    fn position_dim(&self) -> usize;
+
+    /// Number of spheres.
+    fn sphere_count(&self) -> usize;
+
+    /// Radius of sphere `k` (m).
+    fn radius(&self, k: usize) -> f64;
+
+    /// Sphere centres in world coordinates for positions `p` (`p.len() == position_dim()`),
+    /// written to `centres` (`sphere_count()` long). When `jacobians` is given (also
+    /// `sphere_count()` long, each `3 × position_dim()`), it receives `∂centre_k/∂p`.
+    fn centres(
+        &self,
+        p: &[f64],
+        centres: &mut [Vector3<f64>],
+        jacobians: Option<&mut [DMatrix<f64>]>,
+    );
+}
+
+/// A task-space body: the end effector as one sphere at the position. The first three
+/// position coordinates are `x, y, z`; fewer coordinates lie in the `z = 0` plane (2-D data
+/// lives there), and coordinates beyond the third do not move the sphere.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointBody {
+    dim: usize,
+    radius: f64,
+}
+
+impl PointBody {
+    /// A point body over `dim` position coordinates with the given sphere radius (m, ≥ 0).
+    pub fn new(dim: usize, radius: f64) -> Self {
+        PointBody { dim, radius }
+    }
+
+    /// The 3-D point of the first (up to) three coordinates of `p`.
+    pub fn point(p: &[f64]) -> Vector3<f64> {
+        let mut v = Vector3::zeros();
+        for (k, x) in p.iter().take(3).enumerate() {
+            v[k] = *x;
+        }
+        v
+    }
+}
+
+impl Body for PointBody {
+    fn position_dim(&self) -> usize {
+        self.dim
+    }
+
+    fn sphere_count(&self) -> usize {
+        1
+    }
+
+    fn radius(&self, _k: usize) -> f64 {
+        self.radius
+    }
+
+    fn centres(
+        &self,
+        p: &[f64],
+        centres: &mut [Vector3<f64>],
+        jacobians: Option<&mut [DMatrix<f64>]>,
+    ) {
+        centres[0] = Self::point(p);
+        if let Some(j) = jacobians {
+            let j = &mut j[0];
+            j.fill(0.0);
+            for k in 0..self.dim.min(3) {
+                j[(k, k)] = 1.0;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_d_points_lie_in_the_z_plane() {
+        let b = PointBody::new(2, 0.0);
+        let mut c = [Vector3::zeros()];
+        let mut j = [DMatrix::zeros(3, 2)];
+        b.centres(&[1.0, 2.0], &mut c, Some(&mut j));
+        assert_eq!(c[0], Vector3::new(1.0, 2.0, 0.0));
+        assert_eq!(
+            j[0],
+            DMatrix::from_row_slice(3, 2, &[1., 0., 0., 1., 0., 0.])
+        );
+    }
+}

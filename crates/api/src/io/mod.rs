@@ -1,0 +1,25 @@
+//! Readers and writers of the files people exchange (DESIGN.md, "Files people exchange").
+//! Every reader names the file and the line or field of the first problem; every writer
+//! writes whole or not at all.
+
+mod atomic;
+mod demo_csv;
+mod json_text;
+mod prior_json;
+mod scene_toml;
+mod table;
+mod toml_text;
+mod trajectory_csv;
+
+pub use atomic::{read_text, write_atomic};
+pub use demo_csv::{
+    format_demonstration, parse_demonstration, read_demonstration, write_demonstration,
+};
+pub use json_text::{check_format, from_value, matrix, parse_json, rows};
+pub use prior_json::{
+    format_prior, parse_prior, prior_from_json, prior_to_json, read_prior, write_prior,
+    PRIOR_FORMAT, PRIOR_VERSION,
+};
+pub use scene_toml::{format_scene, parse_scene, read_scene, write_scene};
+pub use toml_text::parse_toml;
+pub use trajectory_csv::{format_trajectory, parse_trajectory, read_trajectory, write_trajectory};

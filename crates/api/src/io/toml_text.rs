@@ -1,0 +1,93 @@
+//! Helpers for reading TOML with errors that name the file and the line or field.
+
+use crate::error::{Error, InputKind, Location, Result};
+
+/// The 1-based line of byte offset `offset` in `text`.
+pub(crate) fn line_of(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())].matches('\n').count() + 1
+}
+
+/// Parse `text` as a TOML table; a syntax error names the line.
+pub fn parse_toml(text: &str, origin: &str) -> Result<toml::Table> {
+    text.parse::<toml::Table>().map_err(|e| {
+        let line = e.span().map_or(0, |s| line_of(text, s.start));
+        Error::input(
+            origin,
+            Location::Line(line),
+            InputKind::Syntax,
+            e.message().to_string(),
+        )
+    })
+}
+
+/// A TOML value as a finite float, naming `field` otherwise.
+pub(crate) fn float(v: &toml::Value, origin: &str, field: &str) -> Result<f64> {
+    let x = match v {
+        toml::Value::Float(f) => *f,
+        toml::Value::Integer(i) => *i as f64,
+        other => {
+            return Err(Error::input(
+                origin,
+                Location::Field(field.into()),
+                InputKind::WrongType,
+                format!("found `{other}`, expected a number"),
+            ))
+        }
+    };
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(Error::input(
+            origin,
+            Location::Field(field.into()),
+            InputKind::NonFinite,
+            format!("found {x}, expected a finite number"),
+        ))
+    }
+}
+
+/// A TOML value as exactly `N` finite floats.
+pub(crate) fn floats<const N: usize>(
+    v: &toml::Value,
+    origin: &str,
+    field: &str,
+) -> Result<[f64; N]> {
+    let arr = v.as_array().filter(|a| a.len() == N).ok_or_else(|| {
+        Error::input(
+            origin,
+            Location::Field(field.into()),
+            InputKind::WrongShape,
+            format!("found `{v}`, expected a list of {N} numbers"),
+        )
+    })?;
+    let mut out = [0.0; N];
+    for (k, x) in arr.iter().enumerate() {
+        out[k] = float(x, origin, &format!("{field}[{k}]"))?;
+    }
+    Ok(out)
+}
+
+/// Refuse keys of `table` that are not in `accepted`.
+pub(crate) fn deny_unknown(
+    table: &toml::Table,
+    accepted: &[&str],
+    origin: &str,
+    prefix: &str,
+) -> Result<()> {
+    for key in table.keys() {
+        if !accepted.contains(&key.as_str()) {
+            let field = if prefix.is_empty() {
+                key.clone()
+            } else {
+                format!("{prefix}.{key}")
+            };
+            return Err(Error::input(
+                origin,
+                Location::Field(field),
+                InputKind::UnknownField,
+                format!("unknown key `{key}`; accepted: {}", accepted.join(", ")),
+            ));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,52 @@
+//! Trajectory CSV: header `t,<names>,d<names>`, one row per state.
+
+use std::path::Path;
+
+use super::atomic::{read_text, write_atomic};
+use super::demo_csv::split_columns;
+use super::table::{format_table, parse_table};
+use crate::error::{Error, InputKind, Location, Result};
+use crate::trajectory::Trajectory;
+
+/// Parse trajectory CSV text: every position column needs its `d<name>` velocity column.
+pub fn parse_trajectory(text: &str, origin: &str) -> Result<Trajectory> {
+    let table = parse_table(text, origin, 2)?;
+    let (names, positions, velocities) = split_columns(&table, origin)?;
+    let Some(velocities) = velocities else {
+        return Err(Error::input(
+            origin,
+            Location::Line(1),
+            InputKind::MissingField,
+            format!(
+                "a trajectory needs velocity columns {}",
+                names
+                    .iter()
+                    .map(|n| format!("d{n}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        ));
+    };
+    let d = names.len();
+    let mut states = positions.resize_vertically(2 * d, 0.0);
+    states.rows_mut(d, d).copy_from(&velocities);
+    Trajectory::new(names, table.times, states).map_err(|e| e.with_origin(origin))
+}
+
+/// Read a trajectory CSV file.
+pub fn read_trajectory(path: &Path) -> Result<Trajectory> {
+    let origin = path.display().to_string();
+    parse_trajectory(&read_text(path)?, &origin)
+}
+
+/// Format a trajectory as CSV text `t,<names>,d<names>`.
+pub fn format_trajectory(traj: &Trajectory) -> String {
+    let mut header = traj.names().to_vec();
+    header.extend(traj.velocity_names());
+    format_table(&header, traj.times(), |i| traj.state(i).to_vec())
+}
+
+/// Write a trajectory CSV file, whole or not at all.
+pub fn write_trajectory(path: &Path, traj: &Trajectory) -> Result<()> {
+    write_atomic(path, format_trajectory(traj).as_bytes())
+}

@@ -1,0 +1,101 @@
+//! Small linear-algebra checks shared by readers and learners.
+
+use nalgebra::DMatrix;
+
+use crate::error::{Error, InputKind, Location, Result};
+
+/// Relative tolerance on asymmetry: `|A − Aᵀ| ≤ tol · max(1, max|A|)`.
+pub const SYMMETRY_TOLERANCE: f64 = 1e-9;
+
+/// Check that `m` is `n × n`, finite, symmetric (to [`SYMMETRY_TOLERANCE`]) and positive
+/// definite (its Cholesky factorisation exists). Errors name `origin` and `field`.
+pub fn check_spd(m: &DMatrix<f64>, n: usize, origin: &str, field: &str) -> Result<()> {
+    let loc = || Location::Field(field.to_string());
+    if m.nrows() != n || m.ncols() != n {
+        return Err(Error::input(
+            origin,
+            loc(),
+            InputKind::WrongShape,
+            format!("expected {n}×{n}, found {}×{}", m.nrows(), m.ncols()),
+        ));
+    }
+    if m.iter().any(|v| !v.is_finite()) {
+        return Err(Error::input(
+            origin,
+            loc(),
+            InputKind::NonFinite,
+            "expected finite entries",
+        ));
+    }
+    let scale = m.amax().max(1.0);
+    for i in 0..n {
+        for j in 0..i {
+            if (m[(i, j)] - m[(j, i)]).abs() > SYMMETRY_TOLERANCE * scale {
+                return Err(Error::input(
+                    origin,
+                    loc(),
+                    InputKind::NotPositiveDefinite,
+                    format!(
+                        "not symmetric: entry ({i},{j}) = {} but ({j},{i}) = {}",
+                        m[(i, j)],
+                        m[(j, i)]
+                    ),
+                ));
+            }
+        }
+    }
+    if m.clone().cholesky().is_none() {
+        return Err(Error::input(
+            origin,
+            loc(),
+            InputKind::NotPositiveDefinite,
+            "symmetric but not positive definite (Cholesky factorisation fails)",
+        ));
+    }
+    Ok(())
+}
+
+/// Check that `m` is `rows × cols` with finite entries.
+pub fn check_matrix(
+    m: &DMatrix<f64>,
+    rows: usize,
+    cols: usize,
+    origin: &str,
+    field: &str,
+) -> Result<()> {
+    if m.nrows() != rows || m.ncols() != cols {
+        return Err(Error::input(
+            origin,
+            Location::Field(field.to_string()),
+            InputKind::WrongShape,
+            format!("expected {rows}×{cols}, found {}×{}", m.nrows(), m.ncols()),
+        ));
+    }
+    if m.iter().any(|v| !v.is_finite()) {
+        return Err(Error::input(
+            origin,
+            Location::Field(field.to_string()),
+            InputKind::NonFinite,
+            "expected finite entries",
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spd_check_tells_asymmetric_from_indefinite() {
+        let a = DMatrix::from_row_slice(2, 2, &[2.0, 1.0, 0.0, 2.0]);
+        let e = check_spd(&a, 2, "p.json", "q").unwrap_err();
+        assert!(e.to_string().contains("not symmetric"));
+        let b = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
+        let e = check_spd(&b, 2, "p.json", "q").unwrap_err();
+        assert!(e.to_string().contains("Cholesky"));
+        assert!(check_spd(&DMatrix::identity(2, 2), 2, "p", "q").is_ok());
+        let e = check_spd(&DMatrix::identity(3, 3), 2, "p", "q").unwrap_err();
+        assert_eq!(e.input_kind(), Some(InputKind::WrongShape));
+    }
+}

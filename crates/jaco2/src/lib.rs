@@ -1,0 +1,1 @@
+//! clamp-jaco2 (filled by its own issue).

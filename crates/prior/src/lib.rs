@@ -1,0 +1,1 @@
+//! clamp-prior (filled by its own issue).

@@ -1,0 +1,1 @@
+//! clamp-solvers (filled by its own issue).

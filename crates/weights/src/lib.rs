@@ -1,0 +1,1 @@
+//! clamp-weights (filled by its own issue).
