@@ -1,0 +1,46 @@
+//! Command-line verbs. Each verb lives in its own file with its clap `Args` and `run`.
+
+mod inspect;
+mod plugins;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Learn robot skills from demonstrations in cluttered rooms and reproduce them in new
+/// rooms (importance-weighted CLAMP).
+#[derive(Parser)]
+#[command(name = "clamp", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List every registered plugin by kind, with its summary and parameters.
+    Plugins(plugins::Args),
+    /// Read any clamp file (demonstration, trajectory, scene, prior) and summarise it,
+    /// or report the first error in it.
+    Inspect(inspect::Args),
+}
+
+/// Run the command line; exit code 0 on success, 2 on bad input, 1 otherwise.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Plugins(a) => plugins::run(a),
+        Command::Inspect(a) => inspect::run(a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("clamp: error: {e}");
+            if e.is_bad_input() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}
