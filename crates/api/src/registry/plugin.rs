@@ -110,16 +110,26 @@ impl ParamDefault {
         match self {
             ParamDefault::Required => "required".into(),
             ParamDefault::Unset => "unset".into(),
-            ParamDefault::Float(v) => format!("{v:e}").replace("e0", ""),
+            ParamDefault::Float(v) => format_float(*v),
             ParamDefault::Int(v) => v.to_string(),
             ParamDefault::Bool(v) => v.to_string(),
             ParamDefault::Str(v) => v.to_string(),
             ParamDefault::FloatList(v) => v
                 .iter()
-                .map(|x| x.to_string())
+                .map(|x| format_float(*x))
                 .collect::<Vec<_>>()
                 .join(";"),
         }
+    }
+}
+
+/// A float as people write it: `0.3`, `50`, `1e10`, `1e-6`.
+fn format_float(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-3..1e6).contains(&a) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
     }
 }
 
