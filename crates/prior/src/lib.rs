@@ -1,1 +1,60 @@
-//! clamp-prior (filled by its own issue).
+//! # clamp-prior
+//!
+//! Learning the Gaussian trajectory prior from demonstrations (paper §IV):
+//! [`preprocess`] (spline velocities, DTW alignment, resampling onto one grid), the
+//! [`BatchLearner`] (plugin `batch`, weighted ridge regression per step) and the
+//! incremental learner (plugin `incremental`, matrix-normal inverse-Wishart updates with a
+//! resumable JSON state), and [`rollout`]s of a learned prior.
+//!
+//! Every learned prior has finite entries and symmetric positive definite `Σ0` and `Q_i`:
+//! degenerate data (one demo, fewer demos than unknowns, zero weights, identical demos,
+//! any units) is handled by documented fallbacks and a variance floor ([`floor`]), and the
+//! report lists each one.
+//!
+//! ```
+//! use clamp_api::nalgebra::DMatrix;
+//! use clamp_api::{Demonstration, PriorLearner};
+//! use clamp_prior::{preprocess, rollout, BatchLearner, Preprocessing};
+//!
+//! let times: Vec<f64> = (0..20).map(|i| i as f64 * 0.1).collect();
+//! let demos: Vec<Demonstration> = (0..3)
+//!     .map(|k| {
+//!         let pos = DMatrix::from_fn(1, 20, |_, i| (i as f64 * 0.1).sin() + 0.01 * k as f64);
+//!         Demonstration::new(format!("demo{k}"), vec!["x".into()], times.clone(), pos, None)
+//!     })
+//!     .collect::<Result<_, _>>()?;
+//! let trajectories = preprocess(&demos, &Preprocessing::default())?;
+//! let weights = vec![vec![1.0; 20]; 3];
+//! let learned = BatchLearner::default().learn(&trajectories, &weights)?;
+//! let r = rollout(&learned.prior);
+//! assert!((r.means[19][0] - (1.9f64.sin() + 0.01)).abs() < 1e-3);
+//! # Ok::<(), clamp_api::Error>(())
+//! ```
+#![warn(missing_docs)]
+
+pub mod batch;
+pub mod dense;
+pub mod dtw;
+pub mod floor;
+pub mod incremental;
+pub mod mniw;
+pub mod moments;
+pub mod options;
+pub mod preprocess;
+pub mod report;
+pub mod resample;
+pub mod rollout;
+pub mod scale;
+pub mod spline;
+pub mod state;
+pub mod structure;
+
+pub use batch::{BatchLearner, BatchParams};
+pub use dtw::{dtw, Warp};
+pub use floor::Floor;
+pub use incremental::{Incremental, IncrementalLearnerPlugin, IncrementalParams};
+pub use preprocess::{preprocess, with_velocities, Align, Preprocessing, VelocitySource};
+pub use rollout::{rollout, rollout_from, sample, Rollout};
+pub use scale::CoordinateScale;
+pub use state::{STATE_FORMAT, STATE_VERSION};
+pub use structure::Structure;

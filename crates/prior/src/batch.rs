@@ -1,0 +1,324 @@
+//! The `batch` learner: weighted ridge regression per step (paper §IV-A, eqs. 7–8).
+//!
+//! For step `i` and every block of coordinates (the whole state, or one `[p; v]` axis):
+//! `Φ̃* = X_{i+1} W X̃ᵀ (X̃ W X̃ᵀ + Λ)⁻¹`, `E = X_{i+1} − Φ̃* X̃`, `Q* = E W Eᵀ / z`,
+//! `z = (tr(W)² − tr(WᵀW)) / tr(W)`, with `W = diag(w(x_i^k))`. The normal equations are
+//! solved by Cholesky. `Λ = λ·diag(b, s_1², …)`: `b = 1` when the bias is ridged (the
+//! paper's `λ‖Φ̃‖_F²`), and `s_j² = 1`, or with `ridge_relative` the data variance of input
+//! `j`, which makes the estimate independent of units. Degenerate steps (module
+//! [`crate::report::what`] names them in the report):
+//!
+//! - all weights zero at a step: uniform weights for that step;
+//! - `z ≤ 0` (one effective demo): `Q` from the unweighted residuals over `K − 1`;
+//!   with `K = 1`, no residual spread: `Q` is the floor;
+//! - normal equations that do not factor (only possible with `λ = 0`): the ridge is raised
+//!   from `1e-12·tr(G)/(D+1)` by factors of 10 until they do;
+//! - always: `Q` and `Σ0` raised to the variance floor ([`crate::floor`]).
+
+use clamp_api::nalgebra::DMatrix;
+use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
+use clamp_api::{Error, Learned, PriorLearner, Result, Trajectory};
+
+use crate::dense::{cholesky_in_place, solve_in_place};
+use crate::floor::{apply_floor, Floor};
+use crate::moments::{effective_count, Moments};
+use crate::options::{
+    floor_from, structure_from, DEFAULT_VARIANCE_FLOOR, STRUCTURE_PARAM, VARIANCE_FLOOR_ABS_PARAM,
+    VARIANCE_FLOOR_PARAM,
+};
+use crate::report::{
+    check_inputs, finish, initial_gaussian, scatter_block, what, zero_transition, Report,
+};
+use crate::scale::CoordinateScale;
+use crate::structure::Structure;
+
+/// Parameters of the batch learner.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BatchParams {
+    /// Ridge coefficient `λ ≥ 0`; default `1e-6`.
+    pub lambda: f64,
+    /// Structure; default `per-axis`.
+    pub structure: Structure,
+    /// Ridge the bias column too (the paper's `‖Φ̃‖_F`); default `true`.
+    pub ridge_on_bias: bool,
+    /// Scale the ridge of each input by its data variance (unit-free); default `true`.
+    pub ridge_relative: bool,
+    /// Variance floor; default relative `1e-8`, absolute `0`.
+    pub floor: Floor,
+}
+
+impl Default for BatchParams {
+    fn default() -> Self {
+        BatchParams {
+            lambda: 1e-6,
+            structure: Structure::PerAxis,
+            ridge_on_bias: true,
+            ridge_relative: true,
+            floor: Floor {
+                relative: DEFAULT_VARIANCE_FLOOR,
+                absolute: 0.0,
+            },
+        }
+    }
+}
+
+/// The batch learner (module docs).
+///
+/// Its default structure is `per-axis`: each axis has 6 unknowns per step instead of the
+/// full model's `D(D+1)` (42 for a 3-D task), so a handful of demos already determines it,
+/// while the full model is rank-deficient whenever `K ≤ D+1` and then fits cross-axis
+/// couplings to noise. Choose `full` when there are many demos and axes really couple.
+#[derive(Debug, Clone, Default)]
+pub struct BatchLearner {
+    params: BatchParams,
+}
+
+/// Per-block buffers, set up once per learning run.
+struct Work {
+    g: DMatrix<f64>,
+    l: DMatrix<f64>,
+    ct: DMatrix<f64>,
+    phit: DMatrix<f64>,
+    phi_tilde: DMatrix<f64>,
+    s: DMatrix<f64>,
+    s_plain: DMatrix<f64>,
+    xt: Vec<f64>,
+    e: Vec<f64>,
+}
+
+impl Work {
+    fn new(p: usize) -> Self {
+        let q = p + 1;
+        Work {
+            g: DMatrix::zeros(q, q),
+            l: DMatrix::zeros(q, q),
+            ct: DMatrix::zeros(q, p),
+            phit: DMatrix::zeros(q, p),
+            phi_tilde: DMatrix::zeros(p, q),
+            s: DMatrix::zeros(p, p),
+            s_plain: DMatrix::zeros(p, p),
+            xt: vec![0.0; q],
+            e: vec![0.0; p],
+        }
+    }
+}
+
+impl BatchLearner {
+    /// A batch learner with the given parameters.
+    pub fn new(params: BatchParams) -> Self {
+        BatchLearner { params }
+    }
+
+    /// Its parameters.
+    pub fn params(&self) -> &BatchParams {
+        &self.params
+    }
+
+    /// Fit one block at one step; returns `Q_b` in `w.s`, `Φ̃_b` in `w.phi_tilde`.
+    #[allow(clippy::too_many_arguments)]
+    fn fit_block(
+        &self,
+        demos: &[Trajectory],
+        weights: &[Vec<f64>],
+        uniform: bool,
+        step: usize,
+        idx: &[usize],
+        scales: &[f64],
+        w: &mut Work,
+        report: &mut Report,
+    ) -> Result<()> {
+        let p = idx.len();
+        let q = p + 1;
+        w.g.fill(0.0);
+        w.ct.fill(0.0);
+        for (k, demo) in demos.iter().enumerate() {
+            let wk = if uniform { 1.0 } else { weights[k][step] };
+            if wk == 0.0 {
+                continue;
+            }
+            let (x, y) = (demo.state(step), demo.state(step + 1));
+            w.xt[0] = 1.0;
+            for (j, &g) in idx.iter().enumerate() {
+                w.xt[j + 1] = x[g];
+            }
+            for a in 0..q {
+                let wa = wk * w.xt[a];
+                for b in a..q {
+                    w.g[(b, a)] += wa * w.xt[b];
+                }
+                for (r, &g) in idx.iter().enumerate() {
+                    w.ct[(a, r)] += wa * y[g];
+                }
+            }
+        }
+        let p_ = &self.params;
+        if p_.ridge_on_bias {
+            w.g[(0, 0)] += p_.lambda;
+        }
+        for (j, &g) in idx.iter().enumerate() {
+            w.g[(j + 1, j + 1)] += p_.lambda * if p_.ridge_relative { scales[g] } else { 1.0 };
+        }
+        w.l.copy_from(&w.g);
+        if !cholesky_in_place(&mut w.l) {
+            let trace: f64 = (0..q).map(|a| w.g[(a, a)]).sum();
+            let mut eps = (1e-12 * trace / q as f64).max(f64::MIN_POSITIVE);
+            let mut ok = false;
+            for _ in 0..40 {
+                w.l.copy_from(&w.g);
+                for a in 0..q {
+                    w.l[(a, a)] += eps;
+                }
+                if cholesky_in_place(&mut w.l) {
+                    ok = true;
+                    break;
+                }
+                eps *= 10.0;
+            }
+            if !ok {
+                return Err(Error::Numerical(format!(
+                    "step {step}: the normal equations do not factor even with a ridge of {eps}"
+                )));
+            }
+            report.add(Some(step), what::RIDGE, eps);
+        }
+        w.phit.copy_from(&w.ct);
+        solve_in_place(&w.l, &mut w.phit);
+        w.phi_tilde.tr_copy_from(&w.phit);
+        // Residual scatter, weighted and plain.
+        w.s.fill(0.0);
+        w.s_plain.fill(0.0);
+        let (mut sw, mut sw2) = (0.0, 0.0);
+        for (k, demo) in demos.iter().enumerate() {
+            let wk = if uniform { 1.0 } else { weights[k][step] };
+            sw += wk;
+            sw2 += wk * wk;
+            let (x, y) = (demo.state(step), demo.state(step + 1));
+            for (r, &gr) in idx.iter().enumerate() {
+                let mut v = y[gr] - w.phi_tilde[(r, 0)];
+                for (c, &gc) in idx.iter().enumerate() {
+                    v -= w.phi_tilde[(r, c + 1)] * x[gc];
+                }
+                w.e[r] = v;
+            }
+            for a in 0..p {
+                for b in 0..=a {
+                    let ee = w.e[a] * w.e[b];
+                    w.s[(a, b)] += wk * ee;
+                    w.s_plain[(a, b)] += ee;
+                }
+            }
+        }
+        let kk = demos.len();
+        match effective_count(sw, sw2) {
+            Some(z) => w.s /= z,
+            None if kk >= 2 => {
+                report.add(Some(step), what::UNWEIGHTED_Q, 0.0);
+                w.s.copy_from(&w.s_plain);
+                w.s /= (kk - 1) as f64;
+            }
+            None => {
+                report.add(Some(step), what::SINGLE_Q, 0.0);
+                w.s.fill(0.0);
+            }
+        }
+        for a in 0..p {
+            for b in 0..a {
+                w.s[(b, a)] = w.s[(a, b)];
+            }
+        }
+        Ok(())
+    }
+}
+
+impl PriorLearner for BatchLearner {
+    fn learn(&self, demos: &[Trajectory], weights: &[Vec<f64>]) -> Result<Learned> {
+        check_inputs(demos, weights)?;
+        let first = &demos[0];
+        let dim = first.state_dim();
+        let mut scale = CoordinateScale::new(dim);
+        let mut initial = Moments::new(dim);
+        for (demo, w) in demos.iter().zip(weights) {
+            for i in 0..demo.len() {
+                scale.add(demo.state(i));
+            }
+            initial.add(demo.state(0), w[0]);
+        }
+        let scales = scale.variances();
+        let floor = self.params.floor.values(&scales);
+        let mut report = Report::default();
+        let (mean, cov) = initial_gaussian(&initial, &floor, &mut report);
+        let blocks = self.params.structure.blocks(first.position_dim());
+        let mut work: Vec<Work> = blocks.iter().map(|b| Work::new(b.len())).collect();
+        let block_floors: Vec<Vec<f64>> = blocks
+            .iter()
+            .map(|b| b.iter().map(|&g| floor[g]).collect())
+            .collect();
+        let steps = first.len() - 1;
+        let mut transitions = Vec::with_capacity(steps);
+        for i in 0..steps {
+            let uniform = weights.iter().all(|w| w[i] == 0.0);
+            if uniform {
+                report.add(Some(i), what::UNIFORM, demos.len() as f64);
+            }
+            let mut tr = zero_transition(dim);
+            for ((idx, w), f) in blocks.iter().zip(&mut work).zip(&block_floors) {
+                self.fit_block(demos, weights, uniform, i, idx, &scales, w, &mut report)?;
+                if let Some(a) = apply_floor(&mut w.s, f) {
+                    report.add(Some(i), what::FLOOR_Q, a);
+                }
+                scatter_block(&mut tr, idx, &w.phi_tilde, &w.s);
+            }
+            transitions.push(tr);
+        }
+        finish(
+            first,
+            mean,
+            cov,
+            transitions,
+            report.finish("batch", demos.len()),
+        )
+    }
+}
+
+const PARAMS: &[ParamSpec] = &[
+    ParamSpec::new(
+        "lambda",
+        ParamType::Float,
+        ParamDefault::Float(1e-6),
+        "ridge coefficient λ ≥ 0 of eq. 7 (times each input's data variance when ridge_relative)",
+    ),
+    STRUCTURE_PARAM,
+    ParamSpec::new(
+        "ridge_on_bias",
+        ParamType::Bool,
+        ParamDefault::Bool(true),
+        "ridge the bias u too, as the paper's λ‖Φ̃‖²_F does",
+    ),
+    ParamSpec::new(
+        "ridge_relative",
+        ParamType::Bool,
+        ParamDefault::Bool(true),
+        "scale the ridge of each input coordinate by its data variance (unit-free); false: the paper's plain λ",
+    ),
+    VARIANCE_FLOOR_PARAM,
+    VARIANCE_FLOOR_ABS_PARAM,
+];
+
+fn build(params: &Params) -> Result<Box<dyn PriorLearner>> {
+    Ok(Box::new(BatchLearner::new(BatchParams {
+        lambda: params.non_negative("lambda")?,
+        structure: structure_from(params)?,
+        ridge_on_bias: params.bool("ridge_on_bias")?,
+        ridge_relative: params.bool("ridge_relative")?,
+        floor: floor_from(params)?,
+    })))
+}
+
+inventory::submit! {
+    Plugin::new(
+        "batch",
+        "weighted ridge regression of every step's transition over all demos (paper §IV-A)",
+        PARAMS,
+        Builder::Learner(build),
+    )
+}

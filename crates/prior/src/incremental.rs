@@ -1,0 +1,337 @@
+//! The `incremental` learner: a matrix-normal inverse-Wishart posterior per step and
+//! block ([`crate::mniw`]), one weighted demo at a time (paper §IV-B).
+//!
+//! Its memory does not grow with the number of demos: per step and block it keeps the
+//! posterior, and, only once a weight other than 1 has been seen there, a second posterior
+//! with uniform weights, used when every weight at that step is zero (the same fallback as
+//! the batch learner's, reported). Besides, it keeps running moments of the first states
+//! (for `Σ0`) and of all states (the data scale of the variance floor). Its state
+//! serialises to JSON ([`crate::state`]) so learning can stop and resume, with exactly the
+//! same result as learning in one go.
+
+use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
+use clamp_api::{
+    Error, IncrementalLearner, InputKind, Learned, Location, PriorLearner, Result, Trajectory,
+};
+
+use crate::floor::{apply_floor, Floor};
+use crate::mniw::{Mniw, MniwScratch};
+use crate::moments::Moments;
+use crate::options::{
+    floor_from, structure_from, DEFAULT_VARIANCE_FLOOR, STRUCTURE_PARAM, VARIANCE_FLOOR_ABS_PARAM,
+    VARIANCE_FLOOR_PARAM,
+};
+use crate::report::{
+    check_inputs, finish, initial_gaussian, scatter_block, what, zero_transition, Report,
+};
+use crate::scale::CoordinateScale;
+use crate::structure::Structure;
+
+/// Parameters of the incremental learner.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IncrementalParams {
+    /// `α` of `R⁰ = I/α`; default `1e10` (paper).
+    pub alpha: f64,
+    /// `β` of `V⁰ = I/β`, `ν⁰ = 1/β`; default `1e10` (paper).
+    pub beta: f64,
+    /// Structure; default `per-axis` (see [`crate::BatchLearner`] for why).
+    pub structure: Structure,
+    /// Variance floor; default relative `1e-8`, absolute `0`.
+    pub floor: Floor,
+}
+
+impl Default for IncrementalParams {
+    fn default() -> Self {
+        IncrementalParams {
+            alpha: 1e10,
+            beta: 1e10,
+            structure: Structure::PerAxis,
+            floor: Floor {
+                relative: DEFAULT_VARIANCE_FLOOR,
+                absolute: 0.0,
+            },
+        }
+    }
+}
+
+/// The posterior of one step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepPosterior {
+    /// `Σw` of the step's input states so far.
+    pub sum_w: f64,
+    /// One posterior per block.
+    pub blocks: Vec<Mniw>,
+    /// The uniform-weight posterior, once it differs from `blocks` (a weight ≠ 1 seen).
+    pub uniform: Option<Vec<Mniw>>,
+}
+
+/// The grid and statistics, present once a demo has been assimilated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Posterior {
+    /// Coordinate names.
+    pub names: Vec<String>,
+    /// The common time grid.
+    pub times: Vec<f64>,
+    /// Running scale of all states.
+    pub scale: CoordinateScale,
+    /// Running moments of the first states.
+    pub initial: Moments,
+    /// One posterior per step.
+    pub steps: Vec<StepPosterior>,
+}
+
+/// An incremental learner in progress.
+#[derive(Debug, Clone)]
+pub struct Incremental {
+    /// Its parameters.
+    pub params: IncrementalParams,
+    /// Demos assimilated.
+    pub count: usize,
+    /// `None` before the first demo.
+    pub posterior: Option<Posterior>,
+}
+
+/// The incremental learner plugin (module docs).
+#[derive(Debug, Clone, Default)]
+pub struct IncrementalLearnerPlugin {
+    params: IncrementalParams,
+}
+
+impl IncrementalLearnerPlugin {
+    /// The learner with the given parameters.
+    pub fn new(params: IncrementalParams) -> Self {
+        IncrementalLearnerPlugin { params }
+    }
+
+    /// A fresh learner.
+    pub fn start(&self) -> Incremental {
+        Incremental {
+            params: self.params,
+            count: 0,
+            posterior: None,
+        }
+    }
+}
+
+impl Incremental {
+    fn new_posterior(&self, demo: &Trajectory) -> Posterior {
+        let dim = demo.state_dim();
+        let blocks = self.params.structure.blocks(demo.position_dim());
+        let fresh: Vec<Mniw> = blocks
+            .iter()
+            .map(|b| Mniw::prior(b.len(), self.params.alpha, self.params.beta))
+            .collect();
+        Posterior {
+            names: demo.names().to_vec(),
+            times: demo.times().to_vec(),
+            scale: CoordinateScale::new(dim),
+            initial: Moments::new(dim),
+            steps: (1..demo.len())
+                .map(|_| StepPosterior {
+                    sum_w: 0.0,
+                    blocks: fresh.clone(),
+                    uniform: None,
+                })
+                .collect(),
+        }
+    }
+
+    fn check_grid(post: &Posterior, demo: &Trajectory) -> Result<()> {
+        let span = post.times[post.times.len() - 1] - post.times[0];
+        let same = demo.names() == post.names.as_slice()
+            && demo.len() == post.times.len()
+            && demo
+                .times()
+                .iter()
+                .zip(&post.times)
+                .all(|(a, b)| (a - b).abs() <= 1e-9 * span.max(1.0));
+        if same {
+            Ok(())
+        } else {
+            Err(Error::input(
+                "demonstration",
+                Location::Whole,
+                InputKind::DimensionMismatch,
+                format!(
+                    "{} states of [{}] on t = {} .. {}; the learner's grid has {} states of [{}] on t = {} .. {} (preprocess onto its grid)",
+                    demo.len(),
+                    demo.names().join(", "),
+                    demo.times()[0],
+                    demo.times()[demo.len() - 1],
+                    post.times.len(),
+                    post.names.join(", "),
+                    post.times[0],
+                    post.times[post.times.len() - 1]
+                ),
+            ))
+        }
+    }
+}
+
+impl IncrementalLearner for Incremental {
+    fn assimilate(&mut self, demo: &Trajectory, weights: &[f64]) -> Result<()> {
+        check_inputs(std::slice::from_ref(demo), &[weights.to_vec()])?;
+        if self.posterior.is_none() {
+            self.posterior = Some(self.new_posterior(demo));
+        }
+        let structure = self.params.structure;
+        let post = self.posterior.as_mut().expect("set above");
+        Self::check_grid(post, demo)?;
+        for i in 0..demo.len() {
+            post.scale.add(demo.state(i));
+        }
+        post.initial.add(demo.state(0), weights[0]);
+        let blocks = structure.blocks(demo.position_dim());
+        let p = blocks[0].len();
+        let mut scratch = MniwScratch::new(p);
+        let mut xt = vec![0.0; p + 1];
+        let mut y = vec![0.0; p];
+        for (i, step) in post.steps.iter_mut().enumerate() {
+            let w = weights[i];
+            step.sum_w += w;
+            if step.uniform.is_none() && w != 1.0 {
+                step.uniform = Some(step.blocks.clone());
+            }
+            let (x, x1) = (demo.state(i), demo.state(i + 1));
+            for (b, idx) in blocks.iter().enumerate() {
+                xt[0] = 1.0;
+                for (j, &g) in idx.iter().enumerate() {
+                    xt[j + 1] = x[g];
+                    y[j] = x1[g];
+                }
+                step.blocks[b].assimilate(&xt, &y, w, &mut scratch);
+                if let Some(u) = step.uniform.as_mut() {
+                    u[b].assimilate(&xt, &y, 1.0, &mut scratch);
+                }
+            }
+        }
+        self.count += 1;
+        Ok(())
+    }
+
+    fn count(&self) -> usize {
+        self.count
+    }
+
+    fn prior(&self) -> Result<Learned> {
+        let Some(post) = self.posterior.as_ref() else {
+            return Err(Error::input(
+                "incremental learner",
+                Location::Whole,
+                InputKind::TooFewRows,
+                "no demonstration assimilated yet",
+            ));
+        };
+        let dim = 2 * post.names.len();
+        let floor = self.params.floor.values(&post.scale.variances());
+        let mut report = Report::default();
+        let (mean, cov) = initial_gaussian(&post.initial, &floor, &mut report);
+        let blocks = self.params.structure.blocks(post.names.len());
+        let mut transitions = Vec::with_capacity(post.steps.len());
+        for (i, step) in post.steps.iter().enumerate() {
+            let chosen = match (&step.uniform, step.sum_w <= 0.0) {
+                (Some(u), true) => {
+                    report.add(Some(i), what::UNIFORM, self.count as f64);
+                    u
+                }
+                _ => &step.blocks,
+            };
+            let mut tr = zero_transition(dim);
+            for (idx, post_b) in blocks.iter().zip(chosen) {
+                let mut q = post_b.q();
+                let f: Vec<f64> = idx.iter().map(|&g| floor[g]).collect();
+                if let Some(a) = apply_floor(&mut q, &f) {
+                    report.add(Some(i), what::FLOOR_Q, a);
+                }
+                scatter_block(&mut tr, idx, &post_b.m, &q);
+            }
+            transitions.push(tr);
+        }
+        let template = Trajectory::new(
+            post.names.clone(),
+            post.times.clone(),
+            clamp_api::nalgebra::DMatrix::zeros(dim, post.times.len()),
+        )?;
+        finish(
+            &template,
+            mean,
+            cov,
+            transitions,
+            report.finish("incremental", self.count),
+        )
+    }
+
+    fn state(&self) -> serde_json::Value {
+        crate::state::to_json(self)
+    }
+}
+
+impl PriorLearner for IncrementalLearnerPlugin {
+    fn learn(&self, demos: &[Trajectory], weights: &[Vec<f64>]) -> Result<Learned> {
+        check_inputs(demos, weights)?;
+        let mut l = self.start();
+        for (d, w) in demos.iter().zip(weights) {
+            l.assimilate(d, w)?;
+        }
+        l.prior()
+    }
+
+    fn incremental(&self) -> Option<Box<dyn IncrementalLearner>> {
+        Some(Box::new(self.start()))
+    }
+
+    fn resume(
+        &self,
+        state: &serde_json::Value,
+        origin: &str,
+    ) -> Option<Result<Box<dyn IncrementalLearner>>> {
+        Some(
+            crate::state::from_json(state, origin)
+                .map(|l| Box::new(l) as Box<dyn IncrementalLearner>),
+        )
+    }
+}
+
+/// The parameters of the `incremental` plugin.
+pub const PARAMS: &[ParamSpec] = &[
+    ParamSpec::new(
+        "alpha",
+        ParamType::Float,
+        ParamDefault::Float(1e10),
+        "α > 0 of the matrix-normal prior R⁰ = I/α (paper: 1e10; equals batch with λ = 1/α)",
+    ),
+    ParamSpec::new(
+        "beta",
+        ParamType::Float,
+        ParamDefault::Float(1e10),
+        "β > 0 of the inverse-Wishart prior V⁰ = I/β, ν⁰ = 1/β (paper: 1e10)",
+    ),
+    STRUCTURE_PARAM,
+    VARIANCE_FLOOR_PARAM,
+    VARIANCE_FLOOR_ABS_PARAM,
+];
+
+/// Read and check the parameters of the `incremental` plugin.
+pub fn params_from(params: &Params) -> Result<IncrementalParams> {
+    Ok(IncrementalParams {
+        alpha: params.positive("alpha")?,
+        beta: params.positive("beta")?,
+        structure: structure_from(params)?,
+        floor: floor_from(params)?,
+    })
+}
+
+fn build(params: &Params) -> Result<Box<dyn PriorLearner>> {
+    Ok(Box::new(IncrementalLearnerPlugin::new(params_from(
+        params,
+    )?)))
+}
+
+inventory::submit! {
+    Plugin::new(
+        "incremental",
+        "matrix-normal inverse-Wishart updates, one weighted demo at a time; resumable state (paper §IV-B)",
+        PARAMS,
+        Builder::Learner(build),
+    )
+}

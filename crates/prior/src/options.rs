@@ -1,0 +1,52 @@
+//! Parameters shared by the learners: structure and the variance floor.
+
+use clamp_api::registry::{ParamDefault, ParamSpec, ParamType, Params};
+use clamp_api::Result;
+
+use crate::floor::Floor;
+use crate::structure::Structure;
+
+/// Default relative variance floor (times each coordinate's data variance).
+pub const DEFAULT_VARIANCE_FLOOR: f64 = 1e-8;
+
+/// The `structure` parameter.
+pub const STRUCTURE_PARAM: ParamSpec = ParamSpec::new(
+    "structure",
+    ParamType::Choice(Structure::NAMES),
+    ParamDefault::Str("per-axis"),
+    "full: the paper's D×(D+1) model per step; per-axis: one 2×3 [p; v] system per axis (default: far fewer unknowns, well posed with few demos)",
+);
+
+/// The `variance_floor` parameter.
+pub const VARIANCE_FLOOR_PARAM: ParamSpec = ParamSpec::new(
+    "variance_floor",
+    ParamType::Float,
+    ParamDefault::Float(DEFAULT_VARIANCE_FLOOR),
+    "relative floor of Σ0 and every Q: f_j = variance_floor · (data variance of coordinate j) + variance_floor_abs",
+);
+
+/// The `variance_floor_abs` parameter.
+pub const VARIANCE_FLOOR_ABS_PARAM: ParamSpec = ParamSpec::new(
+    "variance_floor_abs",
+    ParamType::Float,
+    ParamDefault::Float(0.0),
+    "absolute floor added to the relative one (units²)",
+);
+
+/// Read and check the floor parameters.
+pub fn floor_from(params: &Params) -> Result<Floor> {
+    let relative = params.non_negative("variance_floor")?;
+    let absolute = params.non_negative("variance_floor_abs")?;
+    if relative == 0.0 && absolute == 0.0 {
+        return Err(params.invalid(
+            "variance_floor",
+            "variance_floor and variance_floor_abs are both 0; one must be > 0 so every covariance stays positive definite",
+        ));
+    }
+    Ok(Floor { relative, absolute })
+}
+
+/// Read the structure parameter.
+pub fn structure_from(params: &Params) -> Result<Structure> {
+    Ok(Structure::from_name(params.str("structure")?))
+}

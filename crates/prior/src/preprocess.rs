@@ -1,0 +1,251 @@
+//! Preprocessing: recorded [`Demonstration`]s in, time-aligned [`Trajectory`]s on one
+//! common time grid out (DESIGN.md, "The pipeline").
+//!
+//! 1. **Velocities** (`velocity`): `given` takes the file's `d<name>` columns (an error if
+//!    a demo has none), `spline` the slopes of the not-a-knot cubic spline through each
+//!    demo's own positions at its own samples, `auto` (default) `given` when a demo has
+//!    the columns and `spline` otherwise.
+//! 2. **Reference and grid.** The first demo is the reference: its sample times are the
+//!    common grid, or, with `steps = N`, `N+1` evenly spaced times over its duration.
+//!    (The first rather than the longest, so that the user chooses it by the order of the
+//!    files and the grid does not change when a longer demo is added.)
+//! 3. **Alignment** (`align`): every demo `k` gets a warp `τ_k(t)` from grid time to its
+//!    own time. `none` (default): the linear map of the reference's span onto demo `k`'s
+//!    span. `dtw`: dynamic time warping of the demo's positions against the reference's
+//!    (optional Sakoe-Chiba `band`), `τ_k(t_j)` = mean time of the demo samples paired with
+//!    reference sample `j`, linear between reference samples.
+//! 4. **Resampling.** The aligned state at grid time `t` is the demo's cubic Hermite curve
+//!    (positions and velocities) at `τ_k(t)`; velocities are multiplied by `T_k/T_ref` so
+//!    they are in the grid's time base (exactly 1 for demos as long as the reference).
+//!
+//! With `align = none`, no `steps` and a demo of the reference's sample count, the demo's
+//! states are used as they are, index by index, without any arithmetic: with `velocity =
+//! given` the learner sees the numbers of the files bit for bit.
+
+use serde::{Deserialize, Serialize};
+
+use crate::dtw::{dtw, matched_times};
+use crate::resample::state_at;
+use crate::spline::SplineSlopes;
+use clamp_api::nalgebra::DMatrix;
+use clamp_api::{Demonstration, Error, InputKind, Location, Result, Trajectory};
+
+/// Time alignment of the demos.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Align {
+    /// Linear time scaling onto the reference's span (default).
+    #[default]
+    None,
+    /// Dynamic time warping against the reference.
+    Dtw,
+}
+
+/// Where the velocities come from.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum VelocitySource {
+    /// The `d<name>` columns when a demo has them, the spline otherwise (default).
+    #[default]
+    Auto,
+    /// The `d<name>` columns; a demo without them is an error.
+    Given,
+    /// Cubic spline slopes through the positions (not-a-knot ends).
+    Spline,
+}
+
+impl Align {
+    /// Parse `none` or `dtw`; `origin` names the flag or file in errors.
+    pub fn parse(s: &str, origin: &str) -> Result<Self> {
+        match s {
+            "none" => Ok(Align::None),
+            "dtw" => Ok(Align::Dtw),
+            _ => Err(Error::input(
+                origin,
+                Location::Field("align".into()),
+                InputKind::InvalidValue,
+                format!("found `{s}`, expected none or dtw"),
+            )),
+        }
+    }
+}
+
+impl VelocitySource {
+    /// Parse `auto`, `given` or `spline`; `origin` names the flag or file in errors.
+    pub fn parse(s: &str, origin: &str) -> Result<Self> {
+        match s {
+            "auto" => Ok(VelocitySource::Auto),
+            "given" => Ok(VelocitySource::Given),
+            "spline" => Ok(VelocitySource::Spline),
+            _ => Err(Error::input(
+                origin,
+                Location::Field("velocity".into()),
+                InputKind::InvalidValue,
+                format!("found `{s}`, expected auto, given or spline"),
+            )),
+        }
+    }
+}
+
+/// The preprocessing options (module docs for what each does).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Preprocessing {
+    /// Time alignment; default `none`.
+    #[serde(default)]
+    pub align: Align,
+    /// Velocity source; default `auto`.
+    #[serde(default)]
+    pub velocity: VelocitySource,
+    /// Number of steps `N` of the common grid (`N+1` states); default: the reference
+    /// demo's own samples.
+    #[serde(default)]
+    pub steps: Option<usize>,
+    /// Sakoe-Chiba band radius of `dtw`, in samples; default: no band.
+    #[serde(default)]
+    pub band: Option<usize>,
+}
+
+/// The demo as a trajectory in its own time, with velocities from `source`.
+pub fn with_velocities(demo: &Demonstration, source: VelocitySource) -> Result<Trajectory> {
+    let d = demo.position_dim();
+    let n = demo.len();
+    let mut states = DMatrix::zeros(2 * d, n);
+    states.rows_mut(0, d).copy_from(demo.positions());
+    match (source, demo.velocities()) {
+        (VelocitySource::Given | VelocitySource::Auto, Some(v)) => {
+            states.rows_mut(d, d).copy_from(v);
+        }
+        (VelocitySource::Given, None) => return Err(Error::input(
+            demo.source(),
+            Location::Line(1),
+            InputKind::MissingField,
+            format!(
+                "velocity = given needs velocity columns {}; none found (use velocity = spline)",
+                demo.names()
+                    .iter()
+                    .map(|n| format!("d{n}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        )),
+        _ => {
+            let spline = SplineSlopes::new(demo.times());
+            let mut y = vec![0.0; n];
+            let mut s = vec![0.0; n];
+            for j in 0..d {
+                for (i, yi) in y.iter_mut().enumerate() {
+                    *yi = demo.positions()[(j, i)];
+                }
+                spline.slopes(&y, &mut s);
+                for (i, si) in s.iter().enumerate() {
+                    states[(d + j, i)] = *si;
+                }
+            }
+        }
+    }
+    Trajectory::new(demo.names().to_vec(), demo.times().to_vec(), states)
+        .map_err(|e| e.with_origin(demo.source()))
+}
+
+/// Preprocess `demos` into trajectories on one common grid (module docs). The demos must
+/// share their coordinates; errors name the demo or the option at fault.
+pub fn preprocess(demos: &[Demonstration], opts: &Preprocessing) -> Result<Vec<Trajectory>> {
+    Demonstration::check_consistent(demos)?;
+    if opts.steps == Some(0) {
+        return Err(Error::input(
+            "preprocessing",
+            Location::Field("steps".into()),
+            InputKind::InvalidValue,
+            "found 0, expected at least 1 step",
+        ));
+    }
+    let own = demos
+        .iter()
+        .map(|d| with_velocities(d, opts.velocity))
+        .collect::<Result<Vec<_>>>()?;
+    let reference = &own[0];
+    let (t0, span) = (reference.times()[0], reference.duration());
+    let grid: Vec<f64> = match opts.steps {
+        None => reference.times().to_vec(),
+        Some(n) => (0..=n)
+            .map(|i| {
+                if i == n {
+                    t0 + span
+                } else {
+                    t0 + span * i as f64 / n as f64
+                }
+            })
+            .collect(),
+    };
+    let mut out = Vec::with_capacity(own.len());
+    for (k, traj) in own.iter().enumerate() {
+        if opts.steps.is_none()
+            && traj.len() == reference.len()
+            && (opts.align == Align::None || k == 0)
+        {
+            out.push(Trajectory::new(
+                traj.names().to_vec(),
+                grid.clone(),
+                traj.states().clone(),
+            )?);
+            continue;
+        }
+        let warp: Vec<f64> = if opts.align == Align::Dtw && k > 0 {
+            let w = dtw(
+                reference
+                    .states()
+                    .rows(0, reference.position_dim())
+                    .clone_owned()
+                    .as_slice(),
+                traj.states()
+                    .rows(0, traj.position_dim())
+                    .clone_owned()
+                    .as_slice(),
+                traj.position_dim(),
+                opts.band,
+            );
+            let matched = matched_times(&w.path, traj.times(), reference.len());
+            grid.iter()
+                .map(|&t| interpolate(reference.times(), &matched, t))
+                .collect()
+        } else {
+            let (s0, ratio) = (traj.times()[0], traj.duration() / span);
+            grid.iter().map(|&t| s0 + (t - t0) * ratio).collect()
+        };
+        let scale = traj.duration() / span;
+        let dim = traj.state_dim();
+        let d = traj.position_dim();
+        let mut states = DMatrix::zeros(dim, grid.len());
+        let mut x = vec![0.0; dim];
+        for (i, &tau) in warp.iter().enumerate() {
+            state_at(traj, tau, &mut x);
+            for v in &mut x[d..] {
+                *v *= scale;
+            }
+            states.column_mut(i).copy_from_slice(&x);
+        }
+        out.push(
+            Trajectory::new(traj.names().to_vec(), grid.clone(), states)
+                .map_err(|e| e.with_origin(demos[k].source()))?,
+        );
+    }
+    Ok(out)
+}
+
+/// Piecewise-linear interpolation of `(xs, ys)` at `x`, clamped to the ends.
+fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    let n = xs.len();
+    if x <= xs[0] {
+        return ys[0];
+    }
+    if x >= xs[n - 1] {
+        return ys[n - 1];
+    }
+    let k = xs.partition_point(|&s| s <= x) - 1;
+    if xs[k] == x {
+        return ys[k];
+    }
+    let f = (x - xs[k]) / (xs[k + 1] - xs[k]);
+    ys[k] + f * (ys[k + 1] - ys[k])
+}

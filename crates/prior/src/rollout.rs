@@ -1,0 +1,124 @@
+//! Rollouts of a prior: the mean and covariance of every state
+//! (`μ_{i+1} = Φ μ_i + u`, `Σ_{i+1} = Φ Σ_i Φᵀ + Q`), and seeded random trajectories.
+
+use clamp_api::nalgebra::{DMatrix, DVector};
+use clamp_api::{Error, GaussMarkovPrior, InputKind, Location, Result, Trajectory};
+use rand::rngs::StdRng;
+use rand::SeedableRng;
+use rand_distr::{Distribution, StandardNormal};
+
+/// Mean and covariance of every state `x_0..x_N`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rollout {
+    /// `μ_i`.
+    pub means: Vec<DVector<f64>>,
+    /// `Σ_i`.
+    pub covs: Vec<DMatrix<f64>>,
+}
+
+impl Rollout {
+    /// Standard deviation of every coordinate of state `i`.
+    pub fn std_dev(&self, i: usize) -> DVector<f64> {
+        self.covs[i].diagonal().map(|v| v.max(0.0).sqrt())
+    }
+}
+
+fn check_start(prior: &GaussMarkovPrior, start: &[f64]) -> Result<()> {
+    if start.len() != prior.state_dim() || start.iter().any(|v| !v.is_finite()) {
+        return Err(Error::input(
+            "start state",
+            Location::Whole,
+            InputKind::DimensionMismatch,
+            format!(
+                "found {} values, expected {} finite values (positions then velocities)",
+                start.len(),
+                prior.state_dim()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn propagate(prior: &GaussMarkovPrior, mean: DVector<f64>, cov: DMatrix<f64>) -> Rollout {
+    let mut means = vec![mean];
+    let mut covs = vec![cov];
+    for t in prior.transitions() {
+        let m = &t.phi * means.last().expect("non-empty") + &t.u;
+        let c = &t.phi * covs.last().expect("non-empty") * t.phi.transpose() + &t.q;
+        means.push(m);
+        covs.push(0.5 * (&c + c.transpose()));
+    }
+    Rollout { means, covs }
+}
+
+/// Roll out from the prior's initial Gaussian.
+pub fn rollout(prior: &GaussMarkovPrior) -> Rollout {
+    propagate(
+        prior,
+        prior.initial_mean().clone(),
+        prior.initial_cov().clone(),
+    )
+}
+
+/// Roll out from a known start state (zero initial covariance).
+pub fn rollout_from(prior: &GaussMarkovPrior, start: &[f64]) -> Result<Rollout> {
+    check_start(prior, start)?;
+    let d = prior.state_dim();
+    Ok(propagate(
+        prior,
+        DVector::from_column_slice(start),
+        DMatrix::zeros(d, d),
+    ))
+}
+
+fn draw(rng: &mut StdRng, chol: &DMatrix<f64>) -> DVector<f64> {
+    let z = DVector::from_fn(chol.nrows(), |_, _| StandardNormal.sample(rng));
+    chol * z
+}
+
+fn lower(m: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+    m.clone().cholesky().map(|c| c.l()).ok_or_else(|| {
+        Error::Numerical("a covariance of the prior is not positive definite".into())
+    })
+}
+
+/// `count` random trajectories of the prior (seeded), from its initial Gaussian, or from
+/// `start` when given.
+pub fn sample(
+    prior: &GaussMarkovPrior,
+    count: usize,
+    seed: u64,
+    start: Option<&[f64]>,
+) -> Result<Vec<Trajectory>> {
+    if let Some(s) = start {
+        check_start(prior, s)?;
+    }
+    let mut rng = StdRng::seed_from_u64(seed);
+    let l0 = lower(prior.initial_cov())?;
+    let lq = prior
+        .transitions()
+        .iter()
+        .map(|t| lower(&t.q))
+        .collect::<Result<Vec<_>>>()?;
+    let d = prior.state_dim();
+    let n = prior.steps() + 1;
+    let mut out = Vec::with_capacity(count);
+    for _ in 0..count {
+        let mut states = DMatrix::zeros(d, n);
+        let mut x = match start {
+            Some(s) => DVector::from_column_slice(s),
+            None => prior.initial_mean() + draw(&mut rng, &l0),
+        };
+        states.column_mut(0).copy_from(&x);
+        for (i, (t, l)) in prior.transitions().iter().zip(&lq).enumerate() {
+            x = &t.phi * &x + &t.u + draw(&mut rng, l);
+            states.column_mut(i + 1).copy_from(&x);
+        }
+        out.push(Trajectory::new(
+            prior.names().to_vec(),
+            prior.times().to_vec(),
+            states,
+        )?);
+    }
+    Ok(out)
+}
