@@ -4,6 +4,19 @@ use nalgebra::DMatrix;
 
 use crate::noise::NoiseModel;
 
+/// How a solver that handles constraints (an SQP) may enforce a factor as hard
+/// constraints instead of as a cost. Solvers without constraints ignore it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ConstraintKind {
+    /// `h(x) = 0`: the residual itself is held at zero (start, goal).
+    Equality,
+    /// `g(x) ≥ margin` row by row, with the clearance `g` (signed distance minus sphere
+    /// radius, one row per residual row) from [`Factor::clearance`]; the margin is the
+    /// solver's choice.
+    Clearance,
+}
+
 /// A factor of the MAP problem. It owns its keys (the state indices it touches), returns
 /// its *unwhitened* residual and, when asked, one Jacobian per key; its [`NoiseModel`]
 /// whitens both. Solvers know factors only through this trait.
@@ -24,6 +37,24 @@ pub trait Factor: Send + Sync {
     /// Whether the residual is affine in the states (then Gauss-Newton is exact for it).
     fn is_linear(&self) -> bool {
         false
+    }
+
+    /// Whether (and how) a constrained solver may enforce this factor as hard constraints.
+    /// The default, `None`, keeps it a cost for every solver.
+    fn constraint_kind(&self) -> Option<ConstraintKind> {
+        None
+    }
+
+    /// For [`ConstraintKind::Clearance`] factors: the clearance `g(x)` of every row into
+    /// `values` (`dim()` long), wanted `≥` a margin, and when asked its Jacobians
+    /// (`keys().len()` matrices of `dim() × D`). Other factors are never asked; the
+    /// default leaves the outputs untouched.
+    fn clearance(
+        &self,
+        _states: &DMatrix<f64>,
+        _values: &mut [f64],
+        _jacobians: Option<&mut [DMatrix<f64>]>,
+    ) {
     }
 
     /// Evaluate the unwhitened residual `h(x)` into `residual` (`dim()` long). `states` is

@@ -44,7 +44,7 @@ pub mod weight;
 pub use body::{Body, PointBody};
 pub use demonstration::Demonstration;
 pub use error::{Error, InputError, InputKind, Location, Result};
-pub use factor::Factor;
+pub use factor::{ConstraintKind, Factor};
 pub use learner::{IncrementalLearner, LearnReport, Learned, PriorLearner, Regularisation};
 pub use likelihood::{EventContext, Likelihood};
 pub use noise::NoiseModel;

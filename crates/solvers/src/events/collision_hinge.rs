@@ -1,0 +1,107 @@
+//! The `collision-hinge` event: `h = max(0, ε − (sdf(c) − r))` with standard deviation
+//! `sigma` for every sphere `(c, r)` of the [`Body`](clamp_api::Body) of the context, at
+//! every state, and at `checks_between` equally spaced points of the cubic Hermite curve
+//! between consecutive states, so a thin obstacle cannot be jumped over. The sphere
+//! radius is the body's (the task-space point body has radius 0 unless told otherwise).
+
+use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
+use clamp_api::{EventContext, Factor, InputKind, Likelihood, Result};
+
+use super::common::param_error;
+use crate::factors::HingeFactor;
+
+const PARAMS: &[ParamSpec] = &[
+    ParamSpec::new(
+        "epsilon",
+        ParamType::Float,
+        ParamDefault::Float(0.05),
+        "safety distance ε (m, ≥ 0): the hinge is active where clearance < ε",
+    ),
+    ParamSpec::new(
+        "sigma",
+        ParamType::Float,
+        ParamDefault::Float(0.01),
+        "standard deviation σ_obs of the hinge (m, > 0); smaller pushes harder",
+    ),
+    ParamSpec::new(
+        "checks_between",
+        ParamType::Int,
+        ParamDefault::Int(0),
+        "extra checks on the Hermite curve between consecutive states (≥ 0)",
+    ),
+];
+
+/// The collision hinge event.
+pub struct CollisionHingeEvent {
+    epsilon: f64,
+    sigma: f64,
+    checks_between: usize,
+    params: Params,
+}
+
+impl CollisionHingeEvent {
+    /// Build from checked parameters.
+    pub fn from_params(params: &Params) -> Result<Self> {
+        Ok(CollisionHingeEvent {
+            epsilon: params.non_negative("epsilon")?,
+            sigma: params.positive("sigma")?,
+            checks_between: params.usize("checks_between")?,
+            params: params.clone(),
+        })
+    }
+}
+
+fn build(params: &Params) -> Result<Box<dyn Likelihood>> {
+    Ok(Box::new(CollisionHingeEvent::from_params(params)?))
+}
+
+inventory::submit! {
+    Plugin::new(
+        "collision-hinge",
+        "hinge max(0, ε − (sdf − r)) on every body sphere at every state and between states",
+        PARAMS,
+        Builder::Likelihood(build),
+    )
+}
+
+impl Likelihood for CollisionHingeEvent {
+    fn factors(&self, ctx: &EventContext<'_>) -> Result<Vec<Box<dyn Factor>>> {
+        let d = ctx.names.len();
+        if ctx.body.position_dim() != d {
+            return Err(param_error(
+                &self.params,
+                "epsilon",
+                InputKind::DimensionMismatch,
+                format!(
+                    "the body reads {} position coordinates, the prior has {d}",
+                    ctx.body.position_dim()
+                ),
+            ));
+        }
+        let n = ctx.times.len();
+        let mut out: Vec<Box<dyn Factor>> = Vec::with_capacity(2 * n);
+        for i in 0..n {
+            out.push(Box::new(HingeFactor::at_state(
+                i,
+                self.epsilon,
+                self.sigma,
+                ctx.sdf.clone(),
+                ctx.body.clone(),
+            )));
+        }
+        if self.checks_between > 0 {
+            for i in 0..n.saturating_sub(1) {
+                out.push(Box::new(HingeFactor::between(
+                    i,
+                    ctx.times[i + 1] - ctx.times[i],
+                    self.checks_between,
+                    self.epsilon,
+                    self.sigma,
+                    ctx.sdf.clone(),
+                    ctx.body.clone(),
+                )));
+            }
+        }
+        Ok(out)
+    }
+}

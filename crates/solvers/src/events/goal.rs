@@ -1,0 +1,91 @@
+//! The `goal` event: the last state's position (and optionally a zero final velocity) is
+//! measured with standard deviation `sigma`. A constrained solver may hold it exactly.
+
+use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
+use clamp_api::{EventContext, Factor, Likelihood, NoiseModel, Result};
+use nalgebra::{DMatrix, DVector};
+
+use super::common::{check_dim, check_outside};
+use crate::factors::{selection, LinearFactor};
+
+/// Kind name of the goal factor.
+pub const GOAL_KIND: &str = "goal";
+
+const PARAMS: &[ParamSpec] = &[
+    ParamSpec::new(
+        "position",
+        ParamType::FloatList,
+        ParamDefault::Required,
+        "goal position, one value per coordinate (m or rad)",
+    ),
+    ParamSpec::new(
+        "zero_velocity",
+        ParamType::Bool,
+        ParamDefault::Bool(false),
+        "also ask for zero velocity at the goal",
+    ),
+    ParamSpec::new(
+        "sigma",
+        ParamType::Float,
+        ParamDefault::Float(1e-3),
+        "standard deviation of the measurement (> 0)",
+    ),
+];
+
+/// The goal event: `‖p_N − p‖² / σ²`, plus `‖v_N‖² / σ²` with `zero_velocity`.
+pub struct GoalEvent {
+    params: Params,
+    position: Vec<f64>,
+    zero_velocity: bool,
+    sigma: f64,
+}
+
+impl GoalEvent {
+    /// Build from checked parameters.
+    pub fn from_params(params: &Params) -> Result<Self> {
+        Ok(GoalEvent {
+            params: params.clone(),
+            position: params.list("position")?.to_vec(),
+            zero_velocity: params.bool("zero_velocity")?,
+            sigma: params.positive("sigma")?,
+        })
+    }
+}
+
+fn build(params: &Params) -> Result<Box<dyn Likelihood>> {
+    Ok(Box::new(GoalEvent::from_params(params)?))
+}
+
+inventory::submit! {
+    Plugin::new(
+        "goal",
+        "goal position (optionally with zero final velocity) with standard deviation sigma",
+        PARAMS,
+        Builder::Likelihood(build),
+    )
+}
+
+impl Likelihood for GoalEvent {
+    fn factors(&self, ctx: &EventContext<'_>) -> Result<Vec<Box<dyn Factor>>> {
+        let d = ctx.names.len();
+        check_dim(&self.params, "position", self.position.len(), d)?;
+        check_outside(&self.params, "position", &self.position, ctx)?;
+        let last = ctx.times.len() - 1;
+        let (a, b) = if self.zero_velocity {
+            let mut b = self.position.clone();
+            b.resize(2 * d, 0.0);
+            (DMatrix::identity(2 * d, 2 * d), b)
+        } else {
+            (selection(d, 0, 2 * d), self.position.clone())
+        };
+        let f = LinearFactor::new(
+            GOAL_KIND,
+            vec![last],
+            vec![a],
+            DVector::from_vec(b),
+            NoiseModel::isotropic(self.sigma),
+        )
+        .equality();
+        Ok(vec![Box::new(f)])
+    }
+}

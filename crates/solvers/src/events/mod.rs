@@ -1,0 +1,13 @@
+//! The event likelihood plugins: `start`, `goal`, `via-point`, `collision-hinge`.
+
+mod collision_hinge;
+mod common;
+mod goal;
+mod start;
+mod via_point;
+
+pub use collision_hinge::CollisionHingeEvent;
+pub use common::{check_dim, check_outside, param_error};
+pub use goal::{GoalEvent, GOAL_KIND};
+pub use start::{StartEvent, START_KIND};
+pub use via_point::{ViaPointEvent, VIA_POINT_KIND};

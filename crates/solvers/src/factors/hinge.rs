@@ -1,0 +1,182 @@
+//! [`HingeFactor`]: the collision hinge `h = max(0, ε − (sdf(c) − r))` for every sphere
+//! `(c, r)` of the body, at one state or at points of the cubic Hermite curve between two
+//! consecutive states.
+
+use std::sync::Arc;
+
+use clamp_api::{Body, ConstraintKind, Factor, NoiseModel, SignedDistance};
+use nalgebra::{DMatrix, Vector3};
+
+use super::hermite::{hermite_position, hermite_weights};
+
+/// Kind name of the collision factors.
+pub const COLLISION_KIND: &str = "collision-hinge";
+
+/// Collision hinge rows for the body's spheres at a set of points: either state `i`
+/// itself (one key) or `checks` points strictly inside the Hermite curve from state `i`
+/// to `i+1` (two keys). Row `j · spheres + k` is sphere `k` at point `j`.
+pub struct HingeFactor {
+    keys: Vec<usize>,
+    weights: Vec<[f64; 4]>,
+    epsilon: f64,
+    noise: NoiseModel,
+    sdf: Arc<dyn SignedDistance>,
+    body: Arc<dyn Body>,
+    position_dim: usize,
+}
+
+impl HingeFactor {
+    /// The hinge at state `i` itself.
+    pub fn at_state(
+        i: usize,
+        epsilon: f64,
+        sigma: f64,
+        sdf: Arc<dyn SignedDistance>,
+        body: Arc<dyn Body>,
+    ) -> Self {
+        let position_dim = body.position_dim();
+        HingeFactor {
+            keys: vec![i],
+            weights: vec![[1.0, 0.0, 0.0, 0.0]],
+            epsilon,
+            noise: NoiseModel::isotropic(sigma),
+            sdf,
+            body,
+            position_dim,
+        }
+    }
+
+    /// The hinge at `checks` equally spaced points `s = j / (checks + 1)` inside the
+    /// Hermite curve from state `i` to state `i+1`, `dt = t_{i+1} − t_i` apart.
+    pub fn between(
+        i: usize,
+        dt: f64,
+        checks: usize,
+        epsilon: f64,
+        sigma: f64,
+        sdf: Arc<dyn SignedDistance>,
+        body: Arc<dyn Body>,
+    ) -> Self {
+        let position_dim = body.position_dim();
+        let weights = (1..=checks)
+            .map(|j| hermite_weights(j as f64 / (checks + 1) as f64, dt))
+            .collect();
+        HingeFactor {
+            keys: vec![i, i + 1],
+            weights,
+            epsilon,
+            noise: NoiseModel::isotropic(sigma),
+            sdf,
+            body,
+            position_dim,
+        }
+    }
+
+    /// Clearances `g = sdf(c) − r` of every row, and optionally `∂g/∂x_key`.
+    fn clearances(
+        &self,
+        states: &DMatrix<f64>,
+        values: &mut [f64],
+        mut jacobians: Option<&mut [DMatrix<f64>]>,
+    ) {
+        let d = self.position_dim;
+        let spheres = self.body.sphere_count();
+        let mut p = vec![0.0; d];
+        let mut centres = vec![Vector3::zeros(); spheres];
+        let mut cj = vec![DMatrix::zeros(3, d); spheres];
+        let a = states.column(self.keys[0]);
+        let b = states.column(*self.keys.last().unwrap_or(&self.keys[0]));
+        if let Some(jac) = jacobians.as_deref_mut() {
+            jac.iter_mut().for_each(|j| j.fill(0.0));
+        }
+        for (j, w) in self.weights.iter().enumerate() {
+            if self.keys.len() == 1 {
+                p.copy_from_slice(&a.as_slice()[..d]);
+            } else {
+                hermite_position(a.as_slice(), b.as_slice(), w, &mut p);
+            }
+            let want_jac = jacobians.is_some();
+            self.body
+                .centres(&p, &mut centres, want_jac.then_some(&mut cj[..]));
+            for k in 0..spheres {
+                let row = j * spheres + k;
+                let (dist, grad) = if want_jac {
+                    self.sdf.distance_gradient(&centres[k])
+                } else {
+                    (self.sdf.distance(&centres[k]), Vector3::zeros())
+                };
+                values[row] = dist - self.body.radius(k);
+                if let Some(jac) = jacobians.as_deref_mut() {
+                    // ∂g/∂p = ∇sdfᵀ ∂c/∂p, then the curve's weights into [p; v] of each key.
+                    for c in 0..d {
+                        let gp = grad.dot(&cj[k].column(c));
+                        jac[0][(row, c)] += w[0] * gp;
+                        jac[0][(row, d + c)] += w[1] * gp;
+                        if jac.len() > 1 {
+                            jac[1][(row, c)] += w[2] * gp;
+                            jac[1][(row, d + c)] += w[3] * gp;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+impl Factor for HingeFactor {
+    fn kind(&self) -> &str {
+        COLLISION_KIND
+    }
+
+    fn keys(&self) -> &[usize] {
+        &self.keys
+    }
+
+    fn dim(&self) -> usize {
+        self.weights.len() * self.body.sphere_count()
+    }
+
+    fn noise(&self) -> &NoiseModel {
+        &self.noise
+    }
+
+    fn constraint_kind(&self) -> Option<ConstraintKind> {
+        Some(ConstraintKind::Clearance)
+    }
+
+    fn clearance(
+        &self,
+        states: &DMatrix<f64>,
+        values: &mut [f64],
+        jacobians: Option<&mut [DMatrix<f64>]>,
+    ) {
+        self.clearances(states, values, jacobians);
+    }
+
+    fn evaluate(
+        &self,
+        states: &DMatrix<f64>,
+        residual: &mut [f64],
+        mut jacobians: Option<&mut [DMatrix<f64>]>,
+    ) {
+        self.clearances(states, residual, jacobians.as_deref_mut());
+        for (row, r) in residual.iter_mut().enumerate() {
+            let h = self.epsilon - *r;
+            if h > 0.0 {
+                *r = h;
+                if let Some(jac) = jacobians.as_deref_mut() {
+                    for j in jac.iter_mut() {
+                        j.row_mut(row).neg_mut();
+                    }
+                }
+            } else {
+                *r = 0.0;
+                if let Some(jac) = jacobians.as_deref_mut() {
+                    for j in jac.iter_mut() {
+                        j.row_mut(row).fill(0.0);
+                    }
+                }
+            }
+        }
+    }
+}

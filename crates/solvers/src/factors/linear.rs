@@ -1,0 +1,119 @@
+//! [`LinearFactor`]: an affine residual `h(x) = Σ_k A_k x_{key_k} − b`, the form of the
+//! prior factors and of the start, goal and via-point events.
+
+use clamp_api::{ConstraintKind, Factor, NoiseModel};
+use nalgebra::{DMatrix, DVector};
+
+/// An affine factor `h(x) = Σ_k A_k x_{key_k} − b` with a noise model. Its Jacobians are
+/// the constant `A_k`, so Gauss-Newton is exact for it.
+pub struct LinearFactor {
+    kind: String,
+    keys: Vec<usize>,
+    a: Vec<DMatrix<f64>>,
+    b: DVector<f64>,
+    noise: NoiseModel,
+    constraint: Option<ConstraintKind>,
+}
+
+impl LinearFactor {
+    /// A factor of the given kind over `keys`, with one `dim × D` matrix `a[k]` per key and
+    /// target `b` (`dim`). Panics when the shapes disagree (a programming error: events
+    /// check user data before they build factors).
+    pub fn new(
+        kind: &str,
+        keys: Vec<usize>,
+        a: Vec<DMatrix<f64>>,
+        b: DVector<f64>,
+        noise: NoiseModel,
+    ) -> Self {
+        assert_eq!(keys.len(), a.len(), "one matrix per key");
+        assert!(a.iter().all(|m| m.nrows() == b.len()), "rows of A = dim");
+        LinearFactor {
+            kind: kind.to_string(),
+            keys,
+            a,
+            b,
+            noise,
+            constraint: None,
+        }
+    }
+
+    /// The same factor, marked as one that a constrained solver may hold at zero
+    /// ([`ConstraintKind::Equality`]).
+    pub fn equality(mut self) -> Self {
+        self.constraint = Some(ConstraintKind::Equality);
+        self
+    }
+
+    /// The coefficient matrices `A_k`, one per key.
+    pub fn coefficients(&self) -> &[DMatrix<f64>] {
+        &self.a
+    }
+
+    /// The target `b`.
+    pub fn target(&self) -> &DVector<f64> {
+        &self.b
+    }
+}
+
+impl Factor for LinearFactor {
+    fn kind(&self) -> &str {
+        &self.kind
+    }
+
+    fn keys(&self) -> &[usize] {
+        &self.keys
+    }
+
+    fn dim(&self) -> usize {
+        self.b.len()
+    }
+
+    fn noise(&self) -> &NoiseModel {
+        &self.noise
+    }
+
+    fn is_linear(&self) -> bool {
+        true
+    }
+
+    fn constraint_kind(&self) -> Option<ConstraintKind> {
+        self.constraint
+    }
+
+    fn evaluate(
+        &self,
+        states: &DMatrix<f64>,
+        residual: &mut [f64],
+        jacobians: Option<&mut [DMatrix<f64>]>,
+    ) {
+        for (r, b) in residual.iter_mut().zip(self.b.iter()) {
+            *r = -b;
+        }
+        for (a, &key) in self.a.iter().zip(&self.keys) {
+            let x = states.column(key);
+            for j in 0..a.ncols() {
+                let xj = x[j];
+                if xj != 0.0 {
+                    for (i, r) in residual.iter_mut().enumerate() {
+                        *r += a[(i, j)] * xj;
+                    }
+                }
+            }
+        }
+        if let Some(jac) = jacobians {
+            for (j, a) in jac.iter_mut().zip(&self.a) {
+                j.copy_from(a);
+            }
+        }
+    }
+}
+
+/// A `rows × D` selection matrix that picks state components `offset..offset+rows`.
+pub fn selection(rows: usize, offset: usize, state_dim: usize) -> DMatrix<f64> {
+    let mut m = DMatrix::zeros(rows, state_dim);
+    for i in 0..rows {
+        m[(i, offset + i)] = 1.0;
+    }
+    m
+}

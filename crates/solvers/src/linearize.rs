@@ -1,0 +1,83 @@
+//! [`Linearization`]: per-factor buffers for whitened residuals and Jacobians, set up once
+//! per problem and reused by every iteration, and the cost `½ Σ ‖W h(x)‖²`.
+
+use clamp_api::FactorGraph;
+use nalgebra::DMatrix;
+
+/// Whitened residuals and Jacobians of the factors of a graph at one point.
+pub struct Linearization {
+    /// Per factor: whitened residual `W h(x)`.
+    pub residuals: Vec<Vec<f64>>,
+    /// Per factor, per key: whitened Jacobian `W ∂h/∂x_key` (`dim × D`).
+    pub jacobians: Vec<Vec<DMatrix<f64>>>,
+}
+
+impl Linearization {
+    /// Buffers for every factor of `graph`.
+    pub fn new(graph: &FactorGraph) -> Self {
+        let d = graph.state_dim;
+        let residuals = graph.factors.iter().map(|f| vec![0.0; f.dim()]).collect();
+        let jacobians = graph
+            .factors
+            .iter()
+            .map(|f| vec![DMatrix::zeros(f.dim(), d); f.keys().len()])
+            .collect();
+        Linearization {
+            residuals,
+            jacobians,
+        }
+    }
+
+    /// Evaluate the whitened residuals (and Jacobians when `with_jacobians`) of the
+    /// factors selected by `mask` (all when `None`) at `states`; returns their cost
+    /// `½ Σ ‖W h‖²`.
+    pub fn evaluate(
+        &mut self,
+        graph: &FactorGraph,
+        states: &DMatrix<f64>,
+        mask: Option<&[bool]>,
+        with_jacobians: bool,
+    ) -> f64 {
+        let mut cost = 0.0;
+        for (k, f) in graph.factors.iter().enumerate() {
+            if mask.is_some_and(|m| !m[k]) {
+                continue;
+            }
+            let r = &mut self.residuals[k];
+            if with_jacobians {
+                let j = &mut self.jacobians[k];
+                f.evaluate(states, r, Some(j));
+                for jk in j.iter_mut() {
+                    f.noise().whiten_jacobian(jk);
+                }
+            } else {
+                f.evaluate(states, r, None);
+            }
+            f.noise().whiten(r);
+            cost += 0.5 * r.iter().map(|v| v * v).sum::<f64>();
+        }
+        cost
+    }
+}
+
+/// The cost `½ Σ ‖W h(x)‖²` of every factor of `graph` at `states`, split by factor kind
+/// (in order of first appearance).
+pub fn cost_by_kind(graph: &FactorGraph, states: &DMatrix<f64>) -> Vec<(String, f64)> {
+    let mut out: Vec<(String, f64)> = Vec::new();
+    for f in &graph.factors {
+        let mut r = vec![0.0; f.dim()];
+        f.evaluate(states, &mut r, None);
+        f.noise().whiten(&mut r);
+        let c = 0.5 * r.iter().map(|v| v * v).sum::<f64>();
+        match out.iter_mut().find(|(k, _)| k == f.kind()) {
+            Some((_, v)) => *v += c,
+            None => out.push((f.kind().to_string(), c)),
+        }
+    }
+    out
+}
+
+/// The total cost `½ Σ ‖W h(x)‖²` of `graph` at `states`.
+pub fn total_cost(graph: &FactorGraph, states: &DMatrix<f64>) -> f64 {
+    cost_by_kind(graph, states).iter().map(|(_, c)| c).sum()
+}

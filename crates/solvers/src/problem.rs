@@ -1,0 +1,79 @@
+//! Problem assembly: a prior, the scene's signed distance, a body and event plugins
+//! become a [`FactorGraph`].
+
+use std::sync::Arc;
+
+use clamp_api::{
+    Body, Error, EventContext, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location,
+    NoiseModel, Result, SignedDistance,
+};
+
+use crate::factors::prior_factors;
+
+/// The MAP problem of reproducing `prior` under `events` in a scene with signed distance
+/// `sdf`, for `body`. Events that do not fit the prior (dimensions, times) are `Err`s;
+/// a body that reads another number of coordinates than the prior has is one too.
+pub fn assemble(
+    prior: &GaussMarkovPrior,
+    sdf: Arc<dyn SignedDistance>,
+    body: Arc<dyn Body>,
+    events: &[Box<dyn Likelihood>],
+) -> Result<FactorGraph> {
+    if body.position_dim() != prior.position_dim() {
+        return Err(Error::input(
+            "body",
+            Location::Whole,
+            InputKind::DimensionMismatch,
+            format!(
+                "the body reads {} position coordinates, the prior has {}",
+                body.position_dim(),
+                prior.position_dim()
+            ),
+        ));
+    }
+    let ctx = EventContext {
+        times: prior.times(),
+        names: prior.names(),
+        state_dim: prior.state_dim(),
+        sdf,
+        body,
+    };
+    let mut factors = prior_factors(prior)?;
+    for e in events {
+        factors.extend(e.factors(&ctx)?);
+    }
+    let num_states = prior.steps() + 1;
+    let d = prior.state_dim();
+    for f in &factors {
+        if f.keys().iter().any(|&k| k >= num_states) {
+            return Err(Error::Numerical(format!(
+                "a `{}` factor reads state {:?}, the prior has {num_states} states",
+                f.kind(),
+                f.keys()
+            )));
+        }
+        if !noise_fits(f.noise(), f.dim()) {
+            return Err(Error::Numerical(format!(
+                "a `{}` factor's noise does not match its dimension",
+                f.kind()
+            )));
+        }
+    }
+    Ok(FactorGraph {
+        state_dim: d,
+        num_states,
+        factors,
+    })
+}
+
+fn noise_fits(noise: &NoiseModel, dim: usize) -> bool {
+    match noise {
+        NoiseModel::Isotropic { sigma } => *sigma > 0.0 && sigma.is_finite(),
+        NoiseModel::Diagonal { sigmas } => {
+            sigmas.len() == dim && sigmas.iter().all(|s| *s > 0.0 && s.is_finite())
+        }
+        NoiseModel::Gaussian { sqrt_information } => {
+            sqrt_information.nrows() == dim && sqrt_information.ncols() == dim
+        }
+    }
+}
