@@ -84,9 +84,7 @@ impl Local {
                 let q = Vector2::new(p.xy().norm() - r, p.z.abs() - h);
                 q.sup(&Vector2::zeros()).norm() + q.max().min(0.0)
             }
-            Local::Capsule { r, h } => {
-                Vector3::new(p.x, p.y, p.z - p.z.clamp(-h, h)).norm() - r
-            }
+            Local::Capsule { r, h } => Vector3::new(p.x, p.y, p.z - p.z.clamp(-h, h)).norm() - r,
         }
     }
 

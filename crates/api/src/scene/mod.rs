@@ -1,5 +1,6 @@
 //! [`Scene`]: the obstacles of a room, as parry3d-f64 shapes with poses.
 
+mod local;
 mod obstacle;
 mod sdf;
 mod shape;

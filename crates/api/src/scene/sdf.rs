@@ -9,53 +9,45 @@ use crate::sdf::SignedDistance;
 /// be "no influence" for every hinge, and finite so it can be written to a file.
 pub const FAR: f64 = 1.0e6;
 
-/// Step of the central differences used where the projection gives no direction.
-const FD_STEP: f64 = 1e-7;
-
 impl Scene {
-    /// Index of the nearest obstacle and the signed distance to it.
+    /// Index of the nearest obstacle and the signed distance to it (`None` for an empty
+    /// scene). Obstacles whose bounding ball is farther than the best distance so far are
+    /// skipped without evaluating their shape.
+    #[inline]
     pub fn nearest(&self, p: &Vector3<f64>) -> Option<(usize, f64)> {
-        self.obstacles()
-            .iter()
-            .enumerate()
-            .map(|(k, o)| (k, o.signed_distance(p)))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-    }
-
-    fn gradient_fallback(&self, p: &Vector3<f64>) -> Vector3<f64> {
-        let mut g = Vector3::zeros();
-        for k in 0..3 {
-            let mut e = Vector3::zeros();
-            e[k] = FD_STEP;
-            g[k] = (self.distance(&(p + e)) - self.distance(&(p - e))) / (2.0 * FD_STEP);
+        let mut best: Option<(usize, f64)> = None;
+        for (k, o) in self.obstacles().iter().enumerate() {
+            if let Some((_, d)) = best {
+                // Lower bound: d_k ≥ |p − c_k| − r_k; skip when it cannot beat `d`.
+                let reach = d + o.bounding_radius();
+                if reach <= 0.0 || (p - o.position()).norm_squared() >= reach * reach {
+                    continue;
+                }
+            }
+            let d = o.signed_distance(p);
+            if best.is_none_or(|(_, b)| d < b) {
+                best = Some((k, d));
+            }
         }
-        let n = g.norm();
-        if n > 1e-6 && n.is_finite() {
-            g / n
-        } else {
-            Vector3::z()
-        }
+        best
     }
 }
 
 impl SignedDistance for Scene {
+    #[inline]
     fn distance(&self, p: &Vector3<f64>) -> f64 {
         self.nearest(p).map_or(FAR, |(_, d)| d)
     }
 
+    /// The distance and gradient of the nearest obstacle (`+z` in an empty scene); the
+    /// gradient is a unit vector everywhere, see [`Obstacle::signed_distance_gradient`].
+    ///
+    /// [`Obstacle::signed_distance_gradient`]: super::Obstacle::signed_distance_gradient
+    #[inline]
     fn distance_gradient(&self, p: &Vector3<f64>) -> (f64, Vector3<f64>) {
-        let mut best = (FAR, Some(Vector3::z()));
-        for o in self.obstacles() {
-            let (d, g) = o.distance_gradient(p);
-            if d < best.0 {
-                best = (d, g);
-            }
-        }
-        // On a surface or a medial point the projection gives no direction: fall back to
-        // a normalised central difference, and to +z where even that vanishes.
-        match best {
-            (d, Some(g)) => (d, g),
-            (d, None) => (d, self.gradient_fallback(p)),
+        match self.nearest(p) {
+            Some((k, _)) => self.obstacles()[k].signed_distance_gradient(p),
+            None => (FAR, Vector3::z()),
         }
     }
 }
@@ -100,5 +92,53 @@ mod tests {
         let (d, g) = Scene::empty().distance_gradient(&Vector3::zeros());
         assert_eq!(d, FAR);
         assert!(g.iter().all(|v| v.is_finite()));
+    }
+
+    /// A scene of many obstacles of every shape at deterministic pseudo-random poses.
+    fn clutter(n: usize) -> Scene {
+        let r = |k: usize, s: f64| ((k as f64 + 1.0) * s).sin();
+        Scene::new(
+            (0..n)
+                .map(|k| {
+                    let shape = match k % 4 {
+                        0 => Shape::Sphere {
+                            radius: 0.05 + 0.03 * r(k, 1.7).abs(),
+                        },
+                        1 => Shape::Box {
+                            size: [0.1, 0.2 + 0.1 * r(k, 2.3).abs(), 0.05],
+                        },
+                        2 => Shape::Cylinder {
+                            radius: 0.04,
+                            length: 0.3,
+                        },
+                        _ => Shape::Capsule {
+                            radius: 0.03,
+                            length: 0.2,
+                        },
+                    };
+                    let at = Vector3::new(r(k, 3.1), r(k, 4.7), r(k, 5.3));
+                    let rpy = Vector3::new(r(k, 6.1), r(k, 7.9), r(k, 8.3)) * 3.0;
+                    Obstacle::new(None, shape, at, rpy).unwrap()
+                })
+                .collect(),
+        )
+    }
+
+    #[test]
+    fn skipping_far_obstacles_keeps_the_brute_force_minimum() {
+        let scene = clutter(30);
+        for k in 0..500 {
+            let t = k as f64;
+            let p = Vector3::new((t * 0.37).sin(), (t * 0.53).cos(), (t * 0.71).sin()) * 1.2;
+            let brute = scene
+                .obstacles()
+                .iter()
+                .map(|o| o.signed_distance(&p))
+                .fold(f64::INFINITY, f64::min);
+            let (d, g) = scene.distance_gradient(&p);
+            assert_eq!(scene.distance(&p), brute);
+            assert_eq!(d, brute);
+            assert!((g.norm() - 1.0).abs() < 1e-12);
+        }
     }
 }
