@@ -1,1 +1,84 @@
-//! clamp-jaco2 (filled by its own issue).
+//! # clamp-jaco2
+//!
+//! The Kinova JACO2 arm (7 DOF, spherical wrist, model `j2s7s300`) for clamp: its URDF
+//! (embedded, [`JACO2_URDF`]), a serial-chain [`Robot`] built from any URDF with
+//! urdf-rs, pure forward kinematics ([`Robot::fk`] into a caller's frame buffer),
+//! geometric Jacobians of any point on a link ([`Robot::point_jacobian`]) and the
+//! derivative of a point's velocity ([`Robot::point_velocity_jacobian`]), collision
+//! spheres ([`JACO2_SPHERES`]) as a [`clamp_api::Body`] ([`ArmBody`], plugin `jaco2`),
+//! inverse kinematics ([`Ik`]), and the `body-hinge` weight ([`BodyHinge`]).
+//!
+//! ```
+//! use clamp_jaco2::{jaco2, Ik, IkOptions, IkTarget, Pose};
+//! use std::f64::consts::PI;
+//!
+//! let arm = jaco2();
+//! let mut frames = vec![Pose::identity(); arm.frame_count()];
+//! // Every joint at π: the arm stands straight up.
+//! arm.fk(&[PI; 7], &mut frames);
+//! let tip = frames[arm.tip_frame()].translation.vector;
+//! assert!((tip.z - 1.2603).abs() < 1e-4);
+//!
+//! // Back from a position to joint angles.
+//! let target = IkTarget::Position(nalgebra::Vector3::new(0.3, 0.2, 0.5));
+//! let seed = [4.7, 2.6, 0.0, 0.8, 4.6, 4.5, 4.9];
+//! let sol = Ik::new(&arm, IkOptions::default())?.solve(&target, &seed)?;
+//! arm.fk(&sol.q, &mut frames);
+//! assert!((frames[arm.tip_frame()].translation.vector - nalgebra::Vector3::new(0.3, 0.2, 0.5)).norm() < 1e-6);
+//! # Ok::<(), clamp_api::Error>(())
+//! ```
+#![warn(missing_docs)]
+
+mod body;
+mod fk;
+mod ik;
+mod jacobian;
+mod robot;
+mod spheres;
+mod urdf;
+mod weight;
+
+use std::sync::OnceLock;
+
+pub use body::{ArmBody, Jaco2Body};
+pub use ik::{Ik, IkOptions, IkSolution, IkTarget};
+pub use robot::{Joint, JointKind, Pose, Robot, MAX_DOF};
+pub use spheres::{Sphere, JACO2_SPHERES};
+pub use weight::BodyHinge;
+
+/// The JACO2 (j2s7s300) URDF, kinematics only, embedded in the crate.
+pub const JACO2_URDF: &str = include_str!("../urdf/j2s7s300.urdf");
+
+/// Base link of the JACO2 chain.
+pub const JACO2_BASE: &str = "root";
+
+/// Tip link of the JACO2 chain (between the fingers, 0.16 m below joint 7).
+pub const JACO2_TIP: &str = "j2s7s300_end_effector";
+
+/// A joint configuration of the JACO2 within its limits, bent like Kinova's home pose
+/// (the hand in front of the arm, about 0.5 m above the base): a seed for IK.
+pub const JACO2_HOME: [f64; 7] = [4.7, 2.6, 0.0, 0.8, 4.6, 4.5, 4.9];
+
+/// The JACO2 arm from [`JACO2_URDF`], `root` to `j2s7s300_end_effector` (parsed once).
+pub fn jaco2() -> Robot {
+    static ROBOT: OnceLock<Robot> = OnceLock::new();
+    ROBOT
+        .get_or_init(|| {
+            Robot::from_urdf(JACO2_URDF, JACO2_BASE, JACO2_TIP)
+                .expect("the embedded JACO2 URDF is valid")
+        })
+        .clone()
+}
+
+/// The robots `--robot` may name, with their body models.
+pub fn robot_by_name(name: &str, origin: &str) -> clamp_api::Result<ArmBody> {
+    match name {
+        "jaco2" => Ok(ArmBody::jaco2()),
+        other => Err(clamp_api::Error::input(
+            origin,
+            clamp_api::Location::Whole,
+            clamp_api::InputKind::InvalidValue,
+            format!("unknown robot `{other}`; known: jaco2"),
+        )),
+    }
+}

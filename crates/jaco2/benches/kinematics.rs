@@ -1,0 +1,3 @@
+//! Kinematics benches: FK of all frames + tip Jacobian, all sphere centres with their
+//! Jacobians.
+fn main() {}

@@ -1,0 +1,129 @@
+//! [`ArmBody`]: the collision spheres of an arm placed by forward kinematics, as a
+//! [`Body`] over the joint positions; registered as the `jaco2` body plugin.
+
+use clamp_api::registry::{Builder, Params, Plugin};
+use clamp_api::{Body, Error, InputKind, Location, Result};
+use nalgebra::{DMatrix, Dim, Matrix, Point3, StorageMut, Vector3};
+
+use crate::robot::{Pose, Robot, MAX_DOF};
+use crate::spheres::{Sphere, JACO2_SPHERES};
+
+/// An arm's collision spheres: each fixed on a link frame, moved by forward kinematics.
+/// Positions are the joint angles (`position_dim() == dof`); centres and their
+/// `3 × dof` Jacobians are computed without allocating (frames live on the stack).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArmBody {
+    robot: Robot,
+    spheres: Vec<Sphere>,
+}
+
+/// The JACO2 body: [`ArmBody::jaco2`].
+pub type Jaco2Body = ArmBody;
+
+impl ArmBody {
+    /// A body of `spheres` on the frames of `robot`; every sphere must name a frame of
+    /// the chain and have a finite, non-negative radius.
+    pub fn new(robot: Robot, spheres: Vec<Sphere>) -> Result<Self> {
+        for (k, s) in spheres.iter().enumerate() {
+            let finite = s.centre.iter().all(|c| c.is_finite());
+            let radius_ok = s.radius.is_finite() && s.radius >= 0.0;
+            if s.frame >= robot.frame_count() || !finite || !radius_ok {
+                return Err(Error::input(
+                    "body",
+                    Location::Field(format!("sphere[{k}]")),
+                    InputKind::InvalidValue,
+                    format!(
+                        "frame {} (expected < {}), centre {:?}, radius {}: expected a frame of the chain, a finite centre and a radius ≥ 0",
+                        s.frame,
+                        robot.frame_count(),
+                        s.centre,
+                        s.radius
+                    ),
+                ));
+            }
+        }
+        Ok(ArmBody { robot, spheres })
+    }
+
+    /// The JACO2 arm ([`crate::jaco2`]) with its 35 spheres ([`JACO2_SPHERES`]).
+    pub fn jaco2() -> Self {
+        ArmBody {
+            robot: crate::jaco2(),
+            spheres: JACO2_SPHERES.to_vec(),
+        }
+    }
+
+    /// The kinematic chain.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The spheres, in link frames.
+    pub fn spheres(&self) -> &[Sphere] {
+        &self.spheres
+    }
+
+    /// Sphere centres (world) for frames already computed by [`Robot::fk`].
+    pub fn centres_from_frames(&self, frames: &[Pose], centres: &mut [Vector3<f64>]) {
+        for (c, s) in centres.iter_mut().zip(&self.spheres) {
+            *c = (frames[s.frame] * Point3::from(s.local_centre())).coords;
+        }
+    }
+
+    /// The `3 × dof` Jacobian of the centre of sphere `k`, given the frames and that
+    /// centre in world coordinates.
+    pub fn centre_jacobian<R: Dim, C: Dim, S: StorageMut<f64, R, C>>(
+        &self,
+        frames: &[Pose],
+        k: usize,
+        centre: &Vector3<f64>,
+        out: &mut Matrix<f64, R, C, S>,
+    ) {
+        self.robot
+            .point_jacobian(frames, self.spheres[k].frame, centre, out);
+    }
+}
+
+impl Body for ArmBody {
+    fn position_dim(&self) -> usize {
+        self.robot.dof()
+    }
+
+    fn sphere_count(&self) -> usize {
+        self.spheres.len()
+    }
+
+    fn radius(&self, k: usize) -> f64 {
+        self.spheres[k].radius
+    }
+
+    fn centres(
+        &self,
+        p: &[f64],
+        centres: &mut [Vector3<f64>],
+        jacobians: Option<&mut [DMatrix<f64>]>,
+    ) {
+        let mut buf = [Pose::identity(); MAX_DOF + 2];
+        let frames = &mut buf[..self.robot.frame_count()];
+        self.robot.fk(&p[..self.robot.dof()], frames);
+        self.centres_from_frames(frames, centres);
+        if let Some(jacs) = jacobians {
+            for (k, (j, c)) in jacs.iter_mut().zip(centres.iter()).enumerate() {
+                self.centre_jacobian(frames, k, c, j);
+            }
+        }
+    }
+}
+
+fn build(_: &Params) -> Result<Box<dyn Body>> {
+    Ok(Box::new(ArmBody::jaco2()))
+}
+
+inventory::submit! {
+    Plugin::new(
+        "jaco2",
+        "Kinova JACO2 arm (j2s7s300): 35 collision spheres placed by forward kinematics of q1..q7",
+        &[],
+        Builder::Body(build),
+    )
+}
