@@ -24,6 +24,8 @@ pub use clamp_prior as prior;
 pub use clamp_solvers as solvers;
 pub use clamp_weights as weights;
 
+pub mod scenario;
+
 /// The registry of every plugin linked into this program: clamp's own and those of any
 /// crate that `inventory::submit!`s a [`api::registry::Plugin`].
 pub fn registry() -> api::Result<&'static api::registry::Registry> {

@@ -2,6 +2,7 @@
 
 mod inspect;
 mod plugins;
+mod synth;
 
 use std::process::ExitCode;
 
@@ -23,6 +24,8 @@ enum Command {
     /// Read any clamp file (demonstration, trajectory, scene, prior) and summarise it,
     /// or report the first error in it.
     Inspect(inspect::Args),
+    /// Write the demonstrations and scenes of a built-in scenario (reaching, placing).
+    Synth(synth::Args),
 }
 
 /// Run the command line; exit code 0 on success, 2 on bad input, 1 otherwise.
@@ -31,6 +34,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Plugins(a) => plugins::run(a),
         Command::Inspect(a) => inspect::run(a),
+        Command::Synth(a) => synth::run(a),
     };
     match result {
         Ok(code) => code,

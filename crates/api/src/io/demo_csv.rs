@@ -9,13 +9,16 @@ use super::table::{format_table, parse_table, Table};
 use crate::demonstration::{Demonstration, MIN_SAMPLES};
 use crate::error::{Error, InputKind, Location, Result};
 
+/// Coordinate names, `d × n` positions and, when given, `d × n` velocities.
+pub(crate) type Columns = (Vec<String>, DMatrix<f64>, Option<DMatrix<f64>>);
+
 /// Split a table's columns into positions and, when every position has its `d<name>`
 /// column, velocities. A column `d<name>` counts as a velocity only if `<name>` is a
 /// column too; velocities for some positions but not all are an error.
 pub(crate) fn split_columns(
     table: &Table,
     origin: &str,
-) -> Result<(Vec<String>, DMatrix<f64>, Option<DMatrix<f64>>)> {
+) -> Result<Columns> {
     let is_velocity = |n: &str| {
         n.strip_prefix('d')
             .is_some_and(|base| table.names.iter().any(|m| m == base))
