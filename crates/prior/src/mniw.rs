@@ -15,6 +15,8 @@
 //! The estimate is `Φ̃ = M`, `Q = V / (ν + p + 1)` for a block of `p` coordinates (the mode
 //! of the inverse Wishart of a `p × p` matrix; `p = D` for the full structure).
 
+#![allow(clippy::needless_range_loop)] // index loops read best in these kernels
+
 use clamp_api::nalgebra::DMatrix;
 
 use crate::dense::{rank_one_update, solve_in_place};

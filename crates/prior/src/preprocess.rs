@@ -116,11 +116,12 @@ pub fn with_velocities(demo: &Demonstration, source: VelocitySource) -> Result<T
         (VelocitySource::Given | VelocitySource::Auto, Some(v)) => {
             states.rows_mut(d, d).copy_from(v);
         }
-        (VelocitySource::Given, None) => return Err(Error::input(
-            demo.source(),
-            Location::Line(1),
-            InputKind::MissingField,
-            format!(
+        (VelocitySource::Given, None) => {
+            return Err(Error::input(
+                demo.source(),
+                Location::Line(1),
+                InputKind::MissingField,
+                format!(
                 "velocity = given needs velocity columns {}; none found (use velocity = spline)",
                 demo.names()
                     .iter()
@@ -128,7 +129,8 @@ pub fn with_velocities(demo: &Demonstration, source: VelocitySource) -> Result<T
                     .collect::<Vec<_>>()
                     .join(", ")
             ),
-        )),
+            ))
+        }
         _ => {
             let spline = SplineSlopes::new(demo.times());
             let mut y = vec![0.0; n];
