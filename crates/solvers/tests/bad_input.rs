@@ -1,0 +1,179 @@
+//! Bad input is a typed error naming what is wrong; not converging is a report outcome.
+
+mod common;
+
+use std::sync::Arc;
+
+use clamp_api::registry::{PluginSpec, Registry};
+use clamp_api::{InputKind, PointBody, Scene, Termination};
+use clamp_solvers::initial::conditional_mean;
+use clamp_solvers::problem::assemble;
+use common::*;
+use nalgebra::DMatrix;
+
+fn prior() -> clamp_api::GaussMarkovPrior {
+    constant_velocity(3, 10, &[0.0; 3], &[1.0, 0.0, 0.0], 1.0)
+}
+
+fn wall() -> Scene {
+    boxes(&[([0.5, 0.0, 0.0], [0.2, 0.2, 0.2])])
+}
+
+fn assemble_err(scene: Scene, words: &[&str]) -> clamp_api::Error {
+    let events: Vec<_> = words.iter().map(|w| event(w)).collect();
+    let p = prior();
+    assemble(
+        &p,
+        Arc::new(scene),
+        Arc::new(PointBody::new(3, 0.0)),
+        &events,
+    )
+    .err()
+    .expect("assembly must fail")
+}
+
+#[test]
+fn start_or_goal_inside_an_obstacle_is_refused() {
+    let e = assemble_err(wall(), &["start:position=0.5;0;0", "goal:position=1;0;0"]);
+    assert_eq!(e.input_kind(), Some(InputKind::InvalidValue), "{e}");
+    assert!(
+        e.to_string().contains("position") && e.to_string().contains("inside an obstacle"),
+        "{e}"
+    );
+    let e = assemble_err(
+        wall(),
+        &["start:position=0;0;0", "goal:position=0.55;0.05;0"],
+    );
+    assert!(e.to_string().contains("inside an obstacle"), "{e}");
+}
+
+#[test]
+fn a_body_sphere_that_touches_an_obstacle_at_the_start_is_refused() {
+    let events = vec![event("start:position=0.35;0;0")];
+    let p = prior();
+    let e = assemble(
+        &p,
+        Arc::new(wall()),
+        Arc::new(PointBody::new(3, 0.1)),
+        &events,
+    )
+    .err()
+    .unwrap();
+    assert!(e.to_string().contains("inside an obstacle"), "{e}");
+}
+
+#[test]
+fn dimensions_that_do_not_match_the_prior_are_named() {
+    let e = assemble_err(Scene::empty(), &["goal:position=1;0"]);
+    assert_eq!(e.input_kind(), Some(InputKind::DimensionMismatch), "{e}");
+    assert!(e.to_string().contains("position"), "{e}");
+    let e = assemble_err(Scene::empty(), &["start:position=0;0;0,velocity=1"]);
+    assert!(e.to_string().contains("velocity"), "{e}");
+    let e = assemble_err(Scene::empty(), &["via-point:t=0.5,position=1;2"]);
+    assert_eq!(e.input_kind(), Some(InputKind::DimensionMismatch), "{e}");
+    let p = prior();
+    let e = assemble(
+        &p,
+        Arc::new(Scene::empty()),
+        Arc::new(PointBody::new(2, 0.0)),
+        &[],
+    )
+    .err()
+    .unwrap();
+    assert_eq!(e.input_kind(), Some(InputKind::DimensionMismatch), "{e}");
+}
+
+#[test]
+fn a_via_point_outside_the_time_grid_is_refused() {
+    let e = assemble_err(Scene::empty(), &["via-point:t=1.5,position=1;2;3"]);
+    assert_eq!(e.input_kind(), Some(InputKind::InvalidValue), "{e}");
+    assert!(
+        e.to_string().contains("`t`") || e.to_string().contains("t`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn nan_is_refused_in_parameters_and_initial_guesses() {
+    let r = Registry::global().unwrap();
+    for word in [
+        "start:position=NaN;0;0",
+        "goal:position=1;inf;0",
+        "collision-hinge:epsilon=NaN",
+        "via-point:t=NaN,position=1;2;3",
+    ] {
+        let e = r
+            .likelihood(&PluginSpec::parse_word(word, "--event").unwrap())
+            .err()
+            .unwrap_or_else(|| panic!("{word} must be refused"));
+        assert!(e.is_bad_input(), "{e}");
+    }
+    for word in [
+        "collision-hinge:sigma=0",
+        "collision-hinge:checks_between=-1",
+    ] {
+        let e = r
+            .likelihood(&PluginSpec::parse_word(word, "--event").unwrap())
+            .err()
+            .unwrap();
+        assert_eq!(e.input_kind(), Some(InputKind::InvalidValue), "{e}");
+    }
+    let g = graph(
+        &prior(),
+        Scene::empty(),
+        0.0,
+        &[event("goal:position=1;0;0")],
+    );
+    let mut x = conditional_mean(&g).unwrap();
+    x[(2, 3)] = f64::NAN;
+    for s in ["gauss-newton", "clarabel-sqp"] {
+        let e = solver(s).solve(&g, &x).err().unwrap();
+        assert_eq!(e.input_kind(), Some(InputKind::NonFinite), "{e}");
+    }
+    let e = solver("gauss-newton")
+        .solve(&g, &DMatrix::zeros(3, 11))
+        .err()
+        .unwrap();
+    assert_eq!(e.input_kind(), Some(InputKind::WrongShape), "{e}");
+}
+
+#[test]
+fn a_solver_that_runs_out_of_iterations_says_so() {
+    let g = graph(
+        &prior(),
+        wall(),
+        0.0,
+        &[
+            event("start:position=0;0;0"),
+            event("goal:position=1;0;0"),
+            event("collision-hinge:epsilon=0.05,sigma=0.005"),
+        ],
+    );
+    let x0 = conditional_mean(&g).unwrap();
+    for s in [
+        "gauss-newton:max_iterations=1",
+        "clarabel-sqp:max_iterations=1",
+    ] {
+        let sol = solver(s).solve(&g, &x0).unwrap();
+        assert!(!sol.report.converged, "{s}: {:?}", sol.report);
+        assert_eq!(sol.report.termination, Termination::MaxIterations);
+        assert!(sol.states.iter().all(|v| v.is_finite()));
+    }
+}
+
+#[test]
+fn solver_parameters_are_checked() {
+    let r = Registry::global().unwrap();
+    for word in [
+        "gauss-newton:damping_factor=1",
+        "gauss-newton:max_iterations=-2",
+        "clarabel-sqp:trust_radius=0",
+        "clarabel-sqp:endpoints=maybe",
+    ] {
+        let e = r
+            .solver(&PluginSpec::parse_word(word, "--solver").unwrap())
+            .err()
+            .unwrap_or_else(|| panic!("{word} must be refused"));
+        assert!(e.is_bad_input(), "{word}: {e}");
+    }
+}

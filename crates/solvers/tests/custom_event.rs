@@ -1,0 +1,85 @@
+//! A new event registered from outside the crate needs no change in the solvers: a
+//! nonlinear "stay on a sphere" event at the middle state.
+
+mod common;
+
+use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
+use clamp_api::{EventContext, Factor, Likelihood, NoiseModel, Result, Scene};
+use common::*;
+use nalgebra::DMatrix;
+
+/// `h = ‖p_i‖ − radius` at the middle state.
+struct OnSphere {
+    keys: [usize; 1],
+    radius: f64,
+    noise: NoiseModel,
+}
+
+impl Factor for OnSphere {
+    fn kind(&self) -> &str {
+        "on-sphere"
+    }
+    fn keys(&self) -> &[usize] {
+        &self.keys
+    }
+    fn dim(&self) -> usize {
+        1
+    }
+    fn noise(&self) -> &NoiseModel {
+        &self.noise
+    }
+    fn evaluate(&self, x: &DMatrix<f64>, r: &mut [f64], j: Option<&mut [DMatrix<f64>]>) {
+        let p = x.column(self.keys[0]).rows(0, 3).into_owned();
+        let n = p.norm();
+        r[0] = n - self.radius;
+        if let Some(j) = j {
+            j[0].fill(0.0);
+            for k in 0..3 {
+                j[0][(0, k)] = p[k] / n.max(1e-12);
+            }
+        }
+    }
+}
+
+struct OnSphereEvent(f64);
+
+impl Likelihood for OnSphereEvent {
+    fn factors(&self, ctx: &EventContext<'_>) -> Result<Vec<Box<dyn Factor>>> {
+        Ok(vec![Box::new(OnSphere {
+            keys: [ctx.times.len() / 2],
+            radius: self.0,
+            noise: NoiseModel::isotropic(1e-3),
+        })])
+    }
+}
+
+fn build(p: &Params) -> Result<Box<dyn Likelihood>> {
+    Ok(Box::new(OnSphereEvent(p.positive("radius")?)))
+}
+
+inventory::submit! {
+    Plugin::new(
+        "test-on-sphere",
+        "middle state on a sphere about the origin",
+        &[ParamSpec::new("radius", ParamType::Float, ParamDefault::Float(1.0), "radius (m)")],
+        Builder::Likelihood(build),
+    )
+}
+
+#[test]
+fn an_outside_event_is_solved_by_both_solvers() {
+    let prior = constant_velocity(3, 20, &[0.0; 3], &[1.0, 0.0, 0.0], 1.0);
+    let events = vec![
+        event("start:position=0;0;0"),
+        event("goal:position=1;0;0"),
+        event("test-on-sphere:radius=0.8"),
+    ];
+    let g = graph(&prior, Scene::empty(), 0.0, &events);
+    let x0 = clamp_solvers::initial::conditional_mean(&g).unwrap();
+    for s in ["gauss-newton", "clarabel-sqp"] {
+        let sol = solver(s).solve(&g, &x0).unwrap();
+        assert!(sol.report.converged, "{s}: {:?}", sol.report);
+        let mid = sol.states.column(10).rows(0, 3).norm();
+        assert!((mid - 0.8).abs() < 1e-2, "{s}: |p_10| = {mid}");
+    }
+}
