@@ -72,9 +72,9 @@ fn sqp_with_hard_endpoints_meets_start_and_goal_exactly() {
     let last = g.num_states - 1;
     let want = [(0, [0.1, 0.0, 0.0]), (last, [1.0, 0.5, 0.2])];
     for (i, p) in want {
-        for k in 0..3 {
+        for (k, pk) in p.iter().enumerate() {
             assert!(
-                (s.states[(k, i)] - p[k]).abs() < 1e-7,
+                (s.states[(k, i)] - pk).abs() < 1e-7,
                 "state {i}: {}",
                 s.states.column(i)
             );
