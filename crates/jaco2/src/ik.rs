@@ -4,7 +4,7 @@
 use std::f64::consts::{PI, TAU};
 
 use clamp_api::{Error, InputKind, Location, Result};
-use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3, Vector6};
+use nalgebra::{DMatrix, Matrix3, Matrix6, Rotation3, Vector3, Vector6};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
@@ -222,7 +222,7 @@ impl<'r> Ik<'r> {
         let ep = target.position() - tip.translation.vector;
         let eo = match target {
             IkTarget::Position(_) => Vector3::zeros(),
-            IkTarget::Pose(t) => (t.rotation * tip.rotation.inverse()).scaled_axis(),
+            IkTarget::Pose(t) => rotation_log(&(t.rotation * tip.rotation.inverse())),
         };
         let w = self.options.orientation_weight;
         let e = Vector6::new(ep.x, ep.y, ep.z, w * eo.x, w * eo.y, w * eo.z);
@@ -318,5 +318,56 @@ impl<'r> Ik<'r> {
             *d = (0..rows).map(|r| self.jac[(r, c)] * y[r]).sum();
         }
         true
+    }
+}
+
+/// The rotation vector `θ a` of `r` (its logarithm), accurate for small angles, where
+/// `Rotation3::scaled_axis` loses the angle to `acos`.
+pub(crate) fn rotation_log(r: &Rotation3<f64>) -> Vector3<f64> {
+    let m = r.matrix();
+    let v = Vector3::new(
+        m[(2, 1)] - m[(1, 2)],
+        m[(0, 2)] - m[(2, 0)],
+        m[(1, 0)] - m[(0, 1)],
+    ) / 2.0;
+    let s = v.norm();
+    let c = (m.trace() - 1.0) / 2.0;
+    if s > 1e-6 || c > 0.0 {
+        let theta = s.atan2(c);
+        if s > 0.0 {
+            v * (theta / s)
+        } else {
+            v
+        }
+    } else {
+        // Near π the skew part vanishes: the axis from the symmetric part, a aᵀ ≈ (R + I)/2,
+        // its sign from the skew part.
+        let b = (m + Matrix3::identity()) / 2.0;
+        let k = (0..3)
+            .max_by(|&i, &j| b[(i, i)].total_cmp(&b[(j, j)]))
+            .unwrap_or(0);
+        let mut a = b.column(k) / b[(k, k)].max(1e-300).sqrt();
+        if a.dot(&v) < 0.0 {
+            a = -a;
+        }
+        a.normalize() * s.atan2(c)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotation_log_is_accurate_for_small_and_large_angles() {
+        let axis = nalgebra::Unit::new_normalize(Vector3::new(0.3, -1.0, 0.5));
+        for theta in [1e-12, 1e-8, 1e-3, 1.0, 3.0, std::f64::consts::PI - 1e-9] {
+            let r = Rotation3::from_axis_angle(&axis, theta);
+            let v = rotation_log(&r);
+            assert!(
+                (v - axis.into_inner() * theta).norm() < 1e-9 * theta.max(1e-3),
+                "{theta}: {v:?}"
+            );
+        }
     }
 }
