@@ -2,6 +2,7 @@
 
 mod inspect;
 mod plugins;
+mod reproduce;
 mod synth;
 
 use std::process::ExitCode;
@@ -26,6 +27,9 @@ enum Command {
     Inspect(inspect::Args),
     /// Write the demonstrations and scenes of a built-in scenario (reaching, placing).
     Synth(synth::Args),
+    /// Reproduce a skill: MAP trajectory of a prior under start, goal and other events in
+    /// a scene; writes the trajectory CSV and a JSON report (exit 1 if not converged).
+    Reproduce(reproduce::Args),
 }
 
 /// Run the command line; exit code 0 on success, 2 on bad input, 1 otherwise.
@@ -35,6 +39,7 @@ pub fn main() -> ExitCode {
         Command::Plugins(a) => plugins::run(a),
         Command::Inspect(a) => inspect::run(a),
         Command::Synth(a) => synth::run(a),
+        Command::Reproduce(a) => reproduce::run(a),
     };
     match result {
         Ok(code) => code,

@@ -30,6 +30,7 @@
 #![warn(missing_docs)]
 
 mod body;
+mod convert;
 mod fk;
 mod ik;
 mod jacobian;
@@ -41,6 +42,7 @@ mod weight;
 use std::sync::OnceLock;
 
 pub use body::{ArmBody, Jaco2Body};
+pub use convert::{check_columns, joint_names, to_joint_space, to_task_space, FrameSet};
 pub use ik::{Ik, IkOptions, IkSolution, IkTarget};
 pub use robot::{Joint, JointKind, Pose, Robot, MAX_DOF};
 pub use spheres::{Sphere, JACO2_SPHERES};
@@ -56,7 +58,7 @@ pub const JACO2_BASE: &str = "root";
 pub const JACO2_TIP: &str = "j2s7s300_end_effector";
 
 /// A joint configuration of the JACO2 within its limits, bent like Kinova's home pose
-/// (the hand in front of the arm, about 0.5 m above the base): a seed for IK.
+/// (the hand about 0.3 m in front of the base and 0.57 m above it): a seed for IK.
 pub const JACO2_HOME: [f64; 7] = [4.7, 2.6, 0.0, 0.8, 4.6, 4.5, 4.9];
 
 /// The JACO2 arm from [`JACO2_URDF`], `root` to `j2s7s300_end_effector` (parsed once).
