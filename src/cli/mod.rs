@@ -1,7 +1,5 @@
 //! Command-line verbs. Each verb lives in its own file with its clap `Args` and `run`.
 
-mod fk;
-mod ik;
 mod inspect;
 mod plugins;
 mod reproduce;
@@ -27,10 +25,6 @@ enum Command {
     /// Read any clamp file (demonstration, trajectory, scene, prior) and summarise it,
     /// or report the first error in it.
     Inspect(inspect::Args),
-    /// Forward kinematics of a joint-space CSV: end-effector (and link) positions.
-    Fk(fk::Args),
-    /// Inverse kinematics of a task-space path: joint angles, continuous along the path.
-    Ik(ik::Args),
     /// Write the demonstrations and scenes of a built-in scenario (reaching, placing).
     Synth(synth::Args),
     /// Reproduce a skill: MAP trajectory of a prior under start, goal and other events in
@@ -44,8 +38,6 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Plugins(a) => plugins::run(a),
         Command::Inspect(a) => inspect::run(a),
-        Command::Fk(a) => fk::run(a),
-        Command::Ik(a) => ik::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Reproduce(a) => reproduce::run(a),
     };

@@ -34,6 +34,7 @@
 #![warn(missing_docs)]
 
 mod check;
+pub mod clearance;
 pub mod events;
 pub mod factors;
 pub mod gauss_newton;

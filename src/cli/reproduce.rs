@@ -1,0 +1,266 @@
+//! `clamp reproduce`: MAP reproduction of a learned prior in a scene, under start, goal
+//! and other events, by a chosen solver; writes the trajectory CSV and a JSON report.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use clamp::api::registry::{PluginSpec, Registry};
+use clamp::api::{
+    io, Body, Error, InputKind, Likelihood, Location, PointBody, Result, Scene, Solution,
+    Trajectory,
+};
+use clamp::solvers::clearance::obstacle_clearances;
+use clamp::solvers::initial::conditional_mean;
+use clamp::solvers::linearize::cost_by_kind;
+use clamp::solvers::problem::assemble;
+use serde_json::json;
+
+/// Format and version of the report file.
+const REPORT_FORMAT: &str = "clamp-reproduce-report";
+const REPORT_VERSION: u32 = 1;
+
+/// Arguments of `clamp reproduce`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The learned prior (JSON).
+    #[arg(long)]
+    prior: PathBuf,
+    /// The reproduction scene (TOML); no scene: free space.
+    #[arg(long)]
+    scene: Option<PathBuf>,
+    /// Start position `x,y,z` (one value per coordinate of the prior).
+    #[arg(long, allow_hyphen_values = true)]
+    start: Option<String>,
+    /// Goal position `x,y,z`.
+    #[arg(long, allow_hyphen_values = true)]
+    goal: Option<String>,
+    /// Another event as `NAME:key=value,...` (repeatable), e.g.
+    /// `collision-hinge:epsilon=0.05,sigma=0.01` or `via-point:t=1.5,position=0.1;0.2;0.3`.
+    #[arg(long = "event", allow_hyphen_values = true)]
+    events: Vec<String>,
+    /// A TOML file of events: `[[event]]` tables with `name = "..."` and parameters.
+    #[arg(long = "events")]
+    events_file: Option<PathBuf>,
+    /// The MAP solver as `NAME:key=value,...`.
+    #[arg(long, default_value = "gauss-newton")]
+    solver: String,
+    /// A registered robot body as `NAME:key=value,...`; default: the end effector as one
+    /// sphere of radius `--radius` at the task-space position.
+    #[arg(long)]
+    body: Option<String>,
+    /// Radius of the task-space end-effector sphere (m).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    radius: f64,
+    /// Output trajectory CSV (positions and velocities).
+    #[arg(long, short)]
+    output: PathBuf,
+    /// Output report JSON.
+    #[arg(long)]
+    report: Option<PathBuf>,
+    /// Solve this many times and report the median solve time.
+    #[arg(long, default_value_t = 1)]
+    repeat: usize,
+}
+
+/// Parse `x,y,z` given to `flag`.
+fn parse_point(text: &str, flag: &str) -> Result<Vec<f64>> {
+    text.split(',')
+        .enumerate()
+        .map(|(k, s)| {
+            let v: f64 = s.trim().parse().map_err(|_| {
+                Error::input(
+                    flag,
+                    Location::Field(format!("[{k}]")),
+                    InputKind::NotANumber,
+                    format!("found `{}`, expected a number (write x,y,z)", s.trim()),
+                )
+            })?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(Error::input(
+                    flag,
+                    Location::Field(format!("[{k}]")),
+                    InputKind::NonFinite,
+                    format!("found `{}`, expected a finite number", s.trim()),
+                ))
+            }
+        })
+        .collect()
+}
+
+/// A `start` or `goal` event at `point`.
+fn endpoint(
+    registry: &Registry,
+    name: &str,
+    point: &str,
+    flag: &str,
+) -> Result<Box<dyn Likelihood>> {
+    let p = parse_point(point, flag)?;
+    let mut spec = PluginSpec::named(name, flag);
+    spec.textual = false;
+    spec.table.insert(
+        "position".into(),
+        toml::Value::Array(p.into_iter().map(toml::Value::Float).collect()),
+    );
+    registry.likelihood(&spec)
+}
+
+fn events_from_file(registry: &Registry, path: &Path) -> Result<Vec<Box<dyn Likelihood>>> {
+    let origin = path.display().to_string();
+    let table = io::parse_toml(&io::read_text(path)?, &origin)?;
+    if let Some(k) = table.keys().find(|k| k.as_str() != "event") {
+        return Err(Error::input(
+            &origin,
+            Location::Field(k.clone()),
+            InputKind::UnknownField,
+            "expected only `[[event]]` tables",
+        ));
+    }
+    let Some(list) = table.get("event") else {
+        return Ok(Vec::new());
+    };
+    let Some(list) = list.as_array() else {
+        return Err(Error::input(
+            &origin,
+            Location::Field("event".into()),
+            InputKind::WrongType,
+            "expected `[[event]]` tables",
+        ));
+    };
+    list.iter()
+        .enumerate()
+        .map(|(i, v)| {
+            registry.likelihood(&PluginSpec::from_toml(v, &origin, &format!("event[{i}]"))?)
+        })
+        .collect()
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// Reproduce, write the outputs, and exit 1 when the solver did not converge.
+pub fn run(args: Args) -> Result<ExitCode> {
+    let registry = Registry::global()?;
+    if args.repeat == 0 {
+        return Err(Error::input(
+            "--repeat",
+            Location::Whole,
+            InputKind::InvalidValue,
+            "found 0, expected at least 1",
+        ));
+    }
+    if !(args.radius.is_finite() && args.radius >= 0.0) {
+        return Err(Error::input(
+            "--radius",
+            Location::Whole,
+            InputKind::InvalidValue,
+            format!("found {}, expected a finite radius ≥ 0 (m)", args.radius),
+        ));
+    }
+    let prior = io::read_prior(&args.prior)?;
+    let scene = match &args.scene {
+        Some(p) => io::read_scene(p)?,
+        None => Scene::empty(),
+    };
+    let body: Arc<dyn Body> = match &args.body {
+        Some(word) => Arc::from(registry.body(&PluginSpec::parse_word(word, "--body")?)?),
+        None => Arc::new(PointBody::new(prior.position_dim(), args.radius)),
+    };
+    let mut events = Vec::new();
+    if let Some(s) = &args.start {
+        events.push(endpoint(registry, "start", s, "--start")?);
+    }
+    if let Some(g) = &args.goal {
+        events.push(endpoint(registry, "goal", g, "--goal")?);
+    }
+    for word in &args.events {
+        events.push(registry.likelihood(&PluginSpec::parse_word(word, "--event")?)?);
+    }
+    if let Some(path) = &args.events_file {
+        events.extend(events_from_file(registry, path)?);
+    }
+    let solver = registry.solver(&PluginSpec::parse_word(&args.solver, "--solver")?)?;
+    let scene = Arc::new(scene);
+    let graph = assemble(&prior, scene.clone(), body.clone(), &events)?;
+    let initial = conditional_mean(&graph)?;
+
+    let mut seconds = Vec::with_capacity(args.repeat);
+    let mut solution: Option<Solution> = None;
+    for _ in 0..args.repeat {
+        let s = solver.solve(&graph, &initial)?;
+        seconds.push(s.report.seconds);
+        solution = Some(s);
+    }
+    let solution = solution.expect("repeat ≥ 1");
+    let traj = Trajectory::new(
+        prior.names().to_vec(),
+        prior.times().to_vec(),
+        solution.states.clone(),
+    )
+    .map_err(|e| Error::Numerical(format!("the solution is not a valid trajectory: {e}")))?;
+
+    let costs = cost_by_kind(&graph, &solution.states);
+    let total: f64 = costs.iter().map(|(_, c)| c).sum();
+    let clearances = obstacle_clearances(&scene, body.as_ref(), &solution.states);
+    let min_clearance = clearances
+        .iter()
+        .map(|c| c.clearance)
+        .fold(None, |m: Option<f64>, c| Some(m.map_or(c, |m| m.min(c))));
+    let report = json!({
+        "format": REPORT_FORMAT,
+        "version": REPORT_VERSION,
+        "converged": solution.report.converged,
+        "solve": solution.report,
+        "repeat": args.repeat,
+        "median_seconds": median(seconds.clone()),
+        "seconds": seconds,
+        "cost": {
+            "total": total,
+            "by_kind": costs
+                .iter()
+                .map(|(k, c)| (k.clone(), json!(c)))
+                .collect::<serde_json::Map<_, _>>(),
+        },
+        "clearance": {
+            "min": min_clearance,
+            "obstacles": clearances,
+        },
+    });
+    let report_text = serde_json::to_string_pretty(&report)
+        .map_err(|e| Error::Numerical(format!("report: {e}")))?;
+
+    io::write_trajectory(&args.output, &traj)?;
+    if let Some(path) = &args.report {
+        io::write_atomic(path, format!("{report_text}\n").as_bytes())?;
+    }
+    let r = &solution.report;
+    let status = if r.converged {
+        "converged"
+    } else {
+        "NOT converged"
+    };
+    eprintln!(
+        "{}: {status} ({:?}) after {} iterations, cost {:.6}, min clearance {}, median solve {:.3} ms; wrote {}",
+        r.solver,
+        r.termination,
+        r.iterations,
+        total,
+        min_clearance.map_or("n/a (no obstacles)".into(), |c| format!("{c:.4} m")),
+        1e3 * median(seconds),
+        args.output.display()
+    );
+    Ok(if r.converged {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
