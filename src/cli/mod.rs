@@ -1,7 +1,10 @@
 //! Command-line verbs. Each verb lives in its own file with its clap `Args` and `run`.
 
+mod fk;
+mod ik;
 mod inspect;
 mod plugins;
+mod reproduce;
 mod reproduce;
 mod synth;
 
@@ -25,8 +28,15 @@ enum Command {
     /// Read any clamp file (demonstration, trajectory, scene, prior) and summarise it,
     /// or report the first error in it.
     Inspect(inspect::Args),
+    /// Forward kinematics of a joint-space CSV: end-effector (and link) positions.
+    Fk(fk::Args),
+    /// Inverse kinematics of a task-space path: joint angles, continuous along the path.
+    Ik(ik::Args),
     /// Write the demonstrations and scenes of a built-in scenario (reaching, placing).
     Synth(synth::Args),
+    /// Reproduce a skill: MAP trajectory of a prior under start, goal and other events in
+    /// a scene; writes the trajectory CSV and a JSON report (exit 1 if not converged).
+    Reproduce(reproduce::Args),
     /// Reproduce a skill: MAP trajectory of a prior under start, goal and other events in
     /// a scene; writes the trajectory CSV and a JSON report (exit 1 if not converged).
     Reproduce(reproduce::Args),
@@ -38,7 +48,10 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Plugins(a) => plugins::run(a),
         Command::Inspect(a) => inspect::run(a),
+        Command::Fk(a) => fk::run(a),
+        Command::Ik(a) => ik::run(a),
         Command::Synth(a) => synth::run(a),
+        Command::Reproduce(a) => reproduce::run(a),
         Command::Reproduce(a) => reproduce::run(a),
     };
     match result {
