@@ -5,7 +5,6 @@ mod ik;
 mod inspect;
 mod plugins;
 mod reproduce;
-mod reproduce;
 mod synth;
 
 use std::process::ExitCode;
@@ -37,9 +36,6 @@ enum Command {
     /// Reproduce a skill: MAP trajectory of a prior under start, goal and other events in
     /// a scene; writes the trajectory CSV and a JSON report (exit 1 if not converged).
     Reproduce(reproduce::Args),
-    /// Reproduce a skill: MAP trajectory of a prior under start, goal and other events in
-    /// a scene; writes the trajectory CSV and a JSON report (exit 1 if not converged).
-    Reproduce(reproduce::Args),
 }
 
 /// Run the command line; exit code 0 on success, 2 on bad input, 1 otherwise.
@@ -51,7 +47,6 @@ pub fn main() -> ExitCode {
         Command::Fk(a) => fk::run(a),
         Command::Ik(a) => ik::run(a),
         Command::Synth(a) => synth::run(a),
-        Command::Reproduce(a) => reproduce::run(a),
         Command::Reproduce(a) => reproduce::run(a),
     };
     match result {
