@@ -3,14 +3,15 @@
 //! The floor of coordinate `j` is `f_j = relative · s_j² + absolute`, where `s_j²` is the
 //! coordinate's data scale ([`crate::CoordinateScale`]). A covariance `C` is floored in the
 //! whitened frame `F^{-1/2} C F^{-1/2}` (`F = diag(f)`): its eigenvalues are raised to at
-//! least 1 (and to at least `1e-12` times the largest, a conditioning guard), so that
-//! afterwards `C ⪰ F`. Directions the data determine well are left alone; a `C` that is
+//! least 1 (and to at least `1e-10` times the largest, a conditioning guard), so that
+//! afterwards `C ⪰ F`; should rounding still defeat a Cholesky factorisation, the diagonal
+//! is raised by `1e-12·C_jj`, then ten times more, until it factors. Directions the data determine well are left alone; a `C` that is
 //! already `⪰ F` is not touched at all.
 
 use clamp_api::nalgebra::DMatrix;
 
 /// Smallest eigenvalue, relative to the largest, that the floor lets through.
-pub const CONDITION_GUARD: f64 = 1e-12;
+pub const CONDITION_GUARD: f64 = 1e-10;
 
 /// Floor parameters (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -85,6 +86,15 @@ pub fn apply_floor(c: &mut DMatrix<f64>, f: &[f64]) -> Option<f64> {
             c[(j, i)] = s;
         }
     }
+    let mut bump = 1e-12;
+    while c.clone().cholesky().is_none() && bump < 1.0 {
+        for j in 0..n {
+            let add = bump * c[(j, j)].max(f[j]);
+            c[(j, j)] += add;
+            amount = amount.max(add);
+        }
+        bump *= 10.0;
+    }
     Some(amount.max(0.0))
 }
 
@@ -102,6 +112,32 @@ mod tests {
         let before = big.clone();
         assert_eq!(apply_floor(&mut big, &[0.1, 0.1]), None);
         assert_eq!(big, before);
+    }
+
+    #[test]
+    fn huge_nearly_singular_covariances_end_up_factorable() {
+        // A Q seen in practice: entries up to 5e9 of rank ~1 over a 1e-10 floor.
+        let q = [
+            1037488707.5325181,
+            575963899.4353067,
+            2305530461.183434,
+            -10912377.566035762,
+            575963899.4353067,
+            319747493.1973062,
+            1279919776.5229375,
+            -6058027.898917949,
+            2305530461.183434,
+            1279919776.5229375,
+            5123401024.852211,
+            -24249727.924524553,
+            -10912377.566035762,
+            -6058027.898917949,
+            -24249727.924524553,
+            114777.13760078516,
+        ];
+        let mut c = DMatrix::from_column_slice(4, 4, &q);
+        apply_floor(&mut c, &[1e-10, 1e-10, 1e-9, 1e-9]);
+        assert!(c.clone().cholesky().is_some());
     }
 
     #[test]

@@ -53,7 +53,9 @@ pub use batch::{BatchLearner, BatchParams};
 pub use dtw::{dtw, Warp};
 pub use floor::Floor;
 pub use incremental::{Incremental, IncrementalLearnerPlugin, IncrementalParams};
-pub use preprocess::{preprocess, with_velocities, Align, Preprocessing, VelocitySource};
+pub use preprocess::{
+    preprocess, preprocess_onto, with_velocities, Align, Preprocessing, VelocitySource,
+};
 pub use rollout::{rollout, rollout_from, sample, Rollout};
 pub use scale::CoordinateScale;
 pub use state::{STATE_FORMAT, STATE_VERSION};

@@ -4,14 +4,20 @@
 use clamp_api::nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
+/// Fewer effective demos than this (Kish: `n_eff = (Σw)²/Σw²`) count as one: `z` is then
+/// treated as `≤ 0`. Without this margin, weights such as `[1, 1e-14]` give a `z` of
+/// `1e-14`, and `E W Eᵀ / z` divides the ridge's residual on the heavy demo by it.
+pub const MIN_EFFECTIVE_DEMOS: f64 = 1.1;
+
 /// `z = (tr(W)² − tr(WᵀW)) / tr(W)` from `Σw` and `Σw²` (paper eq. 8); `None` when it is
-/// not positive (to rounding), i.e. when at most one weight is non-zero.
+/// not positive, i.e. at most one weight is non-zero, or fewer than
+/// [`MIN_EFFECTIVE_DEMOS`] demos effectively count.
 pub fn effective_count(sum_w: f64, sum_w2: f64) -> Option<f64> {
-    if sum_w <= 0.0 {
+    if sum_w <= 0.0 || sum_w * sum_w < MIN_EFFECTIVE_DEMOS * sum_w2 {
         return None;
     }
     let z = (sum_w * sum_w - sum_w2) / sum_w;
-    (z > 8.0 * f64::EPSILON * sum_w).then_some(z)
+    (z > 0.0).then_some(z)
 }
 
 /// Running weighted (West) and unweighted (Welford) mean and scatter of vectors; memory

@@ -154,14 +154,7 @@ pub fn with_velocities(demo: &Demonstration, source: VelocitySource) -> Result<T
 /// share their coordinates; errors name the demo or the option at fault.
 pub fn preprocess(demos: &[Demonstration], opts: &Preprocessing) -> Result<Vec<Trajectory>> {
     Demonstration::check_consistent(demos)?;
-    if opts.steps == Some(0) {
-        return Err(Error::input(
-            "preprocessing",
-            Location::Field("steps".into()),
-            InputKind::InvalidValue,
-            "found 0, expected at least 1 step",
-        ));
-    }
+    check_steps(opts)?;
     let own = demos
         .iter()
         .map(|d| with_velocities(d, opts.velocity))
@@ -180,59 +173,104 @@ pub fn preprocess(demos: &[Demonstration], opts: &Preprocessing) -> Result<Vec<T
             })
             .collect(),
     };
-    let mut out = Vec::with_capacity(own.len());
-    for (k, traj) in own.iter().enumerate() {
-        if opts.steps.is_none()
-            && traj.len() == reference.len()
-            && (opts.align == Align::None || k == 0)
-        {
-            out.push(Trajectory::new(
-                traj.names().to_vec(),
-                grid.clone(),
-                traj.states().clone(),
-            )?);
-            continue;
-        }
-        let warp: Vec<f64> = if opts.align == Align::Dtw && k > 0 {
-            let w = dtw(
-                reference
-                    .states()
-                    .rows(0, reference.position_dim())
-                    .clone_owned()
-                    .as_slice(),
-                traj.states()
-                    .rows(0, traj.position_dim())
-                    .clone_owned()
-                    .as_slice(),
-                traj.position_dim(),
-                opts.band,
-            );
-            let matched = matched_times(&w.path, traj.times(), reference.len());
-            grid.iter()
-                .map(|&t| interpolate(reference.times(), &matched, t))
-                .collect()
-        } else {
-            let (s0, ratio) = (traj.times()[0], traj.duration() / span);
-            grid.iter().map(|&t| s0 + (t - t0) * ratio).collect()
-        };
-        let scale = traj.duration() / span;
-        let dim = traj.state_dim();
-        let d = traj.position_dim();
-        let mut states = DMatrix::zeros(dim, grid.len());
-        let mut x = vec![0.0; dim];
-        for (i, &tau) in warp.iter().enumerate() {
-            state_at(traj, tau, &mut x);
-            for v in &mut x[d..] {
-                *v *= scale;
-            }
-            states.column_mut(i).copy_from_slice(&x);
-        }
-        out.push(
-            Trajectory::new(traj.names().to_vec(), grid.clone(), states)
-                .map_err(|e| e.with_origin(demos[k].source()))?,
-        );
+    let itself = Preprocessing {
+        align: Align::None,
+        ..*opts
+    };
+    own.iter()
+        .zip(demos)
+        .enumerate()
+        .map(|(k, (traj, demo))| {
+            let o = if k == 0 { &itself } else { opts };
+            align_one(reference, &grid, traj, o).map_err(|e| e.with_origin(demo.source()))
+        })
+        .collect()
+}
+
+/// Preprocess more demos onto the grid of an already preprocessed `reference` (its times
+/// are the grid; with `dtw` its positions are the reference curve), with the options the
+/// reference was made with. Used to assimilate new demos into a saved incremental learner.
+pub fn preprocess_onto(
+    reference: &Trajectory,
+    demos: &[Demonstration],
+    opts: &Preprocessing,
+) -> Result<Vec<Trajectory>> {
+    Demonstration::check_consistent(demos)?;
+    check_steps(opts)?;
+    if let Some(d) = demos.iter().find(|d| d.names() != reference.names()) {
+        return Err(Error::input(
+            d.source(),
+            Location::Line(1),
+            InputKind::DimensionMismatch,
+            format!(
+                "coordinates [{}] differ from the learner's [{}]",
+                d.names().join(", "),
+                reference.names().join(", ")
+            ),
+        ));
     }
-    Ok(out)
+    demos
+        .iter()
+        .map(|d| {
+            let traj = with_velocities(d, opts.velocity)?;
+            align_one(reference, reference.times(), &traj, opts)
+                .map_err(|e| e.with_origin(d.source()))
+        })
+        .collect()
+}
+
+fn check_steps(opts: &Preprocessing) -> Result<()> {
+    if opts.steps == Some(0) {
+        return Err(Error::input(
+            "preprocessing",
+            Location::Field("steps".into()),
+            InputKind::InvalidValue,
+            "found 0, expected at least 1 step",
+        ));
+    }
+    Ok(())
+}
+
+/// One demo (in its own time) onto `grid`, aligned against `reference` (module docs).
+fn align_one(
+    reference: &Trajectory,
+    grid: &[f64],
+    traj: &Trajectory,
+    opts: &Preprocessing,
+) -> Result<Trajectory> {
+    if opts.steps.is_none() && traj.len() == grid.len() && opts.align == Align::None {
+        return Trajectory::new(traj.names().to_vec(), grid.to_vec(), traj.states().clone());
+    }
+    let (t0, span) = (reference.times()[0], reference.duration());
+    let warp: Vec<f64> = if opts.align == Align::Dtw {
+        let d = reference.position_dim();
+        let w = dtw(
+            reference.states().rows(0, d).clone_owned().as_slice(),
+            traj.states().rows(0, d).clone_owned().as_slice(),
+            d,
+            opts.band,
+        );
+        let matched = matched_times(&w.path, traj.times(), reference.len());
+        grid.iter()
+            .map(|&t| interpolate(reference.times(), &matched, t))
+            .collect()
+    } else {
+        let (s0, ratio) = (traj.times()[0], traj.duration() / span);
+        grid.iter().map(|&t| s0 + (t - t0) * ratio).collect()
+    };
+    let scale = traj.duration() / span;
+    let dim = traj.state_dim();
+    let d = traj.position_dim();
+    let mut states = DMatrix::zeros(dim, grid.len());
+    let mut x = vec![0.0; dim];
+    for (i, &tau) in warp.iter().enumerate() {
+        state_at(traj, tau, &mut x);
+        for v in &mut x[d..] {
+            *v *= scale;
+        }
+        states.column_mut(i).copy_from_slice(&x);
+    }
+    Trajectory::new(traj.names().to_vec(), grid.to_vec(), states)
 }
 
 /// Piecewise-linear interpolation of `(xs, ys)` at `x`, clamped to the ends.

@@ -157,7 +157,8 @@ fn per_axis_matches_a_hand_computation() {
             assert!((t.u[idx[r]] - phi[(r, 0)]).abs() < 1e-12, "axis {axis}");
             for cc in 0..2 {
                 assert!((t.phi[(idx[r], idx[cc])] - phi[(r, cc + 1)]).abs() < 1e-12);
-                assert!((t.q[(idx[r], idx[cc])] - qh[(r, cc)]).abs() < 1e-12);
+                // Rank-one Q (K − 3 = 1 residual dof): the conditioning guard adds 1e-10 relative.
+                assert!((t.q[(idx[r], idx[cc])] - qh[(r, cc)]).abs() < 1e-9 * qh.amax());
             }
         }
     }

@@ -176,3 +176,21 @@ fn bad_weights_are_refused() {
         assert!(e.is_bad_input());
     }
 }
+
+#[test]
+fn vanishing_but_nonzero_weights_do_not_inflate_q() {
+    // Hinge weights like exp(−32) ≈ 1e-14: z ≈ 1e-14 would divide the ridge residual of
+    // the heavy demo; fewer than 1.1 effective demos count as one instead.
+    let demos = random_demos(4, 2, 6, 9);
+    let mut w = vec![vec![1.0; 6]; 4];
+    for wk in w.iter_mut().skip(1) {
+        wk[3] = 1e-14;
+    }
+    for (name, l) in all(&demos, &w) {
+        let q = &l.prior.transitions()[3].q;
+        assert!(q.amax() < 10.0, "{name}: {q}");
+        if name.starts_with("batch") {
+            assert!(has(&l, Some(3), what::UNWEIGHTED_Q), "{name}");
+        }
+    }
+}
