@@ -6,6 +6,7 @@ mod inspect;
 mod plugins;
 mod reproduce;
 mod synth;
+mod weights;
 
 use std::process::ExitCode;
 
@@ -36,6 +37,9 @@ enum Command {
     /// Reproduce a skill: MAP trajectory of a prior under start, goal and other events in
     /// a scene; writes the trajectory CSV and a JSON report (exit 1 if not converged).
     Reproduce(reproduce::Args),
+    /// Importance weight of every state of every demonstration in its scene (CSV
+    /// `demo,i,t,d,w`), with a summary per demonstration.
+    Weights(weights::Args),
 }
 
 /// Run the command line; exit code 0 on success, 2 on bad input, 1 otherwise.
@@ -48,6 +52,7 @@ pub fn main() -> ExitCode {
         Command::Ik(a) => ik::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Reproduce(a) => reproduce::run(a),
+        Command::Weights(a) => weights::run(a),
     };
     match result {
         Ok(code) => code,
