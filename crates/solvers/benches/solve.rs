@@ -1,2 +1,166 @@
-//! Placeholder, filled below.
-fn main() {}
+//! Solve-time benches: task space (D = 6), three boxes, a start away from the prior's.
+//! `gauss-newton` at N = 100 and 250, `clarabel-sqp` at N = 100, a growth table for
+//! N = 50..800, and the parts of one Gauss-Newton iteration (factor evaluation and
+//! assembly vs numeric factorisation and solve; the symbolic analysis on its own).
+
+use std::hint::black_box;
+use std::sync::Arc;
+
+use clamp_api::registry::{PluginSpec, Registry};
+use clamp_api::{
+    FactorGraph, GaussMarkovPrior, MapSolver, Obstacle, PointBody, Scene, Shape, Transition,
+};
+use clamp_solvers::initial::conditional_mean;
+use clamp_solvers::linearize::Linearization;
+use clamp_solvers::normal::NormalEquations;
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use nalgebra::{DMatrix, DVector, Vector3};
+
+fn prior(n: usize) -> GaussMarkovPrior {
+    let dt = 1.0 / n as f64;
+    let mut phi = DMatrix::identity(6, 6);
+    let mut q = DMatrix::zeros(6, 6);
+    for k in 0..3 {
+        phi[(k, 3 + k)] = dt;
+        q[(k, k)] = dt.powi(3) / 3.0;
+        q[(k, 3 + k)] = dt.powi(2) / 2.0;
+        q[(3 + k, k)] = dt.powi(2) / 2.0;
+        q[(3 + k, 3 + k)] = dt;
+    }
+    let tr = Transition {
+        phi,
+        u: DVector::zeros(6),
+        q,
+    };
+    let mut mean = DVector::zeros(6);
+    mean[3] = 1.0;
+    GaussMarkovPrior::new(
+        "bench",
+        vec!["x".into(), "y".into(), "z".into()],
+        (0..=n).map(|i| i as f64 * dt).collect(),
+        mean,
+        DMatrix::identity(6, 6) * 1e-4,
+        vec![tr; n],
+    )
+    .unwrap()
+}
+
+fn scene() -> Scene {
+    let b = |c: [f64; 3], s: [f64; 3]| {
+        Obstacle::new(
+            None,
+            Shape::Box { size: s },
+            Vector3::from(c),
+            Vector3::zeros(),
+        )
+        .unwrap()
+    };
+    Scene::new(vec![
+        b([0.25, 0.0, 0.02], [0.1, 0.15, 0.15]),
+        b([0.5, 0.08, 0.0], [0.15, 0.15, 0.2]),
+        b([0.75, -0.05, 0.0], [0.1, 0.15, 0.15]),
+    ])
+}
+
+fn problem(n: usize) -> (FactorGraph, DMatrix<f64>) {
+    let r = Registry::global().unwrap();
+    let ev = |w: &str| {
+        r.likelihood(&PluginSpec::parse_word(w, "bench").unwrap())
+            .unwrap()
+    };
+    let events = vec![
+        ev("start:position=0.05;-0.1;0.05"),
+        ev("goal:position=1;0.05;0"),
+        ev("collision-hinge:epsilon=0.05,sigma=0.005,checks_between=1"),
+    ];
+    let p = prior(n);
+    let g = clamp_solvers::problem::assemble(
+        &p,
+        Arc::new(scene()),
+        Arc::new(PointBody::new(3, 0.0)),
+        &events,
+    )
+    .unwrap();
+    let x0 = conditional_mean(&g).unwrap();
+    (g, x0)
+}
+
+fn solver(word: &str) -> Box<dyn MapSolver> {
+    Registry::global()
+        .unwrap()
+        .solver(&PluginSpec::parse_word(word, "bench").unwrap())
+        .unwrap()
+}
+
+fn solves(c: &mut Criterion) {
+    let gn = solver("gauss-newton");
+    let sqp = solver("clarabel-sqp:epsilon=0.05");
+    for (name, s, n) in [
+        ("gauss-newton", &gn, 100),
+        ("gauss-newton", &gn, 250),
+        ("clarabel-sqp", &sqp, 100),
+    ] {
+        let (g, x0) = problem(n);
+        let r = s.solve(&g, &x0).unwrap().report;
+        eprintln!(
+            "{name} N={n}: {} iterations, {:?}, cost {:.4}",
+            r.iterations,
+            r.termination,
+            r.cost.last().unwrap()
+        );
+        c.bench_function(&format!("{name}/N={n}"), |b| {
+            b.iter(|| black_box(s.solve(&g, &x0).unwrap()))
+        });
+    }
+}
+
+fn growth(c: &mut Criterion) {
+    let gn = solver("gauss-newton");
+    let mut group = c.benchmark_group("gauss-newton-growth");
+    for n in [50, 100, 200, 400, 800] {
+        let (g, x0) = problem(n);
+        let r = gn.solve(&g, &x0).unwrap().report;
+        eprintln!(
+            "growth N={n}: {} iterations, {:?}",
+            r.iterations, r.termination
+        );
+        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| black_box(gn.solve(&g, &x0).unwrap()))
+        });
+    }
+    group.finish();
+}
+
+fn parts(c: &mut Criterion) {
+    let (g, x0) = problem(100);
+    let mask = vec![true; g.factors.len()];
+    let mut group = c.benchmark_group("gauss-newton-parts/N=100");
+    group.bench_function("symbolic-analysis", |b| {
+        b.iter(|| black_box(NormalEquations::new(&g, mask.clone()).unwrap()))
+    });
+    let mut ne = NormalEquations::new(&g, mask.clone()).unwrap();
+    let mut lin = Linearization::new(&g);
+    group.bench_function("evaluate-factors+jacobians", |b| {
+        b.iter(|| black_box(lin.evaluate(&g, &x0, None, true)))
+    });
+    lin.evaluate(&g, &x0, None, true);
+    group.bench_function("assemble-normal-equations", |b| {
+        b.iter(|| ne.assemble(&g, &lin))
+    });
+    ne.assemble(&g, &lin);
+    let mut step = vec![0.0; ne.size()];
+    group.bench_function("numeric-cholesky+solve", |b| {
+        b.iter(|| {
+            assert!(ne.factor(1e-6, 1e-12));
+            ne.solve_step(&mut step);
+            black_box(step[0])
+        })
+    });
+    group.bench_function("evaluate-cost-only", |b| {
+        b.iter(|| black_box(lin.evaluate(&g, &x0, None, false)))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, solves, growth, parts);
+criterion_main!(benches);
