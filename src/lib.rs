@@ -24,6 +24,7 @@ pub use clamp_prior as prior;
 pub use clamp_solvers as solvers;
 pub use clamp_weights as weights;
 
+pub mod experiment;
 pub mod scenario;
 
 /// The registry of every plugin linked into this program: clamp's own and those of any

@@ -15,10 +15,7 @@ pub(crate) type Columns = (Vec<String>, DMatrix<f64>, Option<DMatrix<f64>>);
 /// Split a table's columns into positions and, when every position has its `d<name>`
 /// column, velocities. A column `d<name>` counts as a velocity only if `<name>` is a
 /// column too; velocities for some positions but not all are an error.
-pub(crate) fn split_columns(
-    table: &Table,
-    origin: &str,
-) -> Result<Columns> {
+pub(crate) fn split_columns(table: &Table, origin: &str) -> Result<Columns> {
     let is_velocity = |n: &str| {
         n.strip_prefix('d')
             .is_some_and(|base| table.names.iter().any(|m| m == base))

@@ -1,0 +1,69 @@
+//! `clamp run [EXPERIMENT.toml] [--out DIR] [--shard K/N]`: the main job.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clamp::api::Result;
+use clamp::experiment::{
+    run as run_experiment, slug, Experiment, Shard, BUILTIN_NAME, BUILTIN_REACHING,
+};
+
+/// Arguments of `clamp run`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The experiment file; without one, the built-in reaching experiment
+    /// (`examples/reaching.toml`).
+    experiment: Option<PathBuf>,
+    /// Output folder; default `runs/<experiment name>`.
+    #[arg(long, short)]
+    out: Option<PathBuf>,
+    /// Run only every N-th case, starting with the K-th (`K/N`), e.g. one Slurm array
+    /// task each; join the shards with `clamp merge`.
+    #[arg(long)]
+    shard: Option<String>,
+}
+
+/// Run the experiment, write its outputs and print the summary.
+pub fn run(args: Args) -> Result<ExitCode> {
+    let registry = clamp::registry()?;
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+    let exp = match &args.experiment {
+        Some(p) => Experiment::read(p, registry)?,
+        None => Experiment::parse(
+            BUILTIN_REACHING,
+            BUILTIN_NAME,
+            std::path::Path::new("."),
+            registry,
+        )?,
+    };
+    let out = args
+        .out
+        .unwrap_or_else(|| PathBuf::from("runs").join(slug(&exp.name)));
+    eprintln!(
+        "clamp run: {} — {} variants × {} cases → {}",
+        exp.name,
+        exp.variants.len(),
+        exp.cases.len(),
+        out.display()
+    );
+    let outcome = run_experiment(&exp, &out, shard, registry)?;
+    print!("{}", clamp::experiment::summary_md(&outcome.metrics));
+    let unconverged: Vec<String> = outcome
+        .variants
+        .iter()
+        .flat_map(|v| {
+            v.cases
+                .iter()
+                .filter(|c| !c.report.converged)
+                .map(move |c| format!("{}/{}", v.name, c.case))
+        })
+        .collect();
+    if !unconverged.is_empty() {
+        eprintln!(
+            "clamp run: warning: not converged: {} (marked in summary.md)",
+            unconverged.join(", ")
+        );
+    }
+    println!("\nOutputs in {}", out.display());
+    Ok(ExitCode::SUCCESS)
+}

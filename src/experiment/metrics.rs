@@ -1,0 +1,172 @@
+//! Metrics of a path: deviation from the intended straight path, length ratio, clearance
+//! to every obstacle, goal error, jerk; and of a solve: time, iterations, convergence.
+
+use serde::Serialize;
+
+use crate::api::nalgebra::{DMatrix, Vector3};
+use crate::api::{PointBody, Scene};
+
+/// How a path compares with the straight line from its start to its goal.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PathMetrics {
+    /// Mean distance of the path's states from the straight segment start → goal (m).
+    pub deviation_mean: f64,
+    /// Largest such distance (m).
+    pub deviation_max: f64,
+    /// Largest height of the path above the straight segment (m; `z` coordinate).
+    pub height_max: f64,
+    /// Path length over the straight-line length.
+    pub length_ratio: f64,
+    /// Smallest clearance to each obstacle (signed distance minus body radius, m), in
+    /// scene order.
+    pub clearance: Vec<f64>,
+    /// Smallest clearance to any obstacle (m); `null` in a room without obstacles.
+    pub min_clearance: Option<f64>,
+    /// Whether any state is inside an obstacle.
+    pub collision: bool,
+    /// Distance of the last state from the goal (m).
+    pub goal_error: f64,
+    /// Mean squared jerk `‖d³p/dt³‖²` (m²/s⁶), from second differences of the velocities.
+    pub mean_squared_jerk: f64,
+}
+
+fn point(states: &DMatrix<f64>, d: usize, i: usize) -> Vector3<f64> {
+    PointBody::point(&states.column(i).as_slice()[..d])
+}
+
+/// Distance of `p` from the segment `a → b`, and the point on it.
+fn to_segment(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> (f64, Vector3<f64>) {
+    let ab = b - a;
+    let l2 = ab.norm_squared();
+    let s = if l2 > 0.0 {
+        ((p - a).dot(&ab) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let q = a + ab * s;
+    ((p - q).norm(), q)
+}
+
+/// Metrics of the path in `states` (`2d × (N+1)`, positions first) at `times`, against the
+/// straight segment from `start` to `goal`, in `scene`, for a body sphere of `radius`.
+pub fn path_metrics(
+    states: &DMatrix<f64>,
+    times: &[f64],
+    start: &Vector3<f64>,
+    goal: &Vector3<f64>,
+    scene: &Scene,
+    radius: f64,
+) -> PathMetrics {
+    let d = states.nrows() / 2;
+    let n = states.ncols();
+    let pts: Vec<Vector3<f64>> = (0..n).map(|i| point(states, d, i)).collect();
+    let mut dev_sum = 0.0;
+    let mut dev_max: f64 = 0.0;
+    let mut height: f64 = 0.0;
+    for p in &pts {
+        let (dist, q) = to_segment(p, start, goal);
+        dev_sum += dist;
+        dev_max = dev_max.max(dist);
+        height = height.max(p.z - q.z);
+    }
+    let length: f64 = pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+    let straight = (goal - start).norm();
+    let clearance: Vec<f64> = scene
+        .obstacles()
+        .iter()
+        .map(|o| {
+            pts.iter()
+                .map(|p| o.signed_distance(p) - radius)
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect();
+    let min_clearance = clearance.iter().copied().reduce(f64::min);
+    let mut jerk = 0.0;
+    let mut count = 0;
+    for i in 1..n.saturating_sub(1) {
+        let (h0, h1) = (times[i] - times[i - 1], times[i + 1] - times[i]);
+        let mut j2 = 0.0;
+        for k in 0..d {
+            let v = |m: usize| states[(d + k, m)];
+            // Second derivative of the velocity on a non-uniform grid.
+            let a =
+                2.0 * (h0 * v(i + 1) - (h0 + h1) * v(i) + h1 * v(i - 1)) / (h0 * h1 * (h0 + h1));
+            j2 += a * a;
+        }
+        jerk += j2;
+        count += 1;
+    }
+    PathMetrics {
+        deviation_mean: dev_sum / n as f64,
+        deviation_max: dev_max,
+        height_max: height,
+        length_ratio: if straight > 0.0 {
+            length / straight
+        } else {
+            1.0
+        },
+        collision: min_clearance.is_some_and(|c| c < 0.0),
+        min_clearance,
+        clearance,
+        goal_error: (pts[n - 1] - goal).norm(),
+        mean_squared_jerk: if count > 0 { jerk / count as f64 } else { 0.0 },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::api::{Obstacle, Shape};
+
+    fn line(n: usize, bump: f64) -> (DMatrix<f64>, Vec<f64>) {
+        let times: Vec<f64> = (0..n).map(|i| i as f64 * 0.1).collect();
+        let mut s = DMatrix::zeros(6, n);
+        for i in 0..n {
+            let u = i as f64 / (n - 1) as f64;
+            s[(0, i)] = u;
+            s[(2, i)] = bump * (std::f64::consts::PI * u).sin();
+            s[(3, i)] = 1.0 / ((n - 1) as f64 * 0.1);
+        }
+        (s, times)
+    }
+
+    #[test]
+    fn straight_path_has_no_deviation_and_unit_ratio() {
+        let (s, t) = line(11, 0.0);
+        let m = path_metrics(
+            &s,
+            &t,
+            &Vector3::zeros(),
+            &Vector3::x(),
+            &Scene::empty(),
+            0.0,
+        );
+        assert!(m.deviation_max < 1e-12 && m.height_max < 1e-12);
+        assert!((m.length_ratio - 1.0).abs() < 1e-12);
+        assert!(m.goal_error < 1e-12);
+        assert!(m.mean_squared_jerk < 1e-12, "constant velocity has no jerk");
+        assert_eq!(m.min_clearance, None);
+        assert!(!m.collision);
+    }
+
+    #[test]
+    fn a_bump_is_measured_and_a_box_is_hit() {
+        let (s, t) = line(101, 0.2);
+        let scene = Scene::new(vec![Obstacle::new(
+            None,
+            Shape::Box {
+                size: [0.1, 0.1, 0.1],
+            },
+            Vector3::new(0.5, 0.0, 0.2),
+            Vector3::zeros(),
+        )
+        .unwrap()]);
+        let m = path_metrics(&s, &t, &Vector3::zeros(), &Vector3::x(), &scene, 0.0);
+        assert!((m.height_max - 0.2).abs() < 1e-9);
+        assert!((m.deviation_max - 0.2).abs() < 1e-9);
+        assert!(m.length_ratio > 1.05);
+        assert!(m.collision && m.min_clearance.unwrap() < 0.0);
+        let m = path_metrics(&s, &t, &Vector3::zeros(), &Vector3::x(), &scene, 0.0);
+        assert_eq!(m.clearance.len(), 1);
+    }
+}
