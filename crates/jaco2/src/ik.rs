@@ -11,7 +11,8 @@ use rand::{Rng, SeedableRng};
 use crate::robot::{Pose, Robot};
 
 /// Settings of [`Ik`]; the defaults are in the field docs.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct IkOptions {
     /// Tip position tolerance (m). Default `1e-9`.
     pub tolerance: f64,

@@ -27,6 +27,18 @@
 //! assert!((frames[arm.tip_frame()].translation.vector - nalgebra::Vector3::new(0.3, 0.2, 0.5)).norm() < 1e-6);
 //! # Ok::<(), clamp_api::Error>(())
 //! ```
+//!
+//! ## For whole-arm reproduction (state `[q; q̇]`)
+//!
+//! Every piece is allocation-free given buffers set up once: [`Robot::fk`] into a
+//! `Vec<Pose>` of [`Robot::frame_count`] frames; the tip position is
+//! `frames[tip_frame()]`, its velocity `J(q) q̇` with [`Robot::tip_jacobian`] (a 3 × 7 or
+//! 6 × 7 matrix of any storage), and `∂(J(q) q̇)/∂q` with
+//! [`Robot::point_velocity_jacobian`]. Collision spheres: [`ArmBody`] implements
+//! [`clamp_api::Body`] (centres and `3 × 7` Jacobians w.r.t. `q`, frames on the stack),
+//! or, sharing one FK with the factors above, [`ArmBody::centres_from_frames`] and
+//! [`ArmBody::centre_jacobian`]. Joint limits: [`Joint::lower`], [`Joint::upper`]
+//! (±∞ for continuous joints) and [`Joint::velocity`].
 #![warn(missing_docs)]
 
 mod body;
