@@ -190,3 +190,23 @@ fn bad_inputs_exit_2_and_write_nothing() {
         assert!(!out_path.exists(), "{args:?} wrote a file");
     }
 }
+
+#[test]
+fn both_weight_plugins_are_listed_with_their_parameters() {
+    let out = clamp(&["plugins", "--json"]);
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let names: Vec<(&str, &str)> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| (p["kind"].as_str().unwrap(), p["name"].as_str().unwrap()))
+        .collect();
+    assert!(names.contains(&("weight", "uniform")), "{names:?}");
+    assert!(names.contains(&("weight", "obstacle-hinge")), "{names:?}");
+    let text = String::from_utf8(clamp(&["plugins"]).stdout).unwrap();
+    assert!(
+        text.contains("epsilon") && text.contains("sqrt(0.001)"),
+        "{text}"
+    );
+}
