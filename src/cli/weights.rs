@@ -80,7 +80,10 @@ fn format_weights(rows: &[(String, &Demonstration, Vec<Weight>)]) -> String {
         let name = csv_field(name);
         for (i, (t, w)) in demo.times().iter().zip(weights).enumerate() {
             // `{:?}` keeps every digit and writes tiny weights as `1.9e-44`.
-            out.push_str(&format!("{name},{i},{t:?},{:?},{:?}\n", w.clearance, w.weight));
+            out.push_str(&format!(
+                "{name},{i},{t:?},{:?},{:?}\n",
+                w.clearance, w.weight
+            ));
         }
     }
     out
