@@ -1,7 +1,11 @@
 //! [`Body`]: the collision spheres of a robot state, and [`PointBody`], the end effector
 //! of a task-space state as one sphere.
 
+use std::sync::Arc;
+
 use nalgebra::{DMatrix, Vector3};
+
+use crate::task_map::TaskMap;
 
 /// The collision geometry of a robot as spheres whose centres depend on the position
 /// part `p ∈ R^d` of a state (task-space coordinates, or joint angles).
@@ -24,6 +28,13 @@ pub trait Body: Send + Sync {
         centres: &mut [Vector3<f64>],
         jacobians: Option<&mut [DMatrix<f64>]>,
     );
+
+    /// The map from this body's joint states to task states (the end effector), when the
+    /// body is a robot whose positions are joint angles. Task-space bodies have none (the
+    /// default).
+    fn task_map(&self) -> Option<Arc<dyn TaskMap>> {
+        None
+    }
 }
 
 /// A task-space body: the end effector as one sphere at the position. The first three

@@ -38,6 +38,7 @@ pub mod registry;
 pub mod scene;
 pub mod sdf;
 pub mod solver;
+pub mod task_map;
 pub mod trajectory;
 pub mod weight;
 
@@ -52,6 +53,7 @@ pub use prior::{GaussMarkovPrior, Transition};
 pub use scene::{Obstacle, Scene, Shape};
 pub use sdf::SignedDistance;
 pub use solver::{FactorGraph, MapSolver, Solution, SolveReport, Termination};
+pub use task_map::TaskMap;
 pub use trajectory::Trajectory;
 pub use weight::{Weight, WeightContext, WeightFunction};
 

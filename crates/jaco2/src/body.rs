@@ -113,6 +113,12 @@ impl Body for ArmBody {
             }
         }
     }
+
+    /// The arm's tip as a [`TaskMap`](clamp_api::TaskMap) (end-effector position and
+    /// velocity).
+    fn task_map(&self) -> Option<std::sync::Arc<dyn clamp_api::TaskMap>> {
+        Some(std::sync::Arc::new(self.robot.clone()))
+    }
 }
 
 fn build(_: &Params) -> Result<Box<dyn Body>> {

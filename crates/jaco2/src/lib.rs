@@ -48,6 +48,7 @@ mod ik;
 mod jacobian;
 mod robot;
 mod spheres;
+mod task_map;
 mod urdf;
 mod weight;
 
