@@ -72,6 +72,17 @@ fn describe(path: &Path) -> Result<String> {
                         t[t.len() - 1]
                     ))
                 }
+                Some(clamp::prior::STATE_FORMAT) => {
+                    let l = clamp::prior::state::from_json(&value, &origin)?;
+                    let grid = l.posterior.as_ref().map_or("no demos yet".into(), |p| {
+                        format!("[{}], {} steps", p.names.join(", "), p.steps.len())
+                    });
+                    Ok(format!(
+                        "learner state: incremental ({}), {} demos assimilated, {grid}",
+                        l.params.structure.name(),
+                        l.count
+                    ))
+                }
                 other => Err(Error::input(
                     origin,
                     Location::Field("format".into()),

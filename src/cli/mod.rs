@@ -3,9 +3,11 @@
 mod fk;
 mod ik;
 mod inspect;
+mod learn;
 mod plugins;
 mod reproduce;
 mod synth;
+mod update;
 mod weights;
 
 use std::process::ExitCode;
@@ -34,6 +36,10 @@ enum Command {
     Ik(ik::Args),
     /// Write the demonstrations and scenes of a built-in scenario (reaching, placing).
     Synth(synth::Args),
+    /// Learn a prior from demonstrations (batch, or incremental with a resumable state).
+    Learn(learn::Args),
+    /// Assimilate more demonstrations into a saved incremental learner state.
+    Update(update::Args),
     /// Reproduce a skill: MAP trajectory of a prior under start, goal and other events in
     /// a scene; writes the trajectory CSV and a JSON report (exit 1 if not converged).
     Reproduce(reproduce::Args),
@@ -51,6 +57,8 @@ pub fn main() -> ExitCode {
         Command::Fk(a) => fk::run(a),
         Command::Ik(a) => ik::run(a),
         Command::Synth(a) => synth::run(a),
+        Command::Learn(a) => learn::run(a),
+        Command::Update(a) => update::run(a),
         Command::Reproduce(a) => reproduce::run(a),
         Command::Weights(a) => weights::run(a),
     };

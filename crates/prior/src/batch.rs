@@ -15,6 +15,8 @@
 //!   from `1e-12·tr(G)/(D+1)` by factors of 10 until they do;
 //! - always: `Q` and `Σ0` raised to the variance floor ([`crate::floor`]).
 
+#![allow(clippy::needless_range_loop)] // index loops read best in these kernels
+
 use clamp_api::nalgebra::DMatrix;
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
 use clamp_api::{Error, Learned, PriorLearner, Result, Trajectory};
@@ -131,23 +133,30 @@ impl BatchLearner {
         let q = p + 1;
         w.g.fill(0.0);
         w.ct.fill(0.0);
-        for (k, demo) in demos.iter().enumerate() {
-            let wk = if uniform { 1.0 } else { weights[k][step] };
-            if wk == 0.0 {
-                continue;
-            }
-            let (x, y) = (demo.state(step), demo.state(step + 1));
-            w.xt[0] = 1.0;
-            for (j, &g) in idx.iter().enumerate() {
-                w.xt[j + 1] = x[g];
-            }
-            for a in 0..q {
-                let wa = wk * w.xt[a];
-                for b in a..q {
-                    w.g[(b, a)] += wa * w.xt[b];
+        {
+            let g = w.g.as_mut_slice();
+            let ct = w.ct.as_mut_slice();
+            let xt = &mut w.xt;
+            for (k, demo) in demos.iter().enumerate() {
+                let wk = if uniform { 1.0 } else { weights[k][step] };
+                if wk == 0.0 {
+                    continue;
                 }
-                for (r, &g) in idx.iter().enumerate() {
-                    w.ct[(a, r)] += wa * y[g];
+                let (x, y) = (demo.state(step), demo.state(step + 1));
+                xt[0] = 1.0;
+                for (j, &gi) in idx.iter().enumerate() {
+                    xt[j + 1] = x[gi];
+                }
+                for a in 0..q {
+                    let wa = wk * xt[a];
+                    let col = &mut g[a * q..(a + 1) * q];
+                    for b in a..q {
+                        col[b] += wa * xt[b];
+                    }
+                    // ct is q × p column-major: entry (a, r) at r·q + a.
+                    for (r, &gi) in idx.iter().enumerate() {
+                        ct[r * q + a] += wa * y[gi];
+                    }
                 }
             }
         }
@@ -188,23 +197,29 @@ impl BatchLearner {
         w.s.fill(0.0);
         w.s_plain.fill(0.0);
         let (mut sw, mut sw2) = (0.0, 0.0);
-        for (k, demo) in demos.iter().enumerate() {
-            let wk = if uniform { 1.0 } else { weights[k][step] };
-            sw += wk;
-            sw2 += wk * wk;
-            let (x, y) = (demo.state(step), demo.state(step + 1));
-            for (r, &gr) in idx.iter().enumerate() {
-                let mut v = y[gr] - w.phi_tilde[(r, 0)];
-                for (c, &gc) in idx.iter().enumerate() {
-                    v -= w.phi_tilde[(r, c + 1)] * x[gc];
+        {
+            let phi = w.phi_tilde.as_slice();
+            let (s, sp) = (w.s.as_mut_slice(), w.s_plain.as_mut_slice());
+            let e = &mut w.e;
+            for (k, demo) in demos.iter().enumerate() {
+                let wk = if uniform { 1.0 } else { weights[k][step] };
+                sw += wk;
+                sw2 += wk * wk;
+                let (x, y) = (demo.state(step), demo.state(step + 1));
+                // phi_tilde is p × q column-major: entry (r, c) at c·p + r.
+                for (r, &gr) in idx.iter().enumerate() {
+                    let mut v = y[gr] - phi[r];
+                    for (c, &gc) in idx.iter().enumerate() {
+                        v -= phi[(c + 1) * p + r] * x[gc];
+                    }
+                    e[r] = v;
                 }
-                w.e[r] = v;
-            }
-            for a in 0..p {
-                for b in 0..=a {
-                    let ee = w.e[a] * w.e[b];
-                    w.s[(a, b)] += wk * ee;
-                    w.s_plain[(a, b)] += ee;
+                for b in 0..p {
+                    for a in b..p {
+                        let ee = e[a] * e[b];
+                        s[b * p + a] += wk * ee;
+                        sp[b * p + a] += ee;
+                    }
                 }
             }
         }

@@ -52,31 +52,27 @@ pub fn dtw(a: &[f64], b: &[f64], dim: usize, band: Option<usize>) -> Warp {
     for i in 0..n {
         let ai = &a[i * dim..(i + 1) * dim];
         let row = &mut dir[offset[i]..offset[i + 1]];
+        let (l, h) = (lo[i], hi[i]);
+        let bs = &b[l * dim..(h + 1) * dim];
         let mut left = f64::INFINITY;
-        for j in lo[i]..=hi[i] {
-            let c = distance(ai, &b[j * dim..(j + 1) * dim]);
+        for (jj, bj) in bs.chunks_exact(dim).enumerate() {
+            let j = l + jj;
+            let c = distance(ai, bj);
+            let up = prev[j];
+            let diag = if j > 0 { prev[j - 1] } else { f64::INFINITY };
             let (best, d) = if i == 0 && j == 0 {
                 (0.0, DIAG)
+            } else if diag <= up && diag <= left {
+                (diag, DIAG)
+            } else if up <= left {
+                (up, UP)
             } else {
-                let diag = if i > 0 && j > 0 {
-                    prev[j - 1]
-                } else {
-                    f64::INFINITY
-                };
-                let up = if i > 0 { prev[j] } else { f64::INFINITY };
-                let mut best = (diag, DIAG);
-                if up < best.0 {
-                    best = (up, UP);
-                }
-                if left < best.0 {
-                    best = (left, LEFT);
-                }
-                best
+                (left, LEFT)
             };
             let v = best + c;
             cur[j] = v;
             left = v;
-            row[j - lo[i]] = d;
+            row[jj] = d;
         }
         if i > 0 {
             for p in &mut prev[lo[i - 1]..=hi[i - 1]] {

@@ -1,0 +1,360 @@
+//! `clamp learn DEMO.csv... --scene ROOM.toml --learner NAME:params --weight NAME:params
+//! --align none|dtw --velocity auto|given|spline --steps N -o prior.json [--state learner.json]`,
+//! or the same keys from `--config learn.toml` (flags override the file).
+//!
+//! Everything is read, checked, preprocessed, weighed and learned before anything is
+//! written. With an incremental learner, `--state` also writes the learner's state, with a
+//! `pipeline` section (preprocessing, weight, reference demo on the grid) so that
+//! `clamp update` treats new demos exactly as these.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clamp::api::io::{self, matrix, rows};
+use clamp::api::registry::PluginSpec;
+use clamp::api::{
+    Demonstration, Error, InputKind, LearnReport, Location, Result, Scene, Trajectory,
+    WeightFunction,
+};
+use clamp::prior::{Align, Preprocessing, VelocitySource};
+use serde::{Deserialize, Serialize};
+
+/// Arguments of `clamp learn`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Demonstration CSV files (the first is the reference of the time grid).
+    demos: Vec<PathBuf>,
+    /// The scene the demonstrations were recorded in (TOML); none: an empty room.
+    #[arg(long)]
+    scene: Option<PathBuf>,
+    /// Learner, `NAME:key=value,...` (default `batch`).
+    #[arg(long)]
+    learner: Option<String>,
+    /// Weighting function, `NAME:key=value,...` (default `uniform`).
+    #[arg(long)]
+    weight: Option<String>,
+    /// Time alignment: none (default) or dtw.
+    #[arg(long)]
+    align: Option<String>,
+    /// Sakoe-Chiba band radius of dtw, in samples.
+    #[arg(long)]
+    band: Option<usize>,
+    /// Velocities: auto (default; given columns, else spline), given or spline.
+    #[arg(long)]
+    velocity: Option<String>,
+    /// Number of steps N of the common grid (default: the first demo's samples).
+    #[arg(long)]
+    steps: Option<usize>,
+    /// Read demos, scene, learner, weight, align, band, velocity, steps, output and state
+    /// from a TOML file (paths relative to it); flags override it.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Output prior JSON.
+    #[arg(long, short)]
+    output: Option<PathBuf>,
+    /// Also write the incremental learner's state here.
+    #[arg(long)]
+    state: Option<PathBuf>,
+}
+
+/// The part of a learner state file that the command line owns.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pipeline {
+    /// Preprocessing options.
+    pub preprocessing: Preprocessing,
+    /// The weight plugin's name.
+    pub weight: String,
+    /// Its parameters as given.
+    pub weight_params: toml::Table,
+    /// Whether the parameters are command-line text.
+    pub weight_textual: bool,
+    /// The reference demo on the grid: row-major `D × (N+1)` states.
+    pub reference: Vec<Vec<f64>>,
+}
+
+impl Pipeline {
+    /// The weight function it names; `origin` is the state file.
+    pub fn weight(&self, origin: &str) -> Result<Box<dyn WeightFunction>> {
+        let spec = PluginSpec {
+            name: self.weight.clone(),
+            table: self.weight_params.clone(),
+            origin: origin.to_string(),
+            prefix: "pipeline.weight_params".into(),
+            textual: self.weight_textual,
+        };
+        clamp::registry()?.weight(&spec)
+    }
+
+    /// The reference trajectory on the grid of `names` and `times`.
+    pub fn reference(&self, names: &[String], times: &[f64], origin: &str) -> Result<Trajectory> {
+        let m = matrix(&self.reference, origin, "pipeline.reference")?;
+        Trajectory::new(names.to_vec(), times.to_vec(), m).map_err(|e| {
+            Error::input(
+                origin,
+                Location::Field("pipeline.reference".into()),
+                InputKind::WrongShape,
+                e.to_string(),
+            )
+        })
+    }
+}
+
+/// Read demos and attach nothing: the scene is given once for all.
+pub fn read_demos(paths: &[PathBuf]) -> Result<Vec<Demonstration>> {
+    if paths.is_empty() {
+        return Err(Error::input(
+            "clamp learn",
+            Location::Whole,
+            InputKind::TooFewRows,
+            "no demonstration files given",
+        ));
+    }
+    paths.iter().map(|p| io::read_demonstration(p)).collect()
+}
+
+/// The scene, or an empty room.
+pub fn read_scene(path: Option<&Path>) -> Result<Scene> {
+    match path {
+        Some(p) => io::read_scene(p),
+        None => io::parse_scene("", "empty scene"),
+    }
+}
+
+/// Weights of every state of every preprocessed demo.
+pub fn weigh(
+    weight: &dyn WeightFunction,
+    demos: &[Trajectory],
+    scene: &Scene,
+) -> Result<Vec<Vec<f64>>> {
+    demos
+        .iter()
+        .map(|t| {
+            Ok(clamp::weights::weigh_trajectory(weight, t, scene)?
+                .iter()
+                .map(|w| w.weight)
+                .collect())
+        })
+        .collect()
+}
+
+/// Print the short report.
+pub fn print_report(report: &LearnReport, steps: usize, dim: usize, written: &[&Path]) {
+    println!(
+        "learned from {} demos with `{}`: {steps} steps, state dimension {dim}",
+        report.demos, report.learner
+    );
+    let mut kinds: Vec<(&str, usize, f64, Option<usize>)> = vec![];
+    for r in &report.regularisations {
+        match kinds.iter_mut().find(|k| k.0 == r.what) {
+            Some(k) => {
+                k.1 += 1;
+                k.2 = k.2.max(r.amount);
+            }
+            None => kinds.push((&r.what, 1, r.amount, r.step)),
+        }
+    }
+    if kinds.is_empty() {
+        println!("regularisations: none");
+    }
+    for (what, count, amount, first) in kinds {
+        let at = match (count, first) {
+            (1, None) => "at the initial state".to_string(),
+            (1, Some(s)) => format!("at step {s}"),
+            (c, _) => format!("at {c} places"),
+        };
+        println!("regularised: {what} {at}, largest amount {amount:.3e}");
+    }
+    for n in &report.notes {
+        println!("note: {n}");
+    }
+    for p in written {
+        println!("wrote {}", p.display());
+    }
+}
+
+fn flag<T>(a: Option<T>, b: Option<T>) -> Option<T> {
+    a.or(b)
+}
+
+/// Merge the flags with `--config`.
+fn resolve(args: Args) -> Result<(Args, Option<toml::Value>, Option<toml::Value>)> {
+    let Some(cfg) = args.config.clone() else {
+        return Ok((args, None, None));
+    };
+    let origin = cfg.display().to_string();
+    let table = io::parse_toml(&io::read_text(&cfg)?, &origin)?;
+    let base = cfg.parent().map(Path::to_path_buf).unwrap_or_default();
+    let known = [
+        "demos", "scene", "learner", "weight", "align", "band", "velocity", "steps", "output",
+        "state",
+    ];
+    if let Some(k) = table.keys().find(|k| !known.contains(&k.as_str())) {
+        return Err(Error::input(
+            &origin,
+            Location::Field(k.clone()),
+            InputKind::UnknownField,
+            format!("unknown key; accepted: {}", known.join(", ")),
+        ));
+    }
+    let bad = |k: &str, want: &str| {
+        Error::input(
+            &origin,
+            Location::Field(k.into()),
+            InputKind::WrongType,
+            format!("expected {want}"),
+        )
+    };
+    let path = |k: &str| -> Result<Option<PathBuf>> {
+        match table.get(k) {
+            None => Ok(None),
+            Some(toml::Value::String(s)) => Ok(Some(base.join(s))),
+            Some(_) => Err(bad(k, "a path (string)")),
+        }
+    };
+    let text = |k: &str| -> Result<Option<String>> {
+        match table.get(k) {
+            None => Ok(None),
+            Some(toml::Value::String(s)) => Ok(Some(s.clone())),
+            Some(_) => Err(bad(k, "a string")),
+        }
+    };
+    let count = |k: &str| -> Result<Option<usize>> {
+        match table.get(k) {
+            None => Ok(None),
+            Some(toml::Value::Integer(i)) if *i >= 0 => Ok(Some(*i as usize)),
+            Some(_) => Err(bad(k, "a non-negative integer")),
+        }
+    };
+    let mut demos = args.demos.clone();
+    if demos.is_empty() {
+        if let Some(v) = table.get("demos") {
+            let list = v
+                .as_array()
+                .ok_or_else(|| bad("demos", "a list of paths"))?;
+            for (i, d) in list.iter().enumerate() {
+                let s = d
+                    .as_str()
+                    .ok_or_else(|| bad(&format!("demos[{i}]"), "a path (string)"))?;
+                demos.push(base.join(s));
+            }
+        }
+    }
+    let learner = if args.learner.is_none() {
+        table.get("learner").cloned()
+    } else {
+        None
+    };
+    let weight = if args.weight.is_none() {
+        table.get("weight").cloned()
+    } else {
+        None
+    };
+    let merged = Args {
+        demos,
+        scene: flag(args.scene, path("scene")?),
+        learner: args.learner,
+        weight: args.weight,
+        align: flag(args.align, text("align")?),
+        band: flag(args.band, count("band")?),
+        velocity: flag(args.velocity, text("velocity")?),
+        steps: flag(args.steps, count("steps")?),
+        config: args.config,
+        output: flag(args.output, path("output")?),
+        state: flag(args.state, path("state")?),
+    };
+    Ok((merged, learner, weight))
+}
+
+/// Learn and write.
+pub fn run(args: Args) -> Result<ExitCode> {
+    let (args, cfg_learner, cfg_weight) = resolve(args)?;
+    let cfg_origin = args
+        .config
+        .as_ref()
+        .map(|p| p.display().to_string())
+        .unwrap_or_default();
+    let spec = |word: &Option<String>, cfg: &Option<toml::Value>, flag: &str, default: &str| match (
+        word, cfg,
+    ) {
+        (Some(w), _) => PluginSpec::parse_word(w, flag),
+        (None, Some(v)) => PluginSpec::from_toml(v, &cfg_origin, flag.trim_start_matches('-')),
+        (None, None) => PluginSpec::parse_word(default, flag),
+    };
+    let learner_spec = spec(&args.learner, &cfg_learner, "--learner", "batch")?;
+    let weight_spec = spec(&args.weight, &cfg_weight, "--weight", "uniform")?;
+    let opts = Preprocessing {
+        align: args
+            .align
+            .as_deref()
+            .map_or(Ok(Align::None), |s| Align::parse(s, "--align"))?,
+        velocity: args
+            .velocity
+            .as_deref()
+            .map_or(Ok(VelocitySource::Auto), |s| {
+                VelocitySource::parse(s, "--velocity")
+            })?,
+        steps: args.steps,
+        band: args.band,
+    };
+    let Some(output) = args.output.clone() else {
+        return Err(Error::input(
+            "clamp learn",
+            Location::Field("--output".into()),
+            InputKind::MissingField,
+            "expected -o PRIOR.json",
+        ));
+    };
+    if args.state.as_ref() == Some(&output) {
+        return Err(Error::input(
+            "--state",
+            Location::Whole,
+            InputKind::InvalidValue,
+            "the state and the prior must be different files",
+        ));
+    }
+    let registry = clamp::registry()?;
+    let learner = registry.learner(&learner_spec)?;
+    let weight = registry.weight(&weight_spec)?;
+    let demos = read_demos(&args.demos)?;
+    let scene = read_scene(args.scene.as_deref())?;
+    let trajectories = clamp::prior::preprocess(&demos, &opts)?;
+    let weights = weigh(weight.as_ref(), &trajectories, &scene)?;
+    let (learned, state) = match &args.state {
+        None => (learner.learn(&trajectories, &weights)?, None),
+        Some(_) => {
+            let Some(mut inc) = learner.incremental() else {
+                return Err(Error::input(
+                    "--state",
+                    Location::Whole,
+                    InputKind::InvalidValue,
+                    format!("learner `{}` is not incremental and has no state; use --learner incremental", learner_spec.name),
+                ));
+            };
+            for (t, w) in trajectories.iter().zip(&weights) {
+                inc.assimilate(t, w)?;
+            }
+            let mut state = inc.state();
+            let pipeline = Pipeline {
+                preprocessing: opts,
+                weight: weight_spec.name.clone(),
+                weight_params: weight_spec.table.clone(),
+                weight_textual: weight_spec.textual,
+                reference: rows(trajectories[0].states()),
+            };
+            state["pipeline"] = serde_json::to_value(&pipeline).expect("pipeline serialises");
+            (inc.prior()?, Some(state))
+        }
+    };
+    let prior = &learned.prior;
+    let mut written = vec![output.as_path()];
+    if let (Some(path), Some(state)) = (&args.state, &state) {
+        let mut text = serde_json::to_string(state).expect("state serialises");
+        text.push('\n');
+        io::write_atomic(path, text.as_bytes())?;
+        written.push(path.as_path());
+    }
+    io::write_prior(&output, prior)?;
+    print_report(&learned.report, prior.steps(), prior.state_dim(), &written);
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,100 @@
+//! `clamp update --state learner.json NEW.csv... --scene ROOM.toml -o prior.json`:
+//! assimilate more demos into a saved incremental learner, preprocessed and weighed as the
+//! state's `pipeline` says, and write the new state (over `--state`, or to
+//! `--state-out`) and the new prior. Everything is checked before anything is written.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clamp::api::io;
+use clamp::api::registry::PluginSpec;
+use clamp::api::{Error, InputKind, Location, Result};
+
+use super::learn::{print_report, read_demos, read_scene, weigh, Pipeline};
+
+/// Arguments of `clamp update`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The learner state written by `clamp learn --state` or `clamp update`.
+    #[arg(long)]
+    state: PathBuf,
+    /// New demonstration CSV files.
+    #[arg(required = true)]
+    demos: Vec<PathBuf>,
+    /// The scene the new demonstrations were recorded in; none: an empty room.
+    #[arg(long)]
+    scene: Option<PathBuf>,
+    /// Output prior JSON.
+    #[arg(long, short)]
+    output: PathBuf,
+    /// Write the new state here instead of over `--state`.
+    #[arg(long)]
+    state_out: Option<PathBuf>,
+}
+
+/// Update and write.
+pub fn run(args: Args) -> Result<ExitCode> {
+    let origin = args.state.display().to_string();
+    let state_out = args.state_out.clone().unwrap_or_else(|| args.state.clone());
+    if state_out == args.output {
+        return Err(Error::input(
+            "-o",
+            Location::Whole,
+            InputKind::InvalidValue,
+            "the state and the prior must be different files",
+        ));
+    }
+    let value = io::parse_json(&io::read_text(&args.state)?, &origin)?;
+    io::check_format(
+        &value,
+        &origin,
+        clamp::prior::STATE_FORMAT,
+        &[clamp::prior::STATE_VERSION],
+    )?;
+    let name = value
+        .get("learner")
+        .and_then(|v| v.as_str())
+        .unwrap_or("incremental");
+    let learner = clamp::registry()?.learner(&PluginSpec::named(name, &origin))?;
+    let mut inc = learner.resume(&value, &origin).ok_or_else(|| {
+        Error::input(
+            &origin,
+            Location::Field("learner".into()),
+            InputKind::InvalidValue,
+            format!("learner `{name}` cannot resume a state"),
+        )
+    })??;
+    let Some(pipeline) = value.get("pipeline") else {
+        return Err(Error::input(
+            &origin,
+            Location::Field("pipeline".into()),
+            InputKind::MissingField,
+            "expected the pipeline section that `clamp learn --state` writes",
+        ));
+    };
+    let pipeline: Pipeline = io::from_value(pipeline.clone(), &origin)?;
+    let before = inc.prior()?;
+    let reference = pipeline.reference(before.prior.names(), before.prior.times(), &origin)?;
+    let weight = pipeline.weight(&origin)?;
+    let demos = read_demos(&args.demos)?;
+    let scene = read_scene(args.scene.as_deref())?;
+    let trajectories = clamp::prior::preprocess_onto(&reference, &demos, &pipeline.preprocessing)?;
+    let weights = weigh(weight.as_ref(), &trajectories, &scene)?;
+    for (t, w) in trajectories.iter().zip(&weights) {
+        inc.assimilate(t, w)?;
+    }
+    let learned = inc.prior()?;
+    let mut state = inc.state();
+    state["pipeline"] = serde_json::to_value(&pipeline).expect("pipeline serialises");
+    let mut text = serde_json::to_string(&state).expect("state serialises");
+    text.push('\n');
+    io::write_atomic(&state_out, text.as_bytes())?;
+    io::write_prior(&args.output, &learned.prior)?;
+    print_report(
+        &learned.report,
+        learned.prior.steps(),
+        learned.prior.state_dim(),
+        &[args.output.as_path(), state_out.as_path()],
+    );
+    Ok(ExitCode::SUCCESS)
+}

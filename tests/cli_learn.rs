@@ -1,0 +1,226 @@
+//! `clamp learn` and `clamp update` end to end: outputs, reports, exit codes, and that
+//! nothing is written when any input is bad.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn clamp(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_clamp"))
+        .args(args)
+        .output()
+        .expect("the clamp binary runs")
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+/// A demo along x at height y = offset, 12 samples over 1.1 s.
+fn demo(dir: &Path, name: &str, offset: f64) -> String {
+    let mut s = String::from("t,x,y\n");
+    for i in 0..12 {
+        let t = i as f64 * 0.1;
+        s.push_str(&format!(
+            "{t},{},{}\n",
+            t * t * (3.0 - 2.0 * t),
+            offset + 0.01 * (t * 3.0).sin()
+        ));
+    }
+    write(dir, name, &s)
+}
+
+const ROOM: &str = "[[obstacle]]\nshape = \"sphere\"\nradius = 0.1\nposition = [0.5, 0.0, 0.0]\n";
+
+#[test]
+fn learn_writes_a_prior_and_reports() {
+    let dir = tempfile::tempdir().unwrap();
+    let d: Vec<String> = (0..4)
+        .map(|k| demo(dir.path(), &format!("d{k}.csv"), 0.2 + 0.05 * k as f64))
+        .collect();
+    let room = write(dir.path(), "room.toml", ROOM);
+    let out = dir.path().join("prior.json").display().to_string();
+    let mut args = vec!["learn"];
+    args.extend(d.iter().map(String::as_str));
+    args.extend([
+        "--scene",
+        &room,
+        "--weight",
+        "obstacle-hinge:epsilon=0.3,sigma=0.01",
+        "--learner",
+        "batch:structure=full,lambda=1e-4",
+        "-o",
+        &out,
+    ]);
+    let o = clamp(&args);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        stdout.contains("learned from 4 demos with `batch`: 11 steps, state dimension 4"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("regularised: variance floor on Q"),
+        "{stdout}"
+    );
+    let prior = clamp::api::io::read_prior(Path::new(&out)).unwrap();
+    assert_eq!(prior.steps(), 11);
+    let i = clamp(&["inspect", &out]);
+    assert!(String::from_utf8_lossy(&i.stdout).contains("prior: 2 position coordinates"));
+}
+
+#[test]
+fn config_file_gives_the_same_prior_as_flags() {
+    let dir = tempfile::tempdir().unwrap();
+    let d: Vec<String> = (0..3)
+        .map(|k| demo(dir.path(), &format!("d{k}.csv"), 0.1 * k as f64))
+        .collect();
+    let flags_out = dir.path().join("a.json").display().to_string();
+    let o = clamp(&[
+        "learn",
+        &d[0],
+        &d[1],
+        &d[2],
+        "--velocity",
+        "spline",
+        "--steps",
+        "20",
+        "--learner",
+        "batch:lambda=1e-5",
+        "-o",
+        &flags_out,
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let cfg = write(
+        dir.path(),
+        "learn.toml",
+        "demos = [\"d0.csv\", \"d1.csv\", \"d2.csv\"]\nvelocity = \"spline\"\nsteps = 20\noutput = \"b.json\"\n[learner]\nname = \"batch\"\nlambda = 1e-5\n",
+    );
+    let o = clamp(&["learn", "--config", &cfg]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let a = std::fs::read_to_string(&flags_out).unwrap();
+    let b = std::fs::read_to_string(dir.path().join("b.json")).unwrap();
+    assert_eq!(a, b);
+}
+
+#[test]
+fn update_equals_learning_all_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let d: Vec<String> = (0..5)
+        .map(|k| demo(dir.path(), &format!("d{k}.csv"), 0.2 + 0.03 * k as f64))
+        .collect();
+    let room = write(dir.path(), "room.toml", ROOM);
+    let p = |n: &str| dir.path().join(n).display().to_string();
+    let (all, part, upd, state, state_all) = (
+        p("all.json"),
+        p("part.json"),
+        p("upd.json"),
+        p("s.json"),
+        p("s_all.json"),
+    );
+    let common = [
+        "--scene",
+        room.as_str(),
+        "--learner",
+        "incremental",
+        "--weight",
+        "obstacle-hinge",
+        "--align",
+        "dtw",
+        "--velocity",
+        "spline",
+    ];
+    let mut a = vec!["learn", &d[0], &d[1], &d[2], &d[3], &d[4]];
+    a.extend(common);
+    a.extend(["-o", &all, "--state", &state_all]);
+    assert_eq!(clamp(&a).status.code(), Some(0));
+    let mut b = vec!["learn", &d[0], &d[1]];
+    b.extend(common);
+    b.extend(["-o", &part, "--state", &state]);
+    assert_eq!(clamp(&b).status.code(), Some(0));
+    let o = clamp(&[
+        "update", "--state", &state, &d[2], &d[3], &d[4], "--scene", &room, "-o", &upd,
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("learned from 5 demos"));
+    let x = clamp::api::io::read_prior(Path::new(&all)).unwrap();
+    let y = clamp::api::io::read_prior(Path::new(&upd)).unwrap();
+    for (ta, tb) in x.transitions().iter().zip(y.transitions()) {
+        assert!((&ta.phi - &tb.phi).amax() <= 1e-12 * tb.phi.amax());
+        assert!((&ta.q - &tb.q).amax() <= 1e-12 * tb.q.amax());
+    }
+    let i = clamp(&["inspect", &state]);
+    assert!(String::from_utf8_lossy(&i.stdout).contains("5 demos assimilated"));
+}
+
+#[test]
+fn bad_input_exits_2_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = demo(dir.path(), "good.csv", 0.0);
+    let bad = write(dir.path(), "bad.csv", "t,x\n0,0\n0.1,1\n0.2,NaN\n0.3,3\n");
+    let other = write(dir.path(), "other.csv", "t,q\n0,0\n0.1,1\n0.2,2\n0.3,3\n");
+    let out = dir.path().join("p.json");
+    let o_s = out.display().to_string();
+    let state = dir.path().join("s.json").display().to_string();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["learn", &good, &bad, "-o", &o_s], "bad.csv:4"),
+        (vec!["learn", &good, &other, "-o", &o_s], "other.csv"),
+        (
+            vec!["learn", &good, "--learner", "batch:lambda=-1", "-o", &o_s],
+            "lambda",
+        ),
+        (
+            vec!["learn", &good, "--weight", "nope", "-o", &o_s],
+            "no weight named `nope`",
+        ),
+        (
+            vec!["learn", &good, "--align", "sideways", "-o", &o_s],
+            "--align",
+        ),
+        (
+            vec!["learn", &good, "--velocity", "given", "-o", &o_s],
+            "velocity = given",
+        ),
+        (
+            vec!["learn", &good, "--scene", "missing.toml", "-o", &o_s],
+            "missing.toml",
+        ),
+        (
+            vec!["learn", &good, "--state", &state, "-o", &o_s],
+            "not incremental",
+        ),
+        (
+            vec!["update", "--state", &good, &good, "-o", &o_s],
+            "good.csv",
+        ),
+    ];
+    for (args, want) in cases {
+        let o = clamp(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert!(!out.exists(), "{args:?} wrote the prior");
+        assert!(!Path::new(&state).exists());
+    }
+}
