@@ -27,10 +27,5 @@ pub trait TaskMap: Send + Sync {
 
     /// Map `joint_state` (`2 n` long) to `task_state` (`2 m` long). When `jacobian` is
     /// given (`2m × 2n`), it receives `∂task_state/∂joint_state`.
-    fn map(
-        &self,
-        joint_state: &[f64],
-        task_state: &mut [f64],
-        jacobian: Option<&mut DMatrix<f64>>,
-    );
+    fn map(&self, joint_state: &[f64], task_state: &mut [f64], jacobian: Option<&mut DMatrix<f64>>);
 }

@@ -41,7 +41,10 @@ impl TaskMap for Robot {
         task_state[..3].copy_from_slice(p.as_slice());
         task_state[3..6].copy_from_slice(v.as_slice());
         if let Some(out) = jacobian {
-            assert!(out.nrows() == 6 && out.ncols() == 2 * n, "TaskMap Jacobian shape");
+            assert!(
+                out.nrows() == 6 && out.ncols() == 2 * n,
+                "TaskMap Jacobian shape"
+            );
             out.fill(0.0);
             out.view_mut((0, 0), (3, n)).copy_from(&jv);
             out.view_mut((3, n), (3, n)).copy_from(&jv);
