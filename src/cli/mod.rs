@@ -4,8 +4,10 @@ mod fk;
 mod ik;
 mod inspect;
 mod learn;
+mod merge;
 mod plugins;
 mod reproduce;
+mod run;
 mod synth;
 mod update;
 mod weights;
@@ -25,6 +27,11 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run an experiment (without a file: the built-in reaching experiment) and write
+    /// priors, trajectories, metrics, a summary and plots.
+    Run(run::Args),
+    /// Join the outputs of `clamp run --shard` jobs into one summary.
+    Merge(merge::Args),
     /// List every registered plugin by kind, with its summary and parameters.
     Plugins(plugins::Args),
     /// Read any clamp file (demonstration, trajectory, scene, prior) and summarise it,
@@ -52,6 +59,8 @@ enum Command {
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Run(a) => run::run(a),
+        Command::Merge(a) => merge::run(a),
         Command::Plugins(a) => plugins::run(a),
         Command::Inspect(a) => inspect::run(a),
         Command::Fk(a) => fk::run(a),

@@ -131,18 +131,22 @@ fn list(v: &[f64]) -> toml::Value {
     toml::Value::Array(v.iter().map(|x| toml::Value::Float(*x)).collect())
 }
 
+/// What learning produced: the preprocessed demos, their weights, the prior after each
+/// update and the learner's report.
+struct Learning {
+    trajectories: Vec<Trajectory>,
+    weights: Vec<Vec<f64>>,
+    priors: Vec<GaussMarkovPrior>,
+    report: LearnReport,
+}
+
 /// Learn the variant's prior(s) from the data.
 fn learn(
     exp: &Experiment,
     data: &Data,
     variant: &Variant,
     registry: &Registry,
-) -> Result<(
-    Vec<Trajectory>,
-    Vec<Vec<f64>>,
-    Vec<GaussMarkovPrior>,
-    LearnReport,
-)> {
+) -> Result<Learning> {
     let c = &variant.choices;
     let opts = preprocessing(&c.preprocess, &exp.origin)?;
     let trajectories = preprocess(&data.demos, &opts)?;
@@ -180,7 +184,12 @@ fn learn(
             (vec![l.prior], l.report)
         }
     };
-    Ok((trajectories, weights, priors, report))
+    Ok(Learning {
+        trajectories,
+        weights,
+        priors,
+        report,
+    })
 }
 
 /// Reproduce one case with the variant's final prior.
@@ -281,7 +290,12 @@ pub fn run_variant(
     registry: &Registry,
     progress: &(dyn Fn(&str) + Sync),
 ) -> Result<VariantOutcome> {
-    let (trajectories, weights, priors, report) = learn(exp, data, variant, registry)?;
+    let Learning {
+        trajectories,
+        weights,
+        priors,
+        report,
+    } = learn(exp, data, variant, registry)?;
     progress(&format!(
         "{}: learned ({} demos)",
         variant.name,

@@ -63,8 +63,9 @@ pub fn reaching(count: usize, seed: u64) -> Result<Scenario> {
                 rng.random_range(0.03..0.12),
             )
         } else {
+            // Far enough from the boxes that the whole way keeps the paper's ε = 0.3 m.
             Vector3::new(
-                rng.random_range(-0.35..0.0),
+                rng.random_range(-0.5..-0.3),
                 rng.random_range(-0.15..0.0),
                 rng.random_range(0.08..0.3),
             )
