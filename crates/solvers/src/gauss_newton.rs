@@ -16,7 +16,7 @@ use crate::normal::NormalEquations;
 pub struct GaussNewtonParams {
     /// Iteration limit, counting rejected trial steps (default 100).
     pub max_iterations: usize,
-    /// Stop when an accepted step lowers the cost by less than this fraction (default 1e-6).
+    /// Stop when an accepted step lowers the cost by less than this fraction (default 1e-5).
     pub relative_tolerance: f64,
     /// Stop when `‖Δ‖ ≤ tol · (‖x‖ + tol)` (default 1e-10).
     pub step_tolerance: f64,
@@ -31,7 +31,7 @@ impl Default for GaussNewtonParams {
     fn default() -> Self {
         GaussNewtonParams {
             max_iterations: 100,
-            relative_tolerance: 1e-6,
+            relative_tolerance: 1e-5,
             step_tolerance: 1e-10,
             initial_damping: 1e-6,
             damping_factor: 10.0,
@@ -49,7 +49,7 @@ const PARAMS: &[ParamSpec] = &[
     ParamSpec::new(
         "relative_tolerance",
         ParamType::Float,
-        ParamDefault::Float(1e-6),
+        ParamDefault::Float(1e-5),
         "stop when a step lowers the cost by less than this fraction",
     ),
     ParamSpec::new(

@@ -102,10 +102,26 @@ impl NormalEquations {
             blocks.push(fb);
         }
         let diag_slots = (0..n).map(|i| slot(i, i)).collect();
+        // Factors on at most two consecutive states (the prior, the events, the hinges
+        // between states) make the natural order block tridiagonal, which has no fill:
+        // keep it. Anything else gets a fill-reducing AMD order.
+        let banded = graph.factors.iter().zip(&mask).all(|(f, on)| {
+            let k = f.keys();
+            !on || k
+                .iter()
+                .max()
+                .zip(k.iter().min())
+                .is_none_or(|(a, b)| a - b <= 1)
+        });
+        let ordering = if banded {
+            SymmetricOrdering::Identity
+        } else {
+            SymmetricOrdering::Amd
+        };
         let symbolic = factorize_symbolic_cholesky(
             pattern.as_ref(),
             Side::Upper,
-            SymmetricOrdering::Amd,
+            ordering,
             CholeskySymbolicParams::default(),
         )
         .map_err(|e| Error::Numerical(format!("symbolic Cholesky: {e:?}")))?;
@@ -169,6 +185,10 @@ impl NormalEquations {
             }
             let jac = &lin.jacobians[k];
             let r = &lin.residuals[k];
+            // An inactive factor (a hinge far from every obstacle) adds nothing.
+            if r.iter().all(|v| *v == 0.0) && jac.iter().all(|j| j.iter().all(|v| *v == 0.0)) {
+                continue;
+            }
             let m = f.dim();
             for (p, &key) in f.keys().iter().enumerate() {
                 let j = &jac[p];
