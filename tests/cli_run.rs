@@ -1,0 +1,235 @@
+//! `clamp run` and `clamp merge` end to end: outputs, shards, and bad experiment files
+//! refused with exit code 2 before any work starts.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn clamp(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_clamp"))
+        .args(args)
+        .output()
+        .expect("the clamp binary runs")
+}
+
+const SMALL: &str = r#"
+name = "small"
+learner = "batch"
+weight = "obstacle-hinge"
+solver = "gauss-newton"
+[data]
+scenario = "reaching"
+seed = 4
+demos = 6
+[preprocess]
+steps = 30
+[[case]]
+name = "empty"
+scene = "room_empty"
+start = [-0.4, -0.08, 0.2]
+[[case]]
+name = "same"
+scene = "room"
+[[case]]
+name = "displaced"
+scene = "room_displaced"
+start = [0.1, -0.05, 0.15]
+[[variant]]
+name = "weighted"
+[[variant]]
+name = "plain"
+weight = "uniform"
+"#;
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn run_writes_every_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write(dir.path(), "small.toml", SMALL);
+    let out = dir.path().join("out");
+    let o = clamp(&["run", &exp, "--out", out.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for f in [
+        "metrics.json",
+        "summary.md",
+        "config.toml",
+        "weighted/prior.json",
+        "plain/prior.json",
+        "weighted/weights.csv",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    for case in ["empty", "same", "displaced"] {
+        let t = clamp::api::io::read_trajectory(&out.join("weighted").join(format!("{case}.csv")))
+            .unwrap();
+        assert_eq!(t.len(), 31);
+    }
+    clamp::api::io::read_prior(&out.join("weighted/prior.json")).unwrap();
+    let m = json(&out.join("metrics.json"));
+    assert_eq!(m["variants"].as_array().unwrap().len(), 2);
+    assert_eq!(m["variants"][0]["cases"].as_array().unwrap().len(), 3);
+    let summary = std::fs::read_to_string(out.join("summary.md")).unwrap();
+    assert!(
+        summary.contains("| weighted | displaced |") && summary.contains("| plain | empty |"),
+        "{summary}"
+    );
+    let stdout = String::from_utf8(o.stdout).unwrap();
+    assert!(stdout.contains("## Reproductions"), "{stdout}");
+}
+
+#[test]
+fn shards_merge_into_the_full_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write(dir.path(), "small.toml", SMALL);
+    let full = dir.path().join("full");
+    assert_eq!(
+        clamp(&["run", &exp, "--out", full.to_str().unwrap()])
+            .status
+            .code(),
+        Some(0)
+    );
+    let mut shards = Vec::new();
+    for k in 1..=2 {
+        let d = dir.path().join(format!("shard{k}"));
+        let o = clamp(&[
+            "run",
+            &exp,
+            "--out",
+            d.to_str().unwrap(),
+            "--shard",
+            &format!("{k}/2"),
+        ]);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        shards.push(d.display().to_string());
+    }
+    let n1 = json(&Path::new(&shards[0]).join("metrics.json"))["variants"][0]["cases"]
+        .as_array()
+        .unwrap()
+        .len();
+    assert_eq!(n1, 2, "shard 1/2 runs cases 1 and 3");
+    let merged = dir.path().join("merged");
+    let mut args = vec!["merge"];
+    args.extend(shards.iter().map(String::as_str));
+    args.extend(["--out", merged.to_str().unwrap()]);
+    assert_eq!(clamp(&args).status.code(), Some(0));
+    let a = std::fs::read_to_string(full.join("summary.md")).unwrap();
+    let b = std::fs::read_to_string(merged.join("summary.md")).unwrap();
+    // Solve times differ between runs; everything else must agree.
+    let strip = |s: &str| -> Vec<String> {
+        s.lines()
+            .map(|l| {
+                let mut cells: Vec<&str> = l.split('|').collect();
+                // Rows of the reproductions table: 11 columns; the 4th is the solve time.
+                if cells.len() == 13 {
+                    cells[5] = "";
+                }
+                cells.join("|")
+            })
+            .collect()
+    };
+    assert_eq!(strip(&a), strip(&b));
+    let o = clamp(&["run", &exp, "--shard", "3/2"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+fn refused(text: &str, expect: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write(dir.path(), "bad.toml", text);
+    let out = dir.path().join("out");
+    let o = clamp(&["run", &exp, "--out", out.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains(&exp), "names the file: {err}");
+    for e in expect {
+        assert!(err.contains(e), "expected `{e}` in: {err}");
+    }
+    assert!(!out.exists(), "nothing is written for a bad experiment");
+}
+
+#[test]
+fn bad_experiments_exit_2_before_any_work() {
+    refused(
+        &SMALL.replace("name = \"small\"", "name = \"small\"\nseeds = 3"),
+        &["`seeds`", "accepted: name, data"],
+    );
+    refused(
+        &SMALL.replace("weight = \"obstacle-hinge\"", "weight = \"obstacle-hing\""),
+        &["no weight named `obstacle-hing`", "obstacle-hinge"],
+    );
+    refused(
+        &SMALL.replace(
+            "weight = \"obstacle-hinge\"",
+            "weight = \"obstacle-hinge:epsilom=0.3\"",
+        ),
+        &["epsilom", "accepted: epsilon"],
+    );
+    refused(
+        &SMALL.replace(
+            "weight = \"uniform\"",
+            "weight = \"uniform\"\nsolvers = \"x\"",
+        ),
+        &["variant[2].solvers", "accepted: name, preprocess"],
+    );
+    refused(
+        &SMALL.replace("steps = 30", "steps = 30\nalign = \"dtv\""),
+        &["preprocess"],
+    );
+    refused(
+        &SMALL.replace("scene = \"room_empty\"", "scene = \"no-such-room.toml\""),
+        &["case[1].scene", "no-such-room.toml"],
+    );
+    refused(
+        &SMALL.replace(
+            "scenario = \"reaching\"\nseed = 4\ndemos = 6",
+            "files = [\"missing.csv\"]",
+        ),
+        &["data.files[0]", "missing.csv"],
+    );
+    refused(
+        &SMALL.replace(
+            "solver = \"gauss-newton\"",
+            "solver = { name = \"gauss-newton\", max_iterations = \"many\" }",
+        ),
+        &["solver.max_iterations", "integer"],
+    );
+    refused("name = [1, 2", &["syntax"]);
+}
+
+#[test]
+fn a_scene_that_does_not_parse_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    write(
+        dir.path(),
+        "room.toml",
+        "[[obstacle]]\nshape = \"cone\"\nposition = [0, 0, 0]\n",
+    );
+    let text = SMALL.replace("scene = \"room_empty\"", "scene = \"room.toml\"");
+    let exp = write(dir.path(), "exp.toml", &text);
+    let out = dir.path().join("out");
+    let o = clamp(&["run", &exp, "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("room.toml") && err.contains("unknown shape"),
+        "{err}"
+    );
+    assert!(!out.exists());
+}
