@@ -33,6 +33,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod arm;
 mod check;
 pub mod clearance;
 pub mod events;

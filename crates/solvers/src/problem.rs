@@ -4,10 +4,11 @@
 use std::sync::Arc;
 
 use clamp_api::{
-    Body, Error, EventContext, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location,
-    NoiseModel, Result, SignedDistance,
+    Body, Error, EventContext, Factor, FactorGraph, GaussMarkovPrior, InputKind, Likelihood,
+    Location, NoiseModel, Result, SignedDistance,
 };
 
+pub use crate::arm::{assemble_arm, ArmParams, Joints};
 use crate::factors::prior_factors;
 
 /// The MAP problem of reproducing `prior` under `events` in a scene with signed distance
@@ -42,8 +43,16 @@ pub fn assemble(
     for e in events {
         factors.extend(e.factors(&ctx)?);
     }
-    let num_states = prior.steps() + 1;
-    let d = prior.state_dim();
+    finish(factors, prior.steps() + 1, prior.state_dim())
+}
+
+/// The graph of `factors` over `num_states` states of dimension `d`, once every factor
+/// is checked to read existing states and to have a noise model of its dimension.
+pub(crate) fn finish(
+    factors: Vec<Box<dyn Factor>>,
+    num_states: usize,
+    d: usize,
+) -> Result<FactorGraph> {
     for f in &factors {
         if f.keys().iter().any(|&k| k >= num_states) {
             return Err(Error::Numerical(format!(

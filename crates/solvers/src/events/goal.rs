@@ -6,6 +6,7 @@ use clamp_api::{EventContext, Factor, Likelihood, NoiseModel, Result};
 use nalgebra::{DMatrix, DVector};
 
 use super::common::{check_dim, check_outside};
+use super::task_endpoint::task_endpoint;
 use crate::factors::{selection, LinearFactor};
 
 /// Kind name of the goal factor.
@@ -16,7 +17,7 @@ const PARAMS: &[ParamSpec] = &[
         "position",
         ParamType::FloatList,
         ParamDefault::Required,
-        "goal position, one value per coordinate (m or rad)",
+        "goal position, one value per coordinate (m or rad); with a robot body also an end-effector position x;y;z",
     ),
     ParamSpec::new(
         "zero_velocity",
@@ -68,6 +69,19 @@ inventory::submit! {
 impl Likelihood for GoalEvent {
     fn factors(&self, ctx: &EventContext<'_>) -> Result<Vec<Box<dyn Factor>>> {
         let d = ctx.names.len();
+        let rest = self.zero_velocity.then(|| vec![0.0; self.position.len()]);
+        if let Some(f) = task_endpoint(
+            &self.params,
+            GOAL_KIND,
+            ctx.times.len() - 1,
+            &self.position,
+            rest.as_deref(),
+            "zero_velocity",
+            self.sigma,
+            ctx,
+        )? {
+            return Ok(vec![f]);
+        }
         check_dim(&self.params, "position", self.position.len(), d)?;
         check_outside(&self.params, "position", &self.position, ctx)?;
         let last = ctx.times.len() - 1;

@@ -4,10 +4,12 @@ mod collision_hinge;
 mod common;
 mod goal;
 mod start;
+mod task_endpoint;
 mod via_point;
 
 pub use collision_hinge::CollisionHingeEvent;
 pub use common::{check_dim, check_outside, param_error};
 pub use goal::{GoalEvent, GOAL_KIND};
 pub use start::{StartEvent, START_KIND};
+pub use task_endpoint::task_endpoint;
 pub use via_point::{ViaPointEvent, VIA_POINT_KIND};

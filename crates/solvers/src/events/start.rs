@@ -6,6 +6,7 @@ use clamp_api::{EventContext, Factor, Likelihood, NoiseModel, Result};
 use nalgebra::{DMatrix, DVector};
 
 use super::common::{check_dim, check_outside};
+use super::task_endpoint::task_endpoint;
 use crate::factors::{selection, LinearFactor};
 
 /// Kind name of the start factor.
@@ -16,7 +17,7 @@ const PARAMS: &[ParamSpec] = &[
         "position",
         ParamType::FloatList,
         ParamDefault::Required,
-        "start position, one value per coordinate (m or rad)",
+        "start position, one value per coordinate (m or rad); with a robot body also an end-effector position x;y;z",
     ),
     ParamSpec::new(
         "velocity",
@@ -68,6 +69,18 @@ inventory::submit! {
 impl Likelihood for StartEvent {
     fn factors(&self, ctx: &EventContext<'_>) -> Result<Vec<Box<dyn Factor>>> {
         let d = ctx.names.len();
+        if let Some(f) = task_endpoint(
+            &self.params,
+            START_KIND,
+            0,
+            &self.position,
+            self.velocity.as_deref(),
+            "velocity",
+            self.sigma,
+            ctx,
+        )? {
+            return Ok(vec![f]);
+        }
         check_dim(&self.params, "position", self.position.len(), d)?;
         check_outside(&self.params, "position", &self.position, ctx)?;
         let (a, b) = match &self.velocity {
