@@ -8,7 +8,14 @@
 //! `j`, which makes the estimate independent of units. Degenerate steps (module
 //! [`crate::report::what`] names them in the report):
 //!
-//! - all weights zero at a step: uniform weights for that step;
+//! - weak weights: a step whose weights sum to less than `min_weight` (default `1e-6`;
+//!   all weights zero always counts) is fitted with uniform weights. Obstacle-hinge
+//!   weights are `exp(−c²/2σ²)`, e.g. `e^-200` a few centimetres inside the danger zone:
+//!   not zero, but so small that the ridge would dominate and shrink `Φ̃` to 0, so the
+//!   prior's mean would collapse where every demo was near an obstacle. The first state's
+//!   Gaussian falls back the same way. `min_weight = 0` falls back only when all weights
+//!   are zero. Keep `min_weight` well above `λ`: with `Σw` near `λ` the ridge still shrinks
+//!   the fit noticeably;
 //! - `z ≤ 0` (one effective demo): `Q` from the unweighted residuals over `K − 1`;
 //!   with `K = 1`, no residual spread: `Q` is the floor;
 //! - normal equations that do not factor (only possible with `λ = 0`): the ridge is raised
@@ -25,11 +32,13 @@ use crate::dense::{cholesky_in_place, solve_in_place};
 use crate::floor::{apply_floor, Floor};
 use crate::moments::{effective_count, Moments};
 use crate::options::{
-    floor_from, structure_from, DEFAULT_VARIANCE_FLOOR, STRUCTURE_PARAM, VARIANCE_FLOOR_ABS_PARAM,
+    floor_from, min_weight_from, structure_from, weak_weights, DEFAULT_MIN_WEIGHT,
+    DEFAULT_VARIANCE_FLOOR, MIN_WEIGHT_PARAM, STRUCTURE_PARAM, VARIANCE_FLOOR_ABS_PARAM,
     VARIANCE_FLOOR_PARAM,
 };
 use crate::report::{
-    check_inputs, finish, initial_gaussian, scatter_block, what, zero_transition, Report,
+    check_inputs, finish, initial_gaussian, report_uniform, scatter_block, what, zero_transition,
+    Report,
 };
 use crate::scale::CoordinateScale;
 use crate::structure::Structure;
@@ -47,6 +56,8 @@ pub struct BatchParams {
     pub ridge_relative: bool,
     /// Variance floor; default relative `1e-8`, absolute `0`.
     pub floor: Floor,
+    /// Steps whose weights sum to less are fitted with uniform weights; default `1e-6`.
+    pub min_weight: f64,
 }
 
 impl Default for BatchParams {
@@ -60,6 +71,7 @@ impl Default for BatchParams {
                 relative: DEFAULT_VARIANCE_FLOOR,
                 absolute: 0.0,
             },
+            min_weight: DEFAULT_MIN_WEIGHT,
         }
     }
 }
@@ -261,7 +273,7 @@ impl PriorLearner for BatchLearner {
         let scales = scale.variances();
         let floor = self.params.floor.values(&scales);
         let mut report = Report::default();
-        let (mean, cov) = initial_gaussian(&initial, &floor, &mut report);
+        let (mean, cov) = initial_gaussian(&initial, &floor, self.params.min_weight, &mut report);
         let blocks = self.params.structure.blocks(first.position_dim());
         let mut work: Vec<Work> = blocks.iter().map(|b| Work::new(b.len())).collect();
         let block_floors: Vec<Vec<f64>> = blocks
@@ -271,9 +283,10 @@ impl PriorLearner for BatchLearner {
         let steps = first.len() - 1;
         let mut transitions = Vec::with_capacity(steps);
         for i in 0..steps {
-            let uniform = weights.iter().all(|w| w[i] == 0.0);
+            let sum_w: f64 = weights.iter().map(|w| w[i]).sum();
+            let uniform = weak_weights(sum_w, self.params.min_weight);
             if uniform {
-                report.add(Some(i), what::UNIFORM, demos.len() as f64);
+                report_uniform(&mut report, Some(i), sum_w, demos.len() as f64);
             }
             let mut tr = zero_transition(dim);
             for ((idx, w), f) in blocks.iter().zip(&mut work).zip(&block_floors) {
@@ -317,6 +330,7 @@ const PARAMS: &[ParamSpec] = &[
     ),
     VARIANCE_FLOOR_PARAM,
     VARIANCE_FLOOR_ABS_PARAM,
+    MIN_WEIGHT_PARAM,
 ];
 
 fn build(params: &Params) -> Result<Box<dyn PriorLearner>> {
@@ -326,6 +340,7 @@ fn build(params: &Params) -> Result<Box<dyn PriorLearner>> {
         ridge_on_bias: params.bool("ridge_on_bias")?,
         ridge_relative: params.bool("ridge_relative")?,
         floor: floor_from(params)?,
+        min_weight: min_weight_from(params)?,
     })))
 }
 

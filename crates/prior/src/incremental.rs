@@ -3,11 +3,17 @@
 //!
 //! Its memory does not grow with the number of demos: per step and block it keeps the
 //! posterior, and, only once a weight other than 1 has been seen there, a second posterior
-//! with uniform weights, used when every weight at that step is zero (the same fallback as
-//! the batch learner's, reported). Besides, it keeps running moments of the first states
-//! (for `Σ0`) and of all states (the data scale of the variance floor). Its state
-//! serialises to JSON ([`crate::state`]) so learning can stop and resume, with exactly the
-//! same result as learning in one go.
+//! with uniform weights. That one is used when the weights at that step sum (over the
+//! demos so far) to less than `min_weight` (default `1e-6`; all weights zero always
+//! counts), the same fallback as the batch learner's, reported: obstacle-hinge weights
+//! such as `e^-200` are not zero, but next to `R⁰ = I/α` they would shrink `M` to 0 and
+//! collapse the prior's mean where every demo so far was near an obstacle. The decision
+//! is taken when the prior is built, so a later demo with real weight at that step
+//! switches back to the weighted posterior. `min_weight = 0` falls back only when all
+//! weights are zero. Besides, it keeps running moments of the first states (for `Σ0`,
+//! with the same fallback) and of all states (the data scale of the variance floor). Its
+//! state serialises to JSON ([`crate::state`]) so learning can stop and resume, with
+//! exactly the same result as learning in one go.
 
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
 use clamp_api::{
@@ -18,11 +24,13 @@ use crate::floor::{apply_floor, Floor};
 use crate::mniw::{Mniw, MniwScratch};
 use crate::moments::Moments;
 use crate::options::{
-    floor_from, structure_from, DEFAULT_VARIANCE_FLOOR, STRUCTURE_PARAM, VARIANCE_FLOOR_ABS_PARAM,
+    floor_from, min_weight_from, structure_from, weak_weights, DEFAULT_MIN_WEIGHT,
+    DEFAULT_VARIANCE_FLOOR, MIN_WEIGHT_PARAM, STRUCTURE_PARAM, VARIANCE_FLOOR_ABS_PARAM,
     VARIANCE_FLOOR_PARAM,
 };
 use crate::report::{
-    check_inputs, finish, initial_gaussian, scatter_block, what, zero_transition, Report,
+    check_inputs, finish, initial_gaussian, report_uniform, scatter_block, what, zero_transition,
+    Report,
 };
 use crate::scale::CoordinateScale;
 use crate::structure::Structure;
@@ -38,6 +46,8 @@ pub struct IncrementalParams {
     pub structure: Structure,
     /// Variance floor; default relative `1e-8`, absolute `0`.
     pub floor: Floor,
+    /// Steps whose weights sum to less use the uniform posterior; default `1e-6`.
+    pub min_weight: f64,
 }
 
 impl Default for IncrementalParams {
@@ -50,6 +60,7 @@ impl Default for IncrementalParams {
                 relative: DEFAULT_VARIANCE_FLOOR,
                 absolute: 0.0,
             },
+            min_weight: DEFAULT_MIN_WEIGHT,
         }
     }
 }
@@ -225,16 +236,17 @@ impl IncrementalLearner for Incremental {
         let dim = 2 * post.names.len();
         let floor = self.params.floor.values(&post.scale.variances());
         let mut report = Report::default();
-        let (mean, cov) = initial_gaussian(&post.initial, &floor, &mut report);
+        let min_weight = self.params.min_weight;
+        let (mean, cov) = initial_gaussian(&post.initial, &floor, min_weight, &mut report);
         let blocks = self.params.structure.blocks(post.names.len());
         let mut transitions = Vec::with_capacity(post.steps.len());
         for (i, step) in post.steps.iter().enumerate() {
-            let chosen = match (&step.uniform, step.sum_w <= 0.0) {
-                (Some(u), true) => {
-                    report.add(Some(i), what::UNIFORM, self.count as f64);
-                    u
-                }
-                _ => &step.blocks,
+            let chosen = if weak_weights(step.sum_w, min_weight) {
+                report_uniform(&mut report, Some(i), step.sum_w, self.count as f64);
+                // Without a uniform posterior every weight was 1: the same thing.
+                step.uniform.as_ref().unwrap_or(&step.blocks)
+            } else {
+                &step.blocks
             };
             let mut tr = zero_transition(dim);
             for (idx, post_b) in blocks.iter().zip(chosen) {
@@ -309,6 +321,7 @@ pub const PARAMS: &[ParamSpec] = &[
     STRUCTURE_PARAM,
     VARIANCE_FLOOR_PARAM,
     VARIANCE_FLOOR_ABS_PARAM,
+    MIN_WEIGHT_PARAM,
 ];
 
 /// Read and check the parameters of the `incremental` plugin.
@@ -318,6 +331,7 @@ pub fn params_from(params: &Params) -> Result<IncrementalParams> {
         beta: params.positive("beta")?,
         structure: structure_from(params)?,
         floor: floor_from(params)?,
+        min_weight: min_weight_from(params)?,
     })
 }
 

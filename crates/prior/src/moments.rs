@@ -4,6 +4,8 @@
 use clamp_api::nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
+use crate::options::weak_weights;
+
 /// Fewer effective demos than this (Kish: `n_eff = (Σw)²/Σw²`) count as one: `z` is then
 /// treated as `≤ 0`. Without this margin, weights such as `[1, 1e-14]` give a `z` of
 /// `1e-14`, and `E W Eᵀ / z` divides the ridge's residual on the heavy demo by it.
@@ -47,6 +49,8 @@ pub enum MomentsFallback {
     None,
     /// Every weight was zero: uniform weights were used.
     AllWeightsZero,
+    /// The weights summed to less than `min_weight`: uniform weights were used.
+    WeakWeights,
     /// `z ≤ 0`: the mean is weighted, the covariance is the unweighted one.
     OneEffective,
     /// A single vector: no covariance (zero, left to the floor).
@@ -99,10 +103,10 @@ impl Moments {
     }
 
     /// Mean and covariance (symmetrised, unfloored) with the fallback used: weighted
-    /// scatter over `z`; with all weights zero the unweighted moments; with `z ≤ 0` the
-    /// weighted mean and the unweighted covariance (over `count − 1`); with one vector a
-    /// zero covariance.
-    pub fn estimate(&self) -> (DVector<f64>, DMatrix<f64>, MomentsFallback) {
+    /// scatter over `z`; with all weights zero, or weights summing to less than
+    /// `min_weight`, the unweighted moments; with `z ≤ 0` the weighted mean and the
+    /// unweighted covariance (over `count − 1`); with one vector a zero covariance.
+    pub fn estimate(&self, min_weight: f64) -> (DVector<f64>, DMatrix<f64>, MomentsFallback) {
         let n = self.mean.len();
         let sym = |s: &[f64], z: f64| {
             DMatrix::from_fn(n, n, |i, j| 0.5 * (s[i * n + j] + s[j * n + i]) / z)
@@ -114,11 +118,13 @@ impl Moments {
                 DMatrix::zeros(n, n)
             }
         };
-        if self.sum_w <= 0.0 {
-            let fb = if self.count >= 2.0 {
+        if weak_weights(self.sum_w, min_weight) {
+            let fb = if self.count < 2.0 {
+                MomentsFallback::Single
+            } else if self.sum_w <= 0.0 {
                 MomentsFallback::AllWeightsZero
             } else {
-                MomentsFallback::Single
+                MomentsFallback::WeakWeights
             };
             return (DVector::from_column_slice(&self.plain_mean), plain(), fb);
         }
@@ -148,7 +154,7 @@ mod tests {
             .map(|j| xs.iter().zip(ws).map(|(x, w)| w * x[j]).sum::<f64>() / sw)
             .collect();
         let z = effective_count(sw, ws.iter().map(|w| w * w).sum()).unwrap();
-        let (mean, cov, fb) = m.estimate();
+        let (mean, cov, fb) = m.estimate(0.0);
         assert_eq!(fb, MomentsFallback::None);
         for i in 0..2 {
             assert!((mean[i] - mu[i]).abs() < 1e-14);
@@ -171,7 +177,7 @@ mod tests {
         let mut m = Moments::new(1);
         m.add(&[1.0], 0.0);
         m.add(&[3.0], 0.0);
-        let (mean, cov, fb) = m.estimate();
+        let (mean, cov, fb) = m.estimate(0.0);
         assert_eq!(
             (mean[0], cov[(0, 0)], fb),
             (2.0, 2.0, MomentsFallback::AllWeightsZero)
@@ -179,7 +185,7 @@ mod tests {
         let mut m = Moments::new(1);
         m.add(&[1.0], 1.0);
         m.add(&[3.0], 0.0);
-        let (mean, cov, fb) = m.estimate();
+        let (mean, cov, fb) = m.estimate(0.0);
         assert_eq!(
             (mean[0], cov[(0, 0)], fb),
             (1.0, 2.0, MomentsFallback::OneEffective)

@@ -1,4 +1,5 @@
-//! Parameters shared by the learners: structure and the variance floor.
+//! Parameters shared by the learners: structure, the variance floor and the weak-weight
+//! fallback.
 
 use clamp_api::registry::{ParamDefault, ParamSpec, ParamType, Params};
 use clamp_api::Result;
@@ -8,6 +9,9 @@ use crate::structure::Structure;
 
 /// Default relative variance floor (times each coordinate's data variance).
 pub const DEFAULT_VARIANCE_FLOOR: f64 = 1e-8;
+
+/// Default `min_weight`: steps whose weights sum to less are learned with uniform weights.
+pub const DEFAULT_MIN_WEIGHT: f64 = 1e-6;
 
 /// The `structure` parameter.
 pub const STRUCTURE_PARAM: ParamSpec = ParamSpec::new(
@@ -32,6 +36,29 @@ pub const VARIANCE_FLOOR_ABS_PARAM: ParamSpec = ParamSpec::new(
     ParamDefault::Float(0.0),
     "absolute floor added to the relative one (units²)",
 );
+
+/// The `min_weight` parameter.
+pub const MIN_WEIGHT_PARAM: ParamSpec = ParamSpec::new(
+    "min_weight",
+    ParamType::Float,
+    ParamDefault::Float(DEFAULT_MIN_WEIGHT),
+    "a step whose weights sum (over the demos so far) to less than this is learned with uniform weights, as if all were 0 (reported); keeps the ridge from dominating near obstacles, where hinge weights are ~e^-200; 0: only all-zero steps",
+);
+
+/// Whether a step (or the first state) whose weights sum to `sum_w` is learned with
+/// uniform weights: every weight is zero, or their sum is below `min_weight`.
+pub fn weak_weights(sum_w: f64, min_weight: f64) -> bool {
+    sum_w <= 0.0 || sum_w < min_weight
+}
+
+/// Read and check the `min_weight` parameter (finite, ≥ 0).
+pub fn min_weight_from(params: &Params) -> Result<f64> {
+    let v = params.non_negative("min_weight")?;
+    if !v.is_finite() {
+        return Err(params.invalid("min_weight", "expected a finite number ≥ 0"));
+    }
+    Ok(v)
+}
 
 /// Read and check the floor parameters.
 pub fn floor_from(params: &Params) -> Result<Floor> {

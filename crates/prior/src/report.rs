@@ -16,8 +16,11 @@ pub mod what {
     pub const FLOOR_Q: &str = "variance floor on Q";
     /// Σ0 raised to the variance floor.
     pub const FLOOR_SIGMA0: &str = "variance floor on Σ0";
-    /// All weights zero: uniform weights used at this step.
+    /// All weights zero: uniform weights used at this step (amount: number of demos).
     pub const UNIFORM: &str = "all weights zero: uniform weights used";
+    /// Weights summing to less than `min_weight`: uniform weights used at this step
+    /// (amount: the sum of the weights).
+    pub const WEAK: &str = "weights sum below min_weight: uniform weights used";
     /// z ≤ 0: Q from the unweighted residuals.
     pub const UNWEIGHTED_Q: &str = "z ≤ 0 (one effective demo): Q from unweighted residuals";
     /// z ≤ 0 with a single demo: Q is the floor.
@@ -70,16 +73,31 @@ impl Report {
     }
 }
 
-/// The initial Gaussian from the first-state moments, floored, fallbacks reported.
+/// Report that `step` (`None`: the first state) falls back to uniform weights because its
+/// weights sum to `sum_w` over `demos` demos: [`what::UNIFORM`] when all are zero, else
+/// [`what::WEAK`].
+pub fn report_uniform(report: &mut Report, step: Option<usize>, sum_w: f64, demos: f64) {
+    if sum_w <= 0.0 {
+        report.add(step, what::UNIFORM, demos);
+    } else {
+        report.add(step, what::WEAK, sum_w);
+    }
+}
+
+/// The initial Gaussian from the first-state moments (uniform weights when they sum to
+/// less than `min_weight`), floored, fallbacks reported.
 pub fn initial_gaussian(
     moments: &Moments,
     floor: &[f64],
+    min_weight: f64,
     report: &mut Report,
 ) -> (DVector<f64>, DMatrix<f64>) {
-    let (mean, mut cov, fb) = moments.estimate();
+    let (mean, mut cov, fb) = moments.estimate(min_weight);
     match fb {
         MomentsFallback::None => {}
-        MomentsFallback::AllWeightsZero => report.add(None, what::UNIFORM, moments.count),
+        MomentsFallback::AllWeightsZero | MomentsFallback::WeakWeights => {
+            report_uniform(report, None, moments.sum_w, moments.count)
+        }
         MomentsFallback::OneEffective => report.add(
             None,
             "z ≤ 0 (one effective demo): Σ0 from unweighted first states",

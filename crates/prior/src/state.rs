@@ -3,13 +3,18 @@
 //! ```json
 //! {"format": "clamp-learner-state", "version": 1, "learner": "incremental",
 //!  "params": {"alpha": 1e10, "beta": 1e10, "structure": "per-axis",
-//!             "variance_floor": 1e-8, "variance_floor_abs": 0.0},
+//!             "variance_floor": 1e-8, "variance_floor_abs": 0.0, "min_weight": 1e-6},
 //!  "count": 3,
 //!  "posterior": {"names": [...], "times": [...], "scale": {...}, "initial": {...},
 //!                "steps": [{"sum_w": 3.0, "blocks": [{"l", "p", "m", "v", "nu"}, ...],
 //!                           "uniform": null}, ...]},
 //!  "pipeline": {...}}
 //! ```
+//!
+//! `params.min_weight` was added within version 1: a state written before it has none, and
+//! reads with the default `1e-6` (such a state already holds the uniform posteriors the
+//! fallback needs, so it resumes; its priors may then fall back at steps whose weights are
+//! tiny but not all zero, where the learner that wrote it did not).
 //!
 //! Matrices are row-major nested arrays; `l` is the Cholesky factor of `R`. Numbers are
 //! written in shortest round-trip form, so a resumed learner continues exactly where the
@@ -41,6 +46,12 @@ struct ParamsFile {
     structure: Structure,
     variance_floor: f64,
     variance_floor_abs: f64,
+    #[serde(default = "default_min_weight")]
+    min_weight: f64,
+}
+
+fn default_min_weight() -> f64 {
+    crate::options::DEFAULT_MIN_WEIGHT
 }
 
 #[derive(Serialize, Deserialize)]
@@ -107,6 +118,7 @@ pub fn to_json(l: &Incremental) -> serde_json::Value {
             structure: p.structure,
             variance_floor: p.floor.relative,
             variance_floor_abs: p.floor.absolute,
+            min_weight: p.min_weight,
         },
         count: l.count,
         posterior: l.posterior.as_ref().map(|post| PosteriorFile {
@@ -228,6 +240,14 @@ pub fn from_json(value: &serde_json::Value, origin: &str) -> Result<Incremental>
             "variance floors must be ≥ 0 and not both 0",
         ));
     }
+    if !(pf.min_weight >= 0.0 && pf.min_weight.is_finite()) {
+        return Err(invalid(
+            origin,
+            "params.min_weight".into(),
+            InputKind::InvalidValue,
+            format!("found {}, expected a finite number ≥ 0", pf.min_weight),
+        ));
+    }
     let params = IncrementalParams {
         alpha: pf.alpha,
         beta: pf.beta,
@@ -236,6 +256,7 @@ pub fn from_json(value: &serde_json::Value, origin: &str) -> Result<Incremental>
             relative: pf.variance_floor,
             absolute: pf.variance_floor_abs,
         },
+        min_weight: pf.min_weight,
     };
     let posterior = match file.posterior {
         None => None,

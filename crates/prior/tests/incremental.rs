@@ -27,6 +27,7 @@ fn all_weights_one_gives_batch_with_lambda_one_over_alpha() {
                 beta: 1e10,
                 structure,
                 floor: TINY,
+                ..Default::default()
             })
             .learn(&demos, &ones)
             .unwrap()
@@ -37,6 +38,7 @@ fn all_weights_one_gives_batch_with_lambda_one_over_alpha() {
                 ridge_on_bias: true,
                 ridge_relative: false,
                 floor: TINY,
+                ..Default::default()
             })
             .learn(&demos, &ones)
             .unwrap()
@@ -65,6 +67,7 @@ fn q_is_the_residual_scatter_over_nu_plus_p_plus_one() {
         beta,
         structure,
         floor: TINY,
+        ..Default::default()
     })
     .learn(&demos, &ones)
     .unwrap()
@@ -75,6 +78,7 @@ fn q_is_the_residual_scatter_over_nu_plus_p_plus_one() {
         ridge_on_bias: true,
         ridge_relative: false,
         floor: TINY,
+        ..Default::default()
     })
     .learn(&demos, &ones)
     .unwrap()
@@ -100,6 +104,13 @@ fn saved_and_resumed_state_gives_the_one_go_prior() {
     w[2] = vec![1.0; n];
     w[0][3] = 0.0;
     w[1][3] = 0.0;
+    // Weak weights: tiny for every demo at step 5, for the saved demos only at step 6.
+    for (c, wk) in w.iter_mut().enumerate() {
+        wk[5] = 1e-120;
+        if c < 3 {
+            wk[6] = 1e-150;
+        }
+    }
     for structure in [Structure::Full, Structure::PerAxis] {
         let plugin = IncrementalLearnerPlugin::new(IncrementalParams {
             structure,
@@ -118,6 +129,14 @@ fn saved_and_resumed_state_gives_the_one_go_prior() {
             resumed.assimilate(&demos[c], &w[c]).unwrap();
         }
         let again = resumed.prior().unwrap();
+        let weak = |s: usize| {
+            again
+                .report
+                .regularisations
+                .iter()
+                .any(|r| r.step == Some(s) && r.what == clamp_prior::report::what::WEAK)
+        };
+        assert!(weak(5) && !weak(6));
         let (a, b) = (&again.prior, &one_go.prior);
         assert!(rel(a.initial_cov(), b.initial_cov()) < 1e-12);
         for (ta, tb) in a.transitions().iter().zip(b.transitions()) {
