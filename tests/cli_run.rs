@@ -233,3 +233,41 @@ fn a_scene_that_does_not_parse_is_named() {
     );
     assert!(!out.exists());
 }
+
+#[test]
+fn the_resolved_config_reruns_to_the_same_priors() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write(dir.path(), "small.toml", SMALL);
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    assert_eq!(
+        clamp(&["run", &exp, "--out", a.to_str().unwrap()])
+            .status
+            .code(),
+        Some(0)
+    );
+    let resolved = std::fs::read_to_string(a.join("config.toml")).unwrap();
+    assert!(
+        resolved.contains("variance_floor") && resolved.contains("epsilon = 0.3"),
+        "{resolved}"
+    );
+    let o = clamp(&[
+        "run",
+        a.join("config.toml").to_str().unwrap(),
+        "--out",
+        b.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let (ma, mb) = (json(&a.join("metrics.json")), json(&b.join("metrics.json")));
+    for k in 0..2 {
+        assert_eq!(ma["variants"][k]["priors"], mb["variants"][k]["priors"]);
+        assert_eq!(
+            ma["variants"][k]["cases"][0]["metrics"],
+            mb["variants"][k]["cases"][0]["metrics"]
+        );
+    }
+}

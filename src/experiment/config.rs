@@ -146,7 +146,8 @@ pub struct Experiment {
     pub cases: Vec<Case>,
     /// Outputs.
     pub outputs: Outputs,
-    /// The resolved configuration as TOML text (written beside the outputs).
+    /// The resolved configuration as TOML text, every parameter spelled out (written
+    /// beside the outputs as `config.toml`).
     pub resolved: String,
 }
 
@@ -623,7 +624,7 @@ impl Experiment {
                 }
             }
         };
-        Ok(Experiment {
+        let mut exp = Experiment {
             name,
             origin: origin.to_string(),
             base: base.to_path_buf(),
@@ -631,8 +632,10 @@ impl Experiment {
             variants,
             cases,
             outputs,
-            resolved: text.to_string(),
-        })
+            resolved: String::new(),
+        };
+        exp.resolved = super::resolved::resolved_toml(&exp, registry)?;
+        Ok(exp)
     }
 
     /// Read an experiment file.

@@ -10,6 +10,7 @@ mod merge;
 mod metrics;
 mod outputs;
 mod pipeline;
+mod resolved;
 mod run;
 
 pub use body::{build_body, point_radius};
@@ -22,4 +23,5 @@ pub use outputs::{metrics_json, slug, summary_md, write_outputs, METRICS_FORMAT}
 pub use pipeline::{
     preprocessing, run_variant, CaseOutcome, PreparedCase, PriorMetrics, VariantOutcome,
 };
+pub use resolved::resolved_toml;
 pub use run::{run, RunOutcome, Shard};

@@ -1,0 +1,152 @@
+//! The resolved configuration of an experiment, written beside its outputs as
+//! `config.toml`: every variant with every choice spelled out, defaults included, so a run
+//! can be repeated and compared without knowing the defaults of the day.
+
+use super::config::{Case, DataSource, Experiment};
+use super::pipeline::preprocessing;
+use crate::api::registry::{ParamValue, PluginKind, PluginSpec, Registry};
+use crate::api::Result;
+
+fn value(v: &ParamValue) -> toml::Value {
+    match v {
+        ParamValue::Float(x) => toml::Value::Float(*x),
+        ParamValue::Int(i) => toml::Value::Integer(*i),
+        ParamValue::Bool(b) => toml::Value::Boolean(*b),
+        ParamValue::Str(s) => toml::Value::String(s.clone()),
+        ParamValue::FloatList(l) => list(l),
+    }
+}
+
+fn list(l: &[f64]) -> toml::Value {
+    toml::Value::Array(l.iter().map(|x| toml::Value::Float(*x)).collect())
+}
+
+/// A plugin as a table: its name and every parameter with its value (defaults included).
+fn plugin(kind: PluginKind, spec: &PluginSpec, registry: &Registry) -> Result<toml::Value> {
+    let mut t = toml::Table::new();
+    t.insert("name".into(), toml::Value::String(spec.name.clone()));
+    if kind == PluginKind::Body && spec.name == "point" {
+        let r = super::body::point_radius(spec)?;
+        t.insert("radius".into(), toml::Value::Float(r));
+    } else {
+        for (k, v) in registry.check(kind, spec)?.values() {
+            if let Some(v) = v {
+                t.insert((*k).into(), value(v));
+            }
+        }
+    }
+    Ok(toml::Value::Table(t))
+}
+
+fn data(d: &DataSource) -> toml::Table {
+    let mut t = toml::Table::new();
+    let path = |p: &std::path::Path| toml::Value::String(p.display().to_string());
+    match d {
+        DataSource::Scenario { name, seed, demos } => {
+            t.insert("scenario".into(), toml::Value::String(name.clone()));
+            t.insert("seed".into(), toml::Value::Integer(*seed as i64));
+            if let Some(k) = demos {
+                t.insert("demos".into(), toml::Value::Integer(*k as i64));
+            }
+        }
+        DataSource::Manifest(p) => {
+            t.insert("manifest".into(), path(p));
+        }
+        DataSource::Files { files, scene } => {
+            t.insert(
+                "files".into(),
+                toml::Value::Array(files.iter().map(|f| path(f)).collect()),
+            );
+            if let Some(s) = scene {
+                t.insert("scene".into(), path(s));
+            }
+        }
+    }
+    t
+}
+
+fn case(c: &Case, registry: &Registry) -> Result<toml::Value> {
+    let mut t = toml::Table::new();
+    t.insert("name".into(), toml::Value::String(c.name.clone()));
+    if let Some(s) = &c.scene {
+        t.insert("scene".into(), toml::Value::String(s.clone()));
+    }
+    if let Some(s) = &c.start {
+        t.insert("start".into(), list(s));
+    }
+    if let Some(g) = &c.goal {
+        t.insert("goal".into(), list(g));
+    }
+    if !c.via.is_empty() {
+        let via = c
+            .via
+            .iter()
+            .map(|(time, p)| {
+                let mut v = toml::Table::new();
+                v.insert("t".into(), toml::Value::Float(*time));
+                v.insert("position".into(), list(p));
+                toml::Value::Table(v)
+            })
+            .collect();
+        t.insert("via".into(), toml::Value::Array(via));
+    }
+    if !c.events.is_empty() {
+        let events = c
+            .events
+            .iter()
+            .map(|e| plugin(PluginKind::Likelihood, e, registry))
+            .collect::<Result<Vec<_>>>()?;
+        t.insert("events".into(), toml::Value::Array(events));
+    }
+    Ok(toml::Value::Table(t))
+}
+
+/// The resolved configuration of `exp` as TOML text.
+pub fn resolved_toml(exp: &Experiment, registry: &Registry) -> Result<String> {
+    let mut top = toml::Table::new();
+    top.insert("name".into(), toml::Value::String(exp.name.clone()));
+    top.insert("data".into(), toml::Value::Table(data(&exp.data)));
+    let mut variants = Vec::new();
+    for v in &exp.variants {
+        let c = &v.choices;
+        let mut t = toml::Table::new();
+        t.insert("name".into(), toml::Value::String(v.name.clone()));
+        let pre = preprocessing(&c.preprocess, &exp.origin)?;
+        t.insert(
+            "preprocess".into(),
+            toml::Value::try_from(pre).expect("preprocessing options serialise"),
+        );
+        t.insert(
+            "learner".into(),
+            plugin(PluginKind::Learner, &c.learner, registry)?,
+        );
+        t.insert(
+            "weight".into(),
+            plugin(PluginKind::Weight, &c.weight, registry)?,
+        );
+        t.insert(
+            "solver".into(),
+            plugin(PluginKind::Solver, &c.solver, registry)?,
+        );
+        let events = c
+            .events
+            .iter()
+            .map(|e| plugin(PluginKind::Likelihood, e, registry))
+            .collect::<Result<Vec<_>>>()?;
+        t.insert("events".into(), toml::Value::Array(events));
+        t.insert("body".into(), plugin(PluginKind::Body, &c.body, registry)?);
+        variants.push(toml::Value::Table(t));
+    }
+    top.insert("variant".into(), toml::Value::Array(variants));
+    let cases = exp
+        .cases
+        .iter()
+        .map(|c| case(c, registry))
+        .collect::<Result<Vec<_>>>()?;
+    top.insert("case".into(), toml::Value::Array(cases));
+    let body = toml::to_string(&top).expect("a TOML table serialises");
+    Ok(format!(
+        "# The resolved configuration of `{}`: every variant with every parameter, defaults\n# included. Read from {}.\n{body}",
+        exp.name, exp.origin
+    ))
+}

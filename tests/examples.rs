@@ -1,0 +1,28 @@
+//! Every experiment file in `examples/` parses and checks against the registry (plugins,
+//! parameters, keys), so the examples cannot rot.
+
+#[test]
+fn example_experiments_parse() {
+    let registry = clamp::registry().unwrap();
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let mut seen = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let exp = clamp::experiment::Experiment::read(&path, registry)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert!(!exp.cases.is_empty(), "{}: no cases", path.display());
+            seen += 1;
+        }
+    }
+    assert!(seen >= 3, "examples/ holds the experiment files");
+}
+
+#[test]
+fn the_builtin_experiment_is_examples_reaching() {
+    let file = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/reaching.toml"),
+    )
+    .unwrap();
+    assert_eq!(file, clamp::experiment::BUILTIN_REACHING);
+}
