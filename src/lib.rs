@@ -25,6 +25,7 @@ pub use clamp_solvers as solvers;
 pub use clamp_weights as weights;
 
 pub mod experiment;
+pub mod plot;
 pub mod scenario;
 
 /// The registry of every plugin linked into this program: clamp's own and those of any

@@ -1,0 +1,126 @@
+//! The JACO2 arm along a joint-space path: the chain of link origins (forward kinematics)
+//! at every few states, light to dark in time, over the hand's path, in two views.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::{Circle, DrawingArea, DrawingBackend, SeriesLabelPosition};
+use plotters::style::Color;
+
+use super::axes::{captioned, legend, obstacles, path, spatial};
+use super::render::{write_figure, Drawn, Figure};
+use super::style::{fade, font, palette, DEMO_GREY, TITLE};
+use super::view::{bounds, View, P2};
+use crate::api::nalgebra::Vector3;
+use crate::api::{Error, Result, Scene};
+use crate::jaco2::{jaco2, Pose};
+
+/// Plot the JACO2 at states `0, every, 2·every, …` and the last state of `joint_path`
+/// (joint positions `q1..q7` in radians), each as the polyline of its link origins from
+/// the base to the hand, among the scene's obstacles, with the hand's path over all
+/// states; top view beside a side view, into `<stem>.svg` and `<stem>.png`. `every = 0`
+/// is taken as 1.
+pub fn arm(
+    stem: &Path,
+    title: &str,
+    scene: &Scene,
+    joint_path: &[[f64; 7]],
+    every: usize,
+) -> Result<()> {
+    let robot = jaco2();
+    if robot.dof() != 7 {
+        return Err(Error::Numerical(format!(
+            "the JACO2 model has {} joints, expected 7",
+            robot.dof()
+        )));
+    }
+    let mut frames = vec![Pose::identity(); robot.frame_count()];
+    let mut chain = |q: &[f64; 7]| -> Vec<Vector3<f64>> {
+        robot.fk(q, &mut frames);
+        frames.iter().map(|f| f.translation.vector).collect()
+    };
+    let hand: Vec<Vector3<f64>> = joint_path
+        .iter()
+        .map(|q| *chain(q).last().expect("a chain has frames"))
+        .collect();
+    let n = joint_path.len();
+    let mut shown: Vec<usize> = (0..n).step_by(every.max(1)).collect();
+    if n > 0 && shown.last() != Some(&(n - 1)) {
+        shown.push(n - 1);
+    }
+    let arms = shown.iter().map(|&i| (i, chain(&joint_path[i]))).collect();
+    write_figure(
+        stem,
+        &Arm {
+            title,
+            scene,
+            hand,
+            arms,
+            states: n,
+        },
+    )
+}
+
+struct Arm<'a> {
+    title: &'a str,
+    scene: &'a Scene,
+    /// Hand position at every state.
+    hand: Vec<Vector3<f64>>,
+    /// State index and link origins (base to hand) of each arm drawn.
+    arms: Vec<(usize, Vec<Vector3<f64>>)>,
+    states: usize,
+}
+
+impl Figure for Arm<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn<DB> {
+        let body = root.titled(self.title, font(TITLE))?;
+        let mut all = self.hand.clone();
+        all.extend(self.arms.iter().flat_map(|a| a.1.iter().copied()));
+        let views = View::pair(&all, false);
+        let last = self.states.saturating_sub(1).max(1) as f64;
+        for (v, (area, view)) in body
+            .split_evenly((1, views.len()))
+            .iter()
+            .zip(&views)
+            .enumerate()
+        {
+            let project =
+                |ps: &[Vector3<f64>]| -> Vec<P2> { ps.iter().map(|p| view.project(p)).collect() };
+            let b = bounds(view, project(&all), self.scene);
+            let area = captioned(area, view.name)?;
+            let mut chart = spatial(&area, view, b)?;
+            obstacles(&mut chart, view, self.scene)?;
+            let first = v == 0;
+            path(
+                &mut chart,
+                project(&self.hand),
+                DEMO_GREY.stroke_width(2),
+                first.then_some("hand path"),
+            )?;
+            for (k, (i, links)) in self.arms.iter().enumerate() {
+                let colour = fade(palette(0), *i as f64 / last);
+                let pts = project(links);
+                let label = if !first {
+                    None
+                } else if k == 0 {
+                    Some(format!("arm at state {}", i + 1))
+                } else if k + 1 == self.arms.len() {
+                    Some(format!("arm at state {} (last)", i + 1))
+                } else {
+                    None
+                };
+                path(
+                    &mut chart,
+                    pts.clone(),
+                    colour.stroke_width(3),
+                    label.as_deref(),
+                )?;
+                chart.draw_series(pts.iter().map(|p| Circle::new(*p, 3, colour.filled())))?;
+            }
+            if first {
+                legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+            }
+        }
+        Ok(())
+    }
+}
