@@ -18,7 +18,7 @@ pub const START: [f64; 3] = [0.45, -0.25, 0.05];
 const HUMAN_MARGIN: f64 = 0.06;
 
 /// Height (m) of the small lift a person makes even on a clear table.
-const NATURAL_LIFT: f64 = 0.06;
+const NATURAL_LIFT: f64 = 0.055;
 
 /// Generate `influenced` demos over the obstacle followed by `clean` demos without it.
 /// Rooms: `cluttered` (with the obstacle) and `clean`.
