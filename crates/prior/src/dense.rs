@@ -8,65 +8,92 @@ use clamp_api::nalgebra::DMatrix;
 /// partly overwritten) when a pivot is not positive and finite.
 pub fn cholesky_in_place(a: &mut DMatrix<f64>) -> bool {
     let n = a.nrows();
+    cholesky_slice(a.as_mut_slice(), n)
+}
+
+/// [`cholesky_in_place`] on a column-major `n × n` slice. Left-looking by columns, so
+/// every inner loop runs down a contiguous column.
+pub fn cholesky_slice(a: &mut [f64], n: usize) -> bool {
+    debug_assert_eq!(a.len(), n * n);
     for j in 0..n {
-        let mut d = a[(j, j)];
+        let (done, rest) = a.split_at_mut(j * n);
+        let col = &mut rest[..n];
         for k in 0..j {
-            d -= a[(j, k)] * a[(j, k)];
+            let ck = &done[k * n..(k + 1) * n];
+            let f = ck[j];
+            for (ci, &lk) in col[j..].iter_mut().zip(&ck[j..]) {
+                *ci -= f * lk;
+            }
         }
+        let d = col[j];
         if !(d > 0.0 && d.is_finite()) {
             return false;
         }
         let d = d.sqrt();
-        a[(j, j)] = d;
-        for i in j + 1..n {
-            let mut s = a[(i, j)];
-            for k in 0..j {
-                s -= a[(i, k)] * a[(j, k)];
-            }
-            a[(i, j)] = s / d;
+        col[j] = d;
+        for ci in &mut col[j + 1..] {
+            *ci /= d;
         }
-        for i in 0..j {
-            a[(i, j)] = 0.0;
+        for ci in &mut col[..j] {
+            *ci = 0.0;
         }
     }
     true
 }
 
-/// Solve `L Lᵀ X = B` in place (`B` is `n × r`), `L` lower triangular.
-pub fn solve_in_place(l: &DMatrix<f64>, b: &mut DMatrix<f64>) {
-    let n = l.nrows();
-    for c in 0..b.ncols() {
-        for i in 0..n {
-            let mut s = b[(i, c)];
-            for k in 0..i {
-                s -= l[(i, k)] * b[(k, c)];
-            }
-            b[(i, c)] = s / l[(i, i)];
-        }
-        for i in (0..n).rev() {
-            let mut s = b[(i, c)];
-            for k in i + 1..n {
-                s -= l[(k, i)] * b[(k, c)];
-            }
-            b[(i, c)] = s / l[(i, i)];
+/// Solve `L z = b` in place (`b` of length `n`), `L` lower triangular, column-major.
+pub fn forward_in_place(l: &[f64], n: usize, b: &mut [f64]) {
+    for k in 0..n {
+        let col = &l[k * n..(k + 1) * n];
+        let bk = b[k] / col[k];
+        b[k] = bk;
+        for (bi, &lik) in b[k + 1..n].iter_mut().zip(&col[k + 1..]) {
+            *bi -= lik * bk;
         }
     }
 }
 
+/// Solve `Lᵀ x = z` in place (`z` of length `n`), `L` lower triangular, column-major.
+pub fn backward_in_place(l: &[f64], n: usize, z: &mut [f64]) {
+    for i in (0..n).rev() {
+        let col = &l[i * n..(i + 1) * n];
+        let mut s = z[i];
+        for (&lki, &xk) in col[i + 1..].iter().zip(&z[i + 1..n]) {
+            s -= lki * xk;
+        }
+        z[i] = s / col[i];
+    }
+}
+
+/// Solve `L Lᵀ X = B` in place (`B` is `n × r`), `L` lower triangular.
+pub fn solve_in_place(l: &DMatrix<f64>, b: &mut DMatrix<f64>) {
+    let n = l.nrows();
+    let ls = l.as_slice();
+    for col in b.as_mut_slice().chunks_exact_mut(n) {
+        forward_in_place(ls, n, col);
+        backward_in_place(ls, n, col);
+    }
+}
+
 /// Replace the factor `L` of `R = L Lᵀ` by the factor of `R + x xᵀ` (stable rotations);
-/// `x` is used as scratch.
+/// `x` is used as scratch. The rotation radius is `√(L_kk² + x_k²)` (not `hypot`: entries
+/// beyond `1e150` would overflow, far outside any data this learns from).
 pub fn rank_one_update(l: &mut DMatrix<f64>, x: &mut [f64]) {
     let n = l.nrows();
+    let ls = l.as_mut_slice();
     for k in 0..n {
-        let lkk = l[(k, k)];
-        let r = lkk.hypot(x[k]);
+        let col = &mut ls[k * n..(k + 1) * n];
+        let lkk = col[k];
+        let xk = x[k];
+        let r = (lkk * lkk + xk * xk).sqrt();
         let c = r / lkk;
-        let s = x[k] / lkk;
-        l[(k, k)] = r;
-        for i in k + 1..n {
-            let lik = (l[(i, k)] + s * x[i]) / c;
-            l[(i, k)] = lik;
-            x[i] = c * x[i] - s * lik;
+        let s = xk / lkk;
+        let inv_c = 1.0 / c;
+        col[k] = r;
+        for (lik, xi) in col[k + 1..].iter_mut().zip(&mut x[k + 1..n]) {
+            let v = (*lik + s * *xi) * inv_c;
+            *lik = v;
+            *xi = c * *xi - s * v;
         }
     }
 }

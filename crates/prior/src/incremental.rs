@@ -255,7 +255,7 @@ impl IncrementalLearner for Incremental {
                 if let Some(a) = apply_floor(&mut q, &f) {
                     report.add(Some(i), what::FLOOR_Q, a);
                 }
-                scatter_block(&mut tr, idx, &post_b.m, &q);
+                scatter_block(&mut tr, idx, &post_b.mean(), &q);
             }
             transitions.push(tr);
         }

@@ -1,47 +1,46 @@
 //! One matrix-normal inverse-Wishart posterior `(M, R, V, ν)` over the dynamics of one
 //! block at one step (paper §IV-B), updated one weighted pair `(x̃, x⁺)` at a time.
 //!
-//! The updates of DESIGN.md, computed stably:
+//! The updates of DESIGN.md, computed stably and in `O(q²)` per pair (`q` inputs):
 //!
 //! - `Rᵏ = w x̃ x̃ᵀ + Rᵏ⁻¹` is kept as its Cholesky factor `L` and updated by a rank-one
 //!   update (never an explicit inverse, so `R⁰ = I/α` with `α = 1e10` is harmless);
 //! - `Mᵏ = (w x⁺ x̃ᵀ + Mᵏ⁻¹Rᵏ⁻¹)(Rᵏ)⁻¹`: the product `Mᵏ⁻¹Rᵏ⁻¹` equals the running sum
-//!   `P = Σ w x⁺ x̃ᵀ` (since `M⁰ = 0`), which is kept exactly, and `Mᵏ` solves
-//!   `Mᵏ L Lᵀ = P` — the batch normal equations with `λ = 1/α`;
-//! - `Vᵏ = Vᵏ⁻¹ + w (x⁺ − Mᵏx̃)(x⁺ − Mᵏx̃)ᵀ + (Mᵏ − Mᵏ⁻¹) Rᵏ⁻¹ (Mᵏ − Mᵏ⁻¹)ᵀ`, the last
-//!   term as `B Bᵀ` with `B = (Mᵏ − Mᵏ⁻¹) Lᵏ⁻¹`, so `V` only ever grows by PSD terms;
+//!   `P = Σ w x⁺ x̃ᵀ` (since `M⁰ = 0`), which is kept exactly; `M` itself is never stored
+//!   but solved from `M L Lᵀ = P` when it is needed ([`Mniw::mean`]) — the batch normal
+//!   equations with `λ = 1/α`;
+//! - `Vᵏ = Vᵏ⁻¹ + w (x⁺ − Mᵏx̃)(x⁺ − Mᵏx̃)ᵀ + (Mᵏ − Mᵏ⁻¹) Rᵏ⁻¹ (Mᵏ − Mᵏ⁻¹)ᵀ`. With
+//!   `c = x̃ᵀ(Rᵏ⁻¹)⁻¹x̃ = ‖L⁻¹x̃‖²` and the predictive residual `e = x⁺ − Mᵏ⁻¹x̃`, the
+//!   normal equations give `Mᵏ − Mᵏ⁻¹ = w e x̃ᵀ(Rᵏ)⁻¹` and `x⁺ − Mᵏx̃ = e / (1 + w c)`, so
+//!   the two terms add up to the rank-one `w/(1 + w c) · e eᵀ`, which is what is added
+//!   (`V` only ever grows by PSD terms, and `Mᵏ⁻¹x̃ = P (Rᵏ⁻¹)⁻¹ x̃` needs one solve with
+//!   one right-hand side instead of `p`);
 //! - `νᵏ = νᵏ⁻¹ + 1`.
 //!
 //! The estimate is `Φ̃ = M`, `Q = V / (ν + p + 1)` for a block of `p` coordinates (the mode
 //! of the inverse Wishart of a `p × p` matrix; `p = D` for the full structure).
 
-#![allow(clippy::needless_range_loop)] // index loops read best in these kernels
-
 use clamp_api::nalgebra::DMatrix;
 
-use crate::dense::{rank_one_update, solve_in_place};
+use crate::dense::{backward_in_place, forward_in_place, rank_one_update, solve_in_place};
 
 /// The posterior of one block (`p` outputs, `q = p + 1` inputs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mniw {
     /// Cholesky factor `L` of `R` (`q × q`, lower).
     pub l: DMatrix<f64>,
-    /// `P = Σ w x⁺ x̃ᵀ` (`p × q`).
+    /// `P = Σ w x⁺ x̃ᵀ = M R` (`p × q`).
     pub p: DMatrix<f64>,
-    /// Mean `M` (`p × q`).
-    pub m: DMatrix<f64>,
     /// Scale `V` (`p × p`).
     pub v: DMatrix<f64>,
     /// Degrees of freedom `ν`.
     pub nu: f64,
 }
 
-/// Scratch buffers for [`Mniw::assimilate`], reused across calls.
+/// Scratch buffers for [`Mniw::assimilate`], reused across calls (no allocation there).
 #[derive(Debug, Clone)]
 pub struct MniwScratch {
-    l_old: DMatrix<f64>,
-    mt: DMatrix<f64>,
-    b: DMatrix<f64>,
+    k: Vec<f64>,
     x: Vec<f64>,
     e: Vec<f64>,
 }
@@ -51,9 +50,7 @@ impl MniwScratch {
     pub fn new(p: usize) -> Self {
         let q = p + 1;
         MniwScratch {
-            l_old: DMatrix::zeros(q, q),
-            mt: DMatrix::zeros(q, p),
-            b: DMatrix::zeros(p, q),
+            k: vec![0.0; q],
             x: vec![0.0; q],
             e: vec![0.0; p],
         }
@@ -67,7 +64,6 @@ impl Mniw {
         Mniw {
             l: DMatrix::identity(q, q) / alpha.sqrt(),
             p: DMatrix::zeros(p, q),
-            m: DMatrix::zeros(p, q),
             v: DMatrix::identity(p, p) / beta,
             nu: 1.0 / beta,
         }
@@ -85,52 +81,45 @@ impl Mniw {
             return;
         }
         let (p, q) = (self.outputs(), xt.len());
-        s.l_old.copy_from(&self.l);
+        // k = (Rᵏ⁻¹)⁻¹ x̃ through z = L⁻¹ x̃, c = ‖z‖² ≥ 0.
+        let k = &mut s.k[..q];
+        k.copy_from_slice(xt);
+        let l = self.l.as_slice();
+        forward_in_place(l, q, k);
+        let c: f64 = k.iter().map(|z| z * z).sum();
+        backward_in_place(l, q, k);
+        // e = y − P k (P is p × q column-major).
+        let e = &mut s.e[..p];
+        e.copy_from_slice(y);
+        for (pc, &kc) in self.p.as_slice().chunks_exact(p).zip(k.iter()) {
+            for (er, &prc) in e.iter_mut().zip(pc) {
+                *er -= prc * kc;
+            }
+        }
+        let g = w / (1.0 + w * c);
+        for (vb, &eb) in self.v.as_mut_slice().chunks_exact_mut(p).zip(e.iter()) {
+            for (vab, &ea) in vb.iter_mut().zip(e.iter()) {
+                *vab += g * (ea * eb);
+            }
+        }
         let sw = w.sqrt();
         for (a, v) in s.x.iter_mut().zip(xt) {
             *a = sw * v;
         }
         rank_one_update(&mut self.l, &mut s.x);
-        for c in 0..q {
-            for r in 0..p {
-                self.p[(r, c)] += w * y[r] * xt[c];
+        for (pc, &xc) in self.p.as_mut_slice().chunks_exact_mut(p).zip(xt) {
+            let wx = w * xc;
+            for (prc, &yr) in pc.iter_mut().zip(y) {
+                *prc += wx * yr;
             }
         }
-        s.mt.tr_copy_from(&self.p);
-        solve_in_place(&self.l, &mut s.mt);
-        // B = (Mᵏ − Mᵏ⁻¹) Lᵏ⁻¹, then M ← Mᵏ.
-        for r in 0..p {
-            for c in 0..q {
-                let mut acc = 0.0;
-                for k in c..q {
-                    acc += (s.mt[(k, r)] - self.m[(r, k)]) * s.l_old[(k, c)];
-                }
-                s.b[(r, c)] = acc;
-            }
-        }
-        for r in 0..p {
-            for c in 0..q {
-                self.m[(r, c)] = s.mt[(c, r)];
-            }
-            let mut e = y[r];
-            for c in 0..q {
-                e -= self.m[(r, c)] * xt[c];
-            }
-            s.e[r] = e;
-        }
-        for a in 0..p {
-            for b in 0..=a {
-                let mut bb = 0.0;
-                for c in 0..q {
-                    bb += s.b[(a, c)] * s.b[(b, c)];
-                }
-                let add = w * s.e[a] * s.e[b] + bb;
-                self.v[(a, b)] += add;
-                if a != b {
-                    self.v[(b, a)] += add;
-                }
-            }
-        }
+    }
+
+    /// The mean `M` (`p × q`), solved from `M L Lᵀ = P`.
+    pub fn mean(&self) -> DMatrix<f64> {
+        let mut mt = self.p.transpose();
+        solve_in_place(&self.l, &mut mt);
+        mt.transpose()
     }
 
     /// `Q = V / (ν + p + 1)`.
@@ -174,7 +163,7 @@ mod tests {
             r = r_new;
             m = m_new;
         }
-        assert!((&post.m - &m).amax() < 1e-12);
+        assert!((&post.mean() - &m).amax() < 1e-12);
         assert!((&post.v - &v).amax() < 1e-12);
         assert!((&post.l * post.l.transpose() - &r).amax() < 1e-12);
         assert_eq!(post.nu, 1.0 / beta + 6.0);

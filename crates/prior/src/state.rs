@@ -16,7 +16,9 @@
 //! fallback needs, so it resumes; its priors may then fall back at steps whose weights are
 //! tiny but not all zero, where the learner that wrote it did not).
 //!
-//! Matrices are row-major nested arrays; `l` is the Cholesky factor of `R`. Numbers are
+//! Matrices are row-major nested arrays; `l` is the Cholesky factor of `R`; `m` is the
+//! mean `M = P R⁻¹`, written for readers and only shape-checked on reading (the learner
+//! solves it from `p` and `l`). Numbers are
 //! written in shortest round-trip form, so a resumed learner continues exactly where the
 //! saved one stopped. `pipeline` is opaque to the learner: the command line keeps its
 //! preprocessing, weight and reference demo there.
@@ -99,7 +101,7 @@ fn mniw_file(m: &Mniw) -> MniwFile {
     MniwFile {
         l: rows(&m.l),
         p: rows(&m.p),
-        m: rows(&m.m),
+        m: rows(&m.mean()),
         v: rows(&m.v),
         nu: m.nu,
     }
@@ -172,10 +174,11 @@ fn mniw_from(f: &MniwFile, p: usize, origin: &str, field: &str) -> Result<Mniw> 
             "expected a lower-triangular Cholesky factor with a positive diagonal",
         ));
     }
+    // `m` is written for readers; the learner solves it from `p` and `l` (checked only).
+    sized(&f.m, p, q, origin, &format!("{field}.m"))?;
     Ok(Mniw {
         l,
         p: sized(&f.p, p, q, origin, &format!("{field}.p"))?,
-        m: sized(&f.m, p, q, origin, &format!("{field}.m"))?,
         v: sized(&f.v, p, p, origin, &format!("{field}.v"))?,
         nu: f.nu,
     })

@@ -60,39 +60,41 @@ fn q_is_the_residual_scatter_over_nu_plus_p_plus_one() {
     let (k, d, n) = (9, 2, 4);
     let demos = random_demos(k, d, n, 8);
     let ones = vec![vec![1.0; n]; k];
-    let (alpha, beta) = (1e3, 1e2);
     let structure = Structure::Full;
-    let inc = IncrementalLearnerPlugin::new(IncrementalParams {
-        alpha,
-        beta,
-        structure,
-        floor: TINY,
-        ..Default::default()
-    })
-    .learn(&demos, &ones)
-    .unwrap()
-    .prior;
-    let bat = BatchLearner::new(BatchParams {
-        lambda: 1.0 / alpha,
-        structure,
-        ridge_on_bias: true,
-        ridge_relative: false,
-        floor: TINY,
-        ..Default::default()
-    })
-    .learn(&demos, &ones)
-    .unwrap()
-    .prior;
-    let p = 2 * d;
-    for (a, b) in inc.transitions().iter().zip(bat.transitions()) {
-        let mut m = DMatrix::zeros(p, p + 1);
-        m.column_mut(0).copy_from(&b.u);
-        m.columns_mut(1, p).copy_from(&b.phi);
-        let v = DMatrix::<f64>::identity(p, p) / beta
-            + &b.q * (k as f64 - 1.0)
-            + &m * m.transpose() / alpha;
-        let want = v / (k as f64 + 1.0 / beta + p as f64 + 1.0);
-        assert!(rel(&a.q, &want) < 1e-10, "{:e}", rel(&a.q, &want));
+    // The paper's α = 1e10 too: R⁰ is then 1e10 times smaller than the data's R.
+    for (alpha, beta) in [(1e3, 1e2), (1e10, 1e2)] {
+        let inc = IncrementalLearnerPlugin::new(IncrementalParams {
+            alpha,
+            beta,
+            structure,
+            floor: TINY,
+            ..Default::default()
+        })
+        .learn(&demos, &ones)
+        .unwrap()
+        .prior;
+        let bat = BatchLearner::new(BatchParams {
+            lambda: 1.0 / alpha,
+            structure,
+            ridge_on_bias: true,
+            ridge_relative: false,
+            floor: TINY,
+            ..Default::default()
+        })
+        .learn(&demos, &ones)
+        .unwrap()
+        .prior;
+        let p = 2 * d;
+        for (a, b) in inc.transitions().iter().zip(bat.transitions()) {
+            let mut m = DMatrix::zeros(p, p + 1);
+            m.column_mut(0).copy_from(&b.u);
+            m.columns_mut(1, p).copy_from(&b.phi);
+            let v = DMatrix::<f64>::identity(p, p) / beta
+                + &b.q * (k as f64 - 1.0)
+                + &m * m.transpose() / alpha;
+            let want = v / (k as f64 + 1.0 / beta + p as f64 + 1.0);
+            assert!(rel(&a.q, &want) < 1e-10, "{:e}", rel(&a.q, &want));
+        }
     }
 }
 
