@@ -12,9 +12,9 @@ use plotters::style::{Color, RGBColor, ShapeStyle};
 
 use super::render::Drawn;
 use super::style::{
-    font, obstacle_fill, weight_colour, CAPTION, GOAL, LABEL, OBSTACLE_EDGE, START,
+    fade, font, obstacle_fill, weight_colour, CAPTION, GOAL, LABEL, OBSTACLE_EDGE, START,
 };
-use super::view::{Bounds, View, P2};
+use super::view::{convex_hull, Bounds, View, P2};
 use crate::api::Scene;
 
 /// A 2-D chart with `f64` axes.
@@ -142,6 +142,37 @@ pub(crate) fn path<'a, DB: DrawingBackend + 'a>(
     if let Some(label) = label {
         anno.label(label)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
+    }
+    Ok(())
+}
+
+/// A ±1σ tube: the convex hulls of consecutive states' ellipses (so the tube has no
+/// gaps where the mean moves more than σ along itself between states), in an opaque tint
+/// of `colour` (so the overlaps do not darken), with a legend entry when `label` is given.
+pub(crate) fn tube<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    ellipses: &[Vec<P2>],
+    colour: RGBColor,
+    label: Option<&str>,
+) -> Drawn<DB> {
+    let tint = fade(colour, 0.1);
+    let pieces: Vec<Vec<P2>> = if ellipses.len() == 1 {
+        vec![convex_hull(ellipses[0].clone())]
+    } else {
+        ellipses
+            .windows(2)
+            .map(|w| convex_hull(w[0].iter().chain(&w[1]).copied().collect()))
+            .collect()
+    };
+    let anno = chart.draw_series(
+        pieces
+            .into_iter()
+            .filter(|p| p.len() >= 3)
+            .map(|p| Polygon::new(p, tint.filled())),
+    )?;
+    if let Some(label) = label {
+        anno.label(label)
+            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 22, y + 6)], tint.filled()));
     }
     Ok(())
 }

@@ -4,10 +4,10 @@
 use std::path::Path;
 
 use plotters::coord::Shift;
-use plotters::prelude::{DrawingArea, DrawingBackend, Polygon};
+use plotters::prelude::{DrawingArea, DrawingBackend};
 use plotters::style::Color;
 
-use super::axes::{captioned, obstacles, path, spatial};
+use super::axes::{captioned, obstacles, path, spatial, tube};
 use super::render::{write_figure, Drawn, Figure};
 use super::style::{font, palette, TITLE};
 use super::tube::Spread;
@@ -74,7 +74,7 @@ impl Figure for Incremental<'_> {
         let view = &self.view;
         let tubes: Vec<_> = self.spreads.iter().map(|s| s.tube(view)).collect();
         let mut b = Bounds::empty();
-        b.include_all(tubes.iter().flat_map(|t| t.1.iter().copied()));
+        b.include_all(tubes.iter().flat_map(|t| t.1.iter().flatten().copied()));
         for k in 0..self.spreads.len() {
             for o in self.scene(k).map_or(&[][..], |s| s.obstacles()) {
                 b.include_all(view.outline(o));
@@ -84,14 +84,11 @@ impl Figure for Incremental<'_> {
         let (rows, cols) = grid(self.spreads.len());
         let panels = body.split_evenly((rows, cols));
         let empty = Scene::empty();
-        for (k, ((mean, band), area)) in tubes.iter().zip(&panels).enumerate() {
+        for (k, ((mean, ellipses), area)) in tubes.iter().zip(&panels).enumerate() {
             let area = captioned(area, &format!("after demo {}", k + 1))?;
             let mut chart = spatial(&area, view, b)?;
+            tube(&mut chart, ellipses, palette(0), None)?;
             obstacles(&mut chart, view, self.scene(k).unwrap_or(&empty))?;
-            chart.draw_series(std::iter::once(Polygon::new(
-                band.clone(),
-                palette(0).mix(0.25).filled(),
-            )))?;
             path(&mut chart, mean.clone(), palette(0).stroke_width(2), None)?;
         }
         if self.spreads.is_empty() {

@@ -1,13 +1,14 @@
-//! Priors side by side as mean ± 1σ tubes over the demonstrations (paper Fig. 4):
+//! Priors side by side as mean ± 1σ tubes over the demonstrations (paper Fig. 4), the
+//! tube the union of every state's 1σ ellipse:
 //! one column per prior (e.g. weighted, unweighted), a row per view.
 
 use std::path::Path;
 
 use plotters::coord::Shift;
-use plotters::prelude::{DrawingArea, DrawingBackend, Polygon, Rectangle, SeriesLabelPosition};
+use plotters::prelude::{DrawingArea, DrawingBackend, SeriesLabelPosition};
 use plotters::style::Color;
 
-use super::axes::{captioned, legend, obstacles, path, spatial};
+use super::axes::{captioned, legend, obstacles, path, spatial, tube};
 use super::demos::{planar, positions};
 use super::render::{write_figure, Drawn, Figure};
 use super::style::{font, palette, DEMO_GREY, TITLE};
@@ -15,8 +16,8 @@ use super::tube::Spread;
 use super::view::{bounds, View, P2};
 use crate::api::{GaussMarkovPrior, Result, Scene, Trajectory};
 
-/// Plot each named prior's mean rollout with its ±1σ tube (σ across the mean path, from
-/// the rolled-out position covariance), over the `demos` in light grey and the scene's
+/// Plot each named prior's mean rollout with its ±1σ tube (the union of the 1σ ellipses
+/// of every state's rolled-out position covariance, projected into the view), over the `demos` in light grey and the scene's
 /// obstacles, into `<stem>.svg` and `<stem>.png`. Priors are columns, the top and side
 /// views rows (only the top view for 2-D data); every panel of a row has the same axes.
 pub fn priors(
@@ -66,14 +67,14 @@ impl Figure for Priors<'_> {
                 .iter()
                 .map(|t| positions(t).iter().map(|p| view.project(p)).collect())
                 .collect();
-            let tubes: Vec<(Vec<P2>, Vec<P2>)> =
+            let tubes: Vec<(Vec<P2>, Vec<Vec<P2>>)> =
                 self.spreads.iter().map(|s| s.1.tube(view)).collect();
             let b = bounds(
                 view,
                 demos
                     .iter()
                     .flatten()
-                    .chain(tubes.iter().flat_map(|t| t.1.iter()))
+                    .chain(tubes.iter().flat_map(|t| t.1.iter().flatten()))
                     .copied(),
                 self.scene,
             );
@@ -82,24 +83,18 @@ impl Figure for Priors<'_> {
                 let name = self.spreads.get(c).map_or("no prior", |s| s.0);
                 let area = captioned(area, &format!("{name} — {}", view.name))?;
                 let mut chart = spatial(&area, view, b)?;
-                obstacles(&mut chart, view, self.scene)?;
                 // One legend, in the first panel.
                 let first = r == 0 && c == 0;
+                let colour = palette(c);
+                if let Some((_, ellipses)) = tubes.get(c) {
+                    tube(&mut chart, ellipses, colour, first.then_some("±1σ"))?;
+                }
+                obstacles(&mut chart, view, self.scene)?;
                 for (k, d) in demos.iter().enumerate() {
                     let label = (first && k == 0).then_some("demonstrations");
                     path(&mut chart, d.clone(), DEMO_GREY.stroke_width(1), label)?;
                 }
-                if let Some((mean, band)) = tubes.get(c) {
-                    let colour = palette(c);
-                    let anno = chart.draw_series(std::iter::once(Polygon::new(
-                        band.clone(),
-                        colour.mix(0.25).filled(),
-                    )))?;
-                    if first {
-                        anno.label("±1σ").legend(move |(x, y)| {
-                            Rectangle::new([(x, y - 6), (x + 22, y + 6)], colour.mix(0.25).filled())
-                        });
-                    }
+                if let Some((mean, _)) = tubes.get(c) {
                     let label = first.then_some("mean");
                     path(&mut chart, mean.clone(), colour.stroke_width(3), label)?;
                 }

@@ -46,53 +46,41 @@ impl Spread {
         }
     }
 
-    /// The projected mean path and the ±1σ band around it as one closed polygon (the
-    /// upper side forward, the lower side back).
-    pub fn tube(&self, view: &View) -> (Vec<P2>, Vec<P2>) {
+    /// The projected mean path, and the 1σ ellipse of the projected position
+    /// covariance of every state (their union is the ±1σ tube), each sampled at
+    /// `ELLIPSE` points.
+    pub fn tube(&self, view: &View) -> (Vec<P2>, Vec<Vec<P2>>) {
         let mean: Vec<P2> = self.mean.iter().map(|p| view.project(p)).collect();
-        let normals = normals(&mean);
-        let mut upper = Vec::with_capacity(mean.len());
-        let mut lower = Vec::with_capacity(mean.len());
-        for ((m, n), c) in mean.iter().zip(&normals).zip(&self.cov) {
-            let [sxx, sxy, syy] = view.project_cov(c);
-            let var = n.0 * n.0 * sxx + 2.0 * n.0 * n.1 * sxy + n.1 * n.1 * syy;
-            let s = if var.is_finite() {
-                var.max(0.0).sqrt()
-            } else {
-                0.0
-            };
-            upper.push((m.0 + s * n.0, m.1 + s * n.1));
-            lower.push((m.0 - s * n.0, m.1 - s * n.1));
-        }
-        lower.reverse();
-        upper.extend(lower);
-        (mean, upper)
+        let ellipses = mean
+            .iter()
+            .zip(&self.cov)
+            .map(|(m, c)| ellipse(*m, view.project_cov(c)))
+            .collect();
+        (mean, ellipses)
     }
 }
 
-/// Unit normals of a polyline from central differences; where the path does not move,
-/// the nearest defined normal, and `(0, 1)` for a path that never moves.
-fn normals(points: &[P2]) -> Vec<P2> {
-    let n = points.len();
-    let mut out: Vec<Option<P2>> = (0..n)
-        .map(|i| {
-            let (a, b) = (points[i.saturating_sub(1)], points[(i + 1).min(n - 1)]);
-            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-            let len = dx.hypot(dy);
-            (len > 1e-12 && len.is_finite()).then(|| (-dy / len, dx / len))
+/// Points on an ellipse.
+const ELLIPSE: usize = 32;
+
+/// The 1σ ellipse about `m` of the 2×2 covariance `[sxx, sxy, syy]`: `m + L·(cos t,
+/// sin t)` with `L Lᵀ` the covariance (Cholesky; a non-positive or non-finite variance
+/// counts as 0).
+fn ellipse(m: P2, [sxx, sxy, syy]: [f64; 3]) -> Vec<P2> {
+    let ok = |v: f64| if v.is_finite() { v.max(0.0) } else { 0.0 };
+    let a = ok(sxx).sqrt();
+    let b = if a > 1e-300 && sxy.is_finite() {
+        sxy / a
+    } else {
+        0.0
+    };
+    let c = ok(ok(syy) - b * b).sqrt();
+    (0..ELLIPSE)
+        .map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / ELLIPSE as f64;
+            (m.0 + a * t.cos(), m.1 + b * t.cos() + c * t.sin())
         })
-        .collect();
-    for i in 1..n {
-        if out[i].is_none() {
-            out[i] = out[i - 1];
-        }
-    }
-    for i in (0..n.saturating_sub(1)).rev() {
-        if out[i].is_none() {
-            out[i] = out[i + 1];
-        }
-    }
-    out.into_iter().map(|o| o.unwrap_or((0.0, 1.0))).collect()
+        .collect()
 }
 
 #[cfg(test)]
@@ -110,32 +98,53 @@ mod tests {
     }
 
     #[test]
-    fn tube_of_a_straight_path_is_sigma_wide_across_it() {
+    fn ellipses_have_the_projected_sigmas() {
         let mut c = DMatrix::zeros(6, 6);
-        c[(0, 0)] = 9.0; // along the path: does not widen the band
+        c[(0, 0)] = 9.0; // σ_x = 3
         c[(1, 1)] = 0.04; // σ_y = 0.2
         c[(2, 2)] = 0.25; // σ_z = 0.5
         let s = Spread::from_rollout(&straight(c), 3);
-        let (mean, band) = s.tube(&View::top());
-        assert_eq!(mean.len(), 5);
-        assert_eq!(band.len(), 10);
-        for (i, p) in band.iter().take(5).enumerate() {
-            assert!((p.0 - i as f64).abs() < 1e-12 && (p.1 - 0.2).abs() < 1e-12);
-        }
-        assert!((band[5].1 + 0.2).abs() < 1e-12 && (band[5].0 - 4.0).abs() < 1e-12);
-        let (_, band) = s.tube(&View::side(false));
-        assert!((band[0].1 - 1.0).abs() < 1e-12);
+        let (mean, ellipses) = s.tube(&View::top());
+        assert_eq!((mean.len(), ellipses.len()), (5, 5));
+        let e = &ellipses[2];
+        let (xs, ys): (Vec<f64>, Vec<f64>) = e.iter().copied().unzip();
+        let max = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        assert!((max(&xs) - (2.0 + 3.0)).abs() < 1e-12);
+        assert!((max(&ys) - 0.2).abs() < 0.2 * (1.0 - (std::f64::consts::PI / 16.0).cos()) + 1e-12);
+        let (_, side) = s.tube(&View::side(false));
+        assert!(
+            (side[0]
+                .iter()
+                .map(|p| p.1)
+                .fold(f64::NEG_INFINITY, f64::max)
+                - 1.0)
+                .abs()
+                < 0.02
+        );
     }
 
     #[test]
-    fn a_path_that_never_moves_still_gets_a_band() {
-        let r = Rollout {
-            means: vec![DVector::from_vec(vec![1.0, 2.0, 0.0, 0.0]); 3],
-            covs: vec![DMatrix::identity(4, 4) * 0.01; 3],
-        };
-        let (_, band) = Spread::from_rollout(&r, 2).tube(&View::top());
-        assert!(band.iter().all(|p| (p.0 - 1.0).abs() < 1e-12));
-        assert!((band[0].1 - 2.1).abs() < 1e-12);
-        assert!(normals(&[]).is_empty());
+    fn correlated_ellipse_matches_its_covariance() {
+        // Sample covariance of the ellipse points (uniform in t) is half the covariance.
+        let cov = [0.5, 0.3, 0.4];
+        let e = ellipse((1.0, -1.0), cov);
+        let n = e.len() as f64;
+        let sxx: f64 = e.iter().map(|p| (p.0 - 1.0).powi(2)).sum::<f64>() / n;
+        let sxy: f64 = e.iter().map(|p| (p.0 - 1.0) * (p.1 + 1.0)).sum::<f64>() / n;
+        let syy: f64 = e.iter().map(|p| (p.1 + 1.0).powi(2)).sum::<f64>() / n;
+        for (got, want) in [(sxx, cov[0]), (sxy, cov[1]), (syy, cov[2])] {
+            assert!((2.0 * got - want).abs() < 1e-12, "{got} vs {want}");
+        }
+        // Degenerate covariances give a point or a segment, never NaN.
+        for cov in [
+            [0.0; 3],
+            [-1.0, 0.0, 0.0],
+            [f64::NAN, 1.0, 1.0],
+            [0.0, 0.0, 1.0],
+        ] {
+            assert!(ellipse((0.0, 0.0), cov)
+                .iter()
+                .all(|p| p.0.is_finite() && p.1.is_finite()));
+        }
     }
 }
