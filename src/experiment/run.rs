@@ -142,5 +142,8 @@ pub fn run(
         &index,
     );
     write_outputs(out, &exp.resolved, &metrics, &variants)?;
+    if exp.outputs.plots {
+        super::figures::write_figures(out, &exp.name, &data, &variants, &prepared)?;
+    }
     Ok(RunOutcome { variants, metrics })
 }

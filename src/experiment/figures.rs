@@ -1,0 +1,102 @@
+//! The figures of a run (`plots/` in the output folder), in the paper's order: the
+//! demonstrations with their weights (Fig. 3), the priors of the variants side by side
+//! (Fig. 4), the reproductions of every case (Fig. 5), the incremental priors after each
+//! update (Figs. 7–8), and the weights along each demonstration.
+
+use std::path::Path;
+
+use super::data::Data;
+use super::outputs::slug;
+use super::pipeline::{PreparedCase, VariantOutcome};
+use crate::api::{Error, Result, Scene};
+use crate::plot;
+
+fn xyz(v: &[f64]) -> [f64; 3] {
+    let p = crate::api::PointBody::point(v);
+    [p.x, p.y, p.z]
+}
+
+/// Write every figure of a run into `dir/plots`.
+pub fn write_figures(
+    dir: &Path,
+    name: &str,
+    data: &Data,
+    outcomes: &[VariantOutcome],
+    cases: &[PreparedCase<'_>],
+) -> Result<()> {
+    let plots = dir.join("plots");
+    std::fs::create_dir_all(&plots).map_err(|e| Error::io(&plots, &e))?;
+    let empty = Scene::empty();
+    let room = data
+        .demos
+        .first()
+        .and_then(|d| d.scene())
+        .map_or(&empty, |s| s.as_ref());
+    let Some(first) = outcomes.first() else {
+        return Ok(());
+    };
+    // Demonstrations coloured by the weights of the first variant that weighs them.
+    let weighted = outcomes
+        .iter()
+        .find(|v| v.weights.iter().flatten().any(|w| *w < 1.0))
+        .unwrap_or(first);
+    plot::demos(
+        &plots.join("demos"),
+        &format!(
+            "{name}: demonstrations, coloured by weight ({})",
+            weighted.name
+        ),
+        &weighted.trajectories,
+        Some(&weighted.weights),
+        room,
+    )?;
+    let priors: Vec<(&str, &crate::api::GaussMarkovPrior)> = outcomes
+        .iter()
+        .map(|v| (v.name.as_str(), v.priors.last().expect("a prior")))
+        .collect();
+    plot::priors(
+        &plots.join("priors"),
+        &format!("{name}: prior mean ± 1σ"),
+        &priors,
+        room,
+        &first.trajectories,
+    )?;
+    for (k, pc) in cases.iter().enumerate() {
+        let paths: Vec<(&str, &crate::api::Trajectory)> = outcomes
+            .iter()
+            .map(|v| (v.name.as_str(), &v.cases[k].trajectory))
+            .collect();
+        let c = &first.cases[k];
+        plot::reproductions(
+            &plots.join(format!("reproduction_{}", slug(&pc.case.name))),
+            &format!("{name}: {}", pc.case.name),
+            &pc.scene,
+            &paths,
+            Some((xyz(&c.start), xyz(&c.goal))),
+        )?;
+    }
+    for v in outcomes {
+        if v.priors.len() > 1 {
+            let scenes: Vec<&Scene> = data
+                .demos
+                .iter()
+                .map(|d| d.scene().map_or(&empty, |s| s.as_ref()))
+                .collect();
+            plot::incremental(
+                &plots.join(format!("incremental_{}", slug(&v.name))),
+                &format!("{name}: {} prior after each update", v.name),
+                &v.priors,
+                &scenes,
+            )?;
+        }
+        if let Some(t) = v.trajectories.first() {
+            plot::weights(
+                &plots.join(format!("weights_{}", slug(&v.name))),
+                &format!("{name}: weights ({})", v.name),
+                t.times(),
+                &v.weights,
+            )?;
+        }
+    }
+    Ok(())
+}
