@@ -22,6 +22,17 @@ pub fn run(args: Args) -> Result<ExitCode> {
         println!("{text}");
         return Ok(ExitCode::SUCCESS);
     }
+    let name_w = listing.iter().map(|p| p.name.len()).max().unwrap_or(0);
+    let param_w = listing
+        .iter()
+        .flat_map(|p| p.params.iter().map(|q| q.name.len()))
+        .max()
+        .unwrap_or(0);
+    let type_w = listing
+        .iter()
+        .flat_map(|p| p.params.iter().map(|q| q.ty.len()))
+        .max()
+        .unwrap_or(0);
     for kind in PluginKind::ALL {
         let of_kind: Vec<_> = listing.iter().filter(|p| p.kind == kind).collect();
         if of_kind.is_empty() {
@@ -29,10 +40,10 @@ pub fn run(args: Args) -> Result<ExitCode> {
         }
         println!("{kind}:");
         for p in of_kind {
-            println!("  {:<18} {}", p.name, p.summary);
+            println!("  {:<name_w$}  {}", p.name, p.summary);
             for q in &p.params {
                 println!(
-                    "      {:<16} {:<22} default {:<10} {}",
+                    "      {:<param_w$}  {:<type_w$}  default {:<10} {}",
                     q.name, q.ty, q.default, q.doc
                 );
             }
