@@ -9,7 +9,7 @@ use plotters::style::Color;
 
 use super::axes::{captioned, colour_bar, obstacles, path, spatial};
 use super::render::{write_figure, Drawn, Figure};
-use super::style::{font, palette, weight_colour, TITLE};
+use super::style::{font, palette, weight_colour, DEMO_GREY, TITLE};
 use super::view::{bounds, View, P2};
 use crate::api::{PointBody, Result, Scene, Trajectory};
 
@@ -17,8 +17,9 @@ use crate::api::{PointBody, Result, Scene, Trajectory};
 /// top view for 2-D data), into `<stem>.svg` and `<stem>.png`.
 ///
 /// Without `weights` each demo has its own colour. With `weights` (`weights[k][i]` the
-/// weight of state `i` of demo `k`, in [0, 1]) every segment is coloured by the weight of
-/// its first state on a scale shown in a colour bar; states without a weight are grey.
+/// weight of state `i` of demo `k`, in [0, 1]) the path around every state (halfway to
+/// each neighbour) is coloured by its weight on a scale shown in a colour bar; states
+/// without a weight are grey.
 pub fn demos(
     stem: &Path,
     title: &str,
@@ -72,12 +73,21 @@ impl Demos<'_> {
                 None => path(&mut chart, pts.clone(), palette(k).stroke_width(2), None)?,
                 Some(w) => {
                     let w = w.get(k).map_or(&[][..], |v| v.as_slice());
-                    chart.draw_series(pts.windows(2).enumerate().map(|(i, s)| {
-                        let colour = match w.get(i) {
-                            Some(&x) => weight_colour(x),
-                            None => super::style::DEMO_GREY,
-                        };
-                        PathElement::new(vec![s[0], s[1]], colour.stroke_width(3))
+                    // State i colours the path from halfway back to halfway on, so
+                    // neighbouring pieces meet flush on a straight line.
+                    let mid = |a: P2, b: P2| (0.5 * (a.0 + b.0), 0.5 * (a.1 + b.1));
+                    let n = pts.len();
+                    chart.draw_series((0..n).filter(|_| n > 1).map(|i| {
+                        let colour = w.get(i).map_or(DEMO_GREY, |&x| weight_colour(x));
+                        let mut piece = Vec::with_capacity(3);
+                        if i > 0 {
+                            piece.push(mid(pts[i - 1], pts[i]));
+                        }
+                        piece.push(pts[i]);
+                        if i + 1 < n {
+                            piece.push(mid(pts[i], pts[i + 1]));
+                        }
+                        PathElement::new(piece, colour.stroke_width(3))
                     }))?;
                 }
             }
