@@ -55,6 +55,28 @@ pub fn check_spd(m: &DMatrix<f64>, n: usize, origin: &str, field: &str) -> Resul
     Ok(())
 }
 
+/// Check that `times` are finite and strictly increasing; errors name `origin` and the
+/// index in the field `times`.
+pub fn check_times(times: &[f64], origin: &str) -> Result<()> {
+    if let Some(i) = times.iter().position(|t| !t.is_finite()) {
+        return Err(Error::input(
+            origin,
+            Location::Field(format!("times[{i}]")),
+            InputKind::NonFinite,
+            "expected a finite time",
+        ));
+    }
+    if let Some(i) = times.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(Error::input(
+            origin,
+            Location::Field(format!("times[{}]", i + 1)),
+            InputKind::TimeNotIncreasing,
+            format!("{} follows {}", times[i + 1], times[i]),
+        ));
+    }
+    Ok(())
+}
+
 /// Check that `m` is `rows × cols` with finite entries.
 pub fn check_matrix(
     m: &DMatrix<f64>,

@@ -5,7 +5,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::{Error, InputKind, Location, Result};
-use crate::linalg::{check_matrix, check_spd};
+use crate::linalg::{check_matrix, check_spd, check_times};
 
 /// One step of the dynamics: `x_{i+1} = phi · x_i + u + w`, `w ~ N(0, q)`.
 #[derive(Debug, Clone, PartialEq)]
@@ -62,22 +62,7 @@ impl GaussMarkovPrior {
                 ),
             ));
         }
-        if let Some(i) = times.iter().position(|t| !t.is_finite()) {
-            return Err(Error::input(
-                origin,
-                Location::Field(format!("times[{i}]")),
-                InputKind::NonFinite,
-                "expected a finite time",
-            ));
-        }
-        if let Some(i) = times.windows(2).position(|w| w[1] <= w[0]) {
-            return Err(Error::input(
-                origin,
-                Location::Field(format!("times[{}]", i + 1)),
-                InputKind::TimeNotIncreasing,
-                format!("{} follows {}", times[i + 1], times[i]),
-            ));
-        }
+        check_times(&times, origin)?;
         let mean = DMatrix::from_column_slice(initial_mean.len(), 1, initial_mean.as_slice());
         check_matrix(&mean, dim, 1, origin, "initial.mean")?;
         check_spd(&initial_cov, dim, origin, "initial.cov")?;

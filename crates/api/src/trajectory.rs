@@ -3,6 +3,7 @@
 use nalgebra::{DMatrix, DVectorView};
 
 use crate::error::{Error, InputKind, Location, Result};
+use crate::linalg::check_times;
 
 /// A trajectory: `N+1` states at strictly increasing times. State `x_i ∈ R^D`, `D = 2d`,
 /// holds the `d` positions followed by their `d` velocities.
@@ -52,22 +53,7 @@ impl Trajectory {
                 "a trajectory needs at least one state",
             ));
         }
-        if let Some(i) = times.iter().position(|t| !t.is_finite()) {
-            return Err(Error::input(
-                origin,
-                Location::Field(format!("times[{i}]")),
-                InputKind::NonFinite,
-                "times must be finite",
-            ));
-        }
-        if let Some(i) = times.windows(2).position(|w| w[1] <= w[0]) {
-            return Err(Error::input(
-                origin,
-                Location::Field(format!("times[{}]", i + 1)),
-                InputKind::TimeNotIncreasing,
-                format!("{} follows {}", times[i + 1], times[i]),
-            ));
-        }
+        check_times(&times, origin)?;
         if let Some(k) = states.iter().position(|v| !v.is_finite()) {
             return Err(Error::input(
                 origin,
