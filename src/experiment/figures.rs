@@ -35,21 +35,47 @@ pub fn write_figures(
     let Some(first) = outcomes.first() else {
         return Ok(());
     };
-    // Demonstrations coloured by the weights of the first variant that weighs them.
+    // Demonstrations coloured by the weights of the first variant that weighs them, one
+    // figure per room they were recorded in (placing: with and without the crate).
     let weighted = outcomes
         .iter()
         .find(|v| v.weights.iter().flatten().any(|w| *w < 1.0))
         .unwrap_or(first);
-    plot::demos(
-        &plots.join("demos"),
-        &format!(
-            "{name}: demonstrations, coloured by weight ({})",
-            weighted.name
-        ),
-        &weighted.trajectories,
-        Some(&weighted.weights),
-        room,
-    )?;
+    let mut rooms: Vec<(&Scene, Vec<usize>)> = Vec::new();
+    for (k, d) in data.demos.iter().enumerate() {
+        let scene = d.scene().map_or(&empty, |s| s.as_ref());
+        match rooms.iter_mut().find(|(s, _)| std::ptr::eq(*s, scene)) {
+            Some((_, ks)) => ks.push(k),
+            None => rooms.push((scene, vec![k])),
+        }
+    }
+    for (r, (scene, ks)) in rooms.iter().enumerate() {
+        let trajs: Vec<_> = ks
+            .iter()
+            .map(|&k| weighted.trajectories[k].clone())
+            .collect();
+        let weights: Vec<_> = ks.iter().map(|&k| weighted.weights[k].clone()).collect();
+        let stem = if rooms.len() == 1 {
+            "demos".to_string()
+        } else {
+            format!("demos_room{}", r + 1)
+        };
+        plot::demos(
+            &plots.join(stem),
+            &format!(
+                "{name}: demonstrations {}, coloured by weight ({})",
+                if rooms.len() == 1 {
+                    String::new()
+                } else {
+                    format!("in room {} of {}", r + 1, rooms.len())
+                },
+                weighted.name
+            ),
+            &trajs,
+            Some(&weights),
+            scene,
+        )?;
+    }
     let priors: Vec<(&str, &crate::api::GaussMarkovPrior)> = outcomes
         .iter()
         .map(|v| (v.name.as_str(), v.priors.last().expect("a prior")))
