@@ -374,3 +374,37 @@ fn missing_file_is_bad_input_naming_it() {
     assert_eq!(e.input_kind(), Some(InputKind::Unreadable));
     assert!(e.to_string().starts_with("/no/such/demo.csv"));
 }
+
+#[test]
+fn one_to_seven_position_dimensions_round_trip() {
+    for d in [1usize, 2, 5, 7] {
+        let names: Vec<String> = (1..=d).map(|k| format!("q{k}")).collect();
+        let n = 6;
+        let states = DMatrix::from_fn(2 * d, n, |r, c| (r as f64 - c as f64) / 9.0);
+        let t = Trajectory::new(
+            names.clone(),
+            (0..n).map(|i| i as f64 / 46.0).collect(),
+            states,
+        )
+        .unwrap();
+        let text = io::format_trajectory(&t);
+        assert_eq!(text.lines().next().unwrap().split(',').count(), 1 + 2 * d);
+        assert_eq!(io::parse_trajectory(&text, "t.csv").unwrap(), t);
+        let demo = io::parse_demonstration(&text, "d.csv").unwrap();
+        assert_eq!(demo.position_dim(), d);
+        assert_eq!(demo.names(), names.as_slice());
+    }
+}
+
+#[test]
+fn two_d_data_lies_in_the_z_plane_of_the_scene() {
+    use clamp_api::{PointBody, SignedDistance};
+    let scene = io::parse_scene(
+        "[[obstacle]]\nshape = \"sphere\"\nradius = 0.5\nposition = [1, 0, 0]\n",
+        "room.toml",
+    )
+    .unwrap();
+    let p = PointBody::point(&[1.0, 2.0]);
+    assert_eq!(p, Vector3::new(1.0, 2.0, 0.0));
+    assert!((scene.distance(&p) - 1.5).abs() < 1e-12);
+}
