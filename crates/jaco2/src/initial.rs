@@ -62,7 +62,9 @@ fn difference_velocities(x: &mut DMatrix<f64>, times: &[f64]) {
 /// goal's end-effector position (`p_i = μ_i + (1 − s_i)(p_start − μ_0) + s_i (p_goal −
 /// μ_N)`, `s_i` the fraction of the duration; an absent endpoint leaves its end of the
 /// mean in place), solved by IK state by state, each from the previous solution (the
-/// first from the start configuration, or `seed`), so the joints move continuously. A
+/// first from the start configuration, or `seed`) moved on by the step of the straight
+/// joint line to the goal configuration (or to the IK of the goal position), so the
+/// joints move continuously and the redundancy follows that line. A
 /// goal configuration is then blended in linearly in time (`q_i += s_i (q_goal − q_N)`)
 /// and the velocities are finite differences of the positions. An unreachable path
 /// point is an error naming its state.
@@ -105,17 +107,18 @@ pub fn mean_path_ik(
         _ => seed.to_vec(),
     };
     let mut ik = Ik::new(robot, options)?;
-    let mut x = DMatrix::zeros(2 * n, last + 1);
-    for i in 0..=last {
-        let s = if duration > 0.0 {
+    let fraction = |i: usize| {
+        if duration > 0.0 {
             (times[i] - times[0]) / duration
         } else {
             0.0
-        };
+        }
+    };
+    let solve = |ik: &mut Ik<'_>, i: usize, seed: &[f64]| {
+        let s = fraction(i);
         let mu = Vector3::new(mean[(0, i)], mean[(1, i)], mean[(2, i)]);
         let target = mu + ds * (1.0 - s) + dg * s;
-        let sol = ik
-            .solve(&IkTarget::Position(target), &seed)
+        ik.solve(&IkTarget::Position(target), seed)
             .map_err(|e| match e.as_input() {
                 Some(inner) => Error::input(
                     "initial guess",
@@ -127,7 +130,26 @@ pub fn mean_path_ik(
                     ),
                 ),
                 None => e,
-            })?;
+            })
+    };
+    // Seeds step along the straight joint line from the start to the goal configuration
+    // (the goal's IK when it is a position), so the arm's redundancy moves as on that
+    // line: the joint-space GP prior's favourite.
+    let first = seed.clone();
+    let line_end = match goal {
+        Some(Endpoint::Configuration(q)) => Some(q.clone()),
+        Some(Endpoint::Position(_)) => Some(solve(&mut ik, last, &first)?.q),
+        None => None,
+    };
+    let mut x = DMatrix::zeros(2 * n, last + 1);
+    for i in 0..=last {
+        if let (Some(end), true) = (&line_end, i > 0) {
+            let ds = fraction(i) - fraction(i - 1);
+            for k in 0..n {
+                seed[k] += ds * (end[k] - first[k]);
+            }
+        }
+        let sol = solve(&mut ik, i, &seed)?;
         x.view_mut((0, i), (n, 1)).copy_from_slice(&sol.q);
         seed = sol.q;
     }
@@ -289,6 +311,9 @@ mod tests {
             IkOptions::default(),
         )
         .unwrap_err();
-        assert!(e.to_string().contains("state 1"), "{e}");
+        assert!(
+            e.to_string().contains("state 4") && e.to_string().contains("out of reach"),
+            "{e}"
+        );
     }
 }
