@@ -13,7 +13,7 @@ use clamp_api::registry::{PluginSpec, Registry};
 use clamp_api::{Likelihood, MapSolver};
 use clamp_jaco2::{mean_path_ik, Endpoint, IkOptions, JACO2_HOME};
 use clamp_solvers::linearize::Linearization;
-use clamp_solvers::GaussNewton;
+use clamp_solvers::{GaussNewton, GaussNewtonParams};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn event(word: &str) -> Box<dyn Likelihood> {
@@ -64,6 +64,20 @@ fn reproduce(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("gauss_newton_n50_checks4_three_boxes", |b| {
         b.iter(|| black_box(solver.solve(&graph, black_box(&initial)).unwrap()))
+    });
+    let loose = GaussNewton {
+        params: GaussNewtonParams {
+            relative_tolerance: 1e-2,
+            ..GaussNewtonParams::default()
+        },
+    };
+    let s = loose.solve(&graph, &initial).unwrap();
+    eprintln!(
+        "relative_tolerance 1e-2: {:?} after {} iterations",
+        s.report.termination, s.report.iterations
+    );
+    group.bench_function("gauss_newton_rel1e-2_n50_checks4_three_boxes", |b| {
+        b.iter(|| black_box(loose.solve(&graph, black_box(&initial)).unwrap()))
     });
     let mut lin = Linearization::new(&graph);
     group.bench_function("linearize_n50_checks4_three_boxes", |b| {
