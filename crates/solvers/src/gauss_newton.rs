@@ -1,5 +1,8 @@
 //! The `gauss-newton` solver: Levenberg-Marquardt on the sparse normal equations, with
-//! the symbolic Cholesky analysis done once per problem ([`NormalEquations`]).
+//! the symbolic Cholesky analysis done once per problem ([`NormalEquations`]), Nielsen's
+//! damping update on the gain ratio `ρ`, and an extension of a step along its direction
+//! when the cost falls much faster than the model predicted (`ρ > 1.5`: the hinges'
+//! curvature, which Gauss-Newton leaves out, makes the true cost flatter).
 
 use std::time::Instant;
 
@@ -20,10 +23,11 @@ pub struct GaussNewtonParams {
     pub relative_tolerance: f64,
     /// Stop when `‖Δ‖ ≤ tol · (‖x‖ + tol)` (default 1e-10).
     pub step_tolerance: f64,
-    /// Initial Marquardt damping `λ`, relative to the Hessian's diagonal (default 1e-6).
+    /// Initial Marquardt damping `λ`, relative to the Hessian's diagonal (default 1e-8).
     pub initial_damping: f64,
-    /// Factor by which `λ` shrinks after an accepted and grows after a rejected step
-    /// (default 10).
+    /// Factor `ν` by which `λ` grows after a rejected step; it doubles with every further
+    /// rejection in a row. After an accepted step with gain ratio `ρ`, `λ` is scaled by
+    /// `max(1/3, 1 − (2ρ − 1)³)` (Nielsen's rule) and `ν` reset (default 10).
     pub damping_factor: f64,
 }
 
@@ -33,7 +37,7 @@ impl Default for GaussNewtonParams {
             max_iterations: 100,
             relative_tolerance: 1e-5,
             step_tolerance: 1e-10,
-            initial_damping: 1e-6,
+            initial_damping: 1e-8,
             damping_factor: 10.0,
         }
     }
@@ -61,14 +65,14 @@ const PARAMS: &[ParamSpec] = &[
     ParamSpec::new(
         "initial_damping",
         ParamType::Float,
-        ParamDefault::Float(1e-6),
+        ParamDefault::Float(1e-8),
         "initial Levenberg-Marquardt damping, relative to the Hessian diagonal (>= 0)",
     ),
     ParamSpec::new(
         "damping_factor",
         ParamType::Float,
         ParamDefault::Float(10.0),
-        "damping shrinks by this after an accepted step and grows after a rejected one (> 1)",
+        "damping grows by this after a rejected step, doubling while rejections continue (> 1)",
     ),
 ];
 
@@ -114,6 +118,10 @@ const MIN_RETRY_DAMPING: f64 = 1e-9;
 /// Floor of the diagonal in the Marquardt damping (a state no factor reads still moves
 /// nowhere, but stays positive definite).
 const DIAGONAL_FLOOR: f64 = 1e-12;
+/// Gain ratio above which an accepted step is extended along its direction.
+const EXTRAPOLATE: f64 = 1.5;
+/// Longest extension of a step, as a multiple of it.
+const MAX_EXTRAPOLATION: f64 = 8.0;
 
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
@@ -126,13 +134,20 @@ impl MapSolver for GaussNewton {
         let p = &self.params;
         let mask = vec![true; graph.factors.len()];
         let mut ne = NormalEquations::new(graph, mask)?;
+        // The linearisation at the iterate and at the trial point: a trial is evaluated
+        // with its Jacobians, so an accepted one needs no second evaluation.
         let mut lin = Linearization::new(graph);
+        let mut lin_trial = Linearization::new(graph);
+        let mut lin_ext = Linearization::new(graph);
+        let mut ext = initial.clone();
         let mut x = initial.clone();
         let mut trial = initial.clone();
         let mut step = vec![0.0; ne.size()];
         let mut cost = lin.evaluate(graph, &x, None, true);
         let mut costs = vec![cost];
         let mut lambda = p.initial_damping;
+        // Nielsen's growth factor of the damping after a rejected step.
+        let mut nu = p.damping_factor;
         let mut iterations = 0;
         let termination = 'outer: loop {
             if !cost.is_finite() {
@@ -145,7 +160,8 @@ impl MapSolver for GaussNewton {
                 }
                 iterations += 1;
                 while !ne.factor(lambda, DIAGONAL_FLOOR) {
-                    lambda = (lambda * p.damping_factor).max(MIN_RETRY_DAMPING);
+                    lambda = (lambda * nu).max(MIN_RETRY_DAMPING);
+                    nu *= 2.0;
                     if lambda > MAX_DAMPING {
                         break 'outer Termination::NumericalFailure(
                             "the normal equations are not positive definite".into(),
@@ -157,30 +173,63 @@ impl MapSolver for GaussNewton {
                 if !step_norm.is_finite() {
                     break 'outer Termination::NumericalFailure("the step is not finite".into());
                 }
+                let predicted = ne.predicted_decrease(&step, lambda, DIAGONAL_FLOOR);
                 for ((t, xi), s) in trial.iter_mut().zip(x.iter()).zip(&step) {
                     *t = xi + s;
                 }
                 let small = step_norm <= p.step_tolerance * (norm(x.as_slice()) + p.step_tolerance);
-                let trial_cost = lin.evaluate(graph, &trial, None, false);
+                let trial_cost = lin_trial.evaluate(graph, &trial, None, true);
+                let rho = (cost - trial_cost) / predicted;
                 if trial_cost.is_finite() && trial_cost <= cost {
+                    let mut trial_cost = trial_cost;
+                    if rho > EXTRAPOLATE {
+                        // The true cost is flatter than the model along Δ (the hinges'
+                        // curvature, which Gauss-Newton leaves out): go to the minimum of
+                        // the parabola through cost(0), its slope gᵀΔ and cost(Δ).
+                        let slope = ne.directional_derivative(&step);
+                        let curv = trial_cost - cost - slope;
+                        if curv > 0.0 {
+                            let alpha = (-slope / (2.0 * curv)).min(MAX_EXTRAPOLATION);
+                            if alpha > 1.0 {
+                                for ((t, xi), s) in ext.iter_mut().zip(x.iter()).zip(&step) {
+                                    *t = xi + alpha * s;
+                                }
+                                let c = lin_ext.evaluate(graph, &ext, None, true);
+                                if c < trial_cost {
+                                    trial_cost = c;
+                                    std::mem::swap(&mut trial, &mut ext);
+                                    std::mem::swap(&mut lin_trial, &mut lin_ext);
+                                }
+                            }
+                        }
+                    }
                     std::mem::swap(&mut x, &mut trial);
+                    std::mem::swap(&mut lin, &mut lin_trial);
                     let decrease = (cost - trial_cost) / cost.max(f64::MIN_POSITIVE);
                     cost = trial_cost;
                     costs.push(cost);
-                    lambda /= p.damping_factor;
+                    // Nielsen's update: shrink by up to 3 on a step the model predicted
+                    // well, keep it on a poor one.
+                    let r = if rho.is_finite() {
+                        rho.clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    lambda *= (1.0 - (2.0 * r - 1.0).powi(3)).max(1.0 / 3.0);
+                    nu = p.damping_factor;
                     if decrease < p.relative_tolerance {
                         break 'outer Termination::RelativeDecrease;
                     }
                     if small {
                         break 'outer Termination::SmallStep;
                     }
-                    lin.evaluate(graph, &x, None, true);
                     continue 'outer;
                 }
                 if small {
                     break 'outer Termination::SmallStep;
                 }
-                lambda = (lambda * p.damping_factor).max(MIN_RETRY_DAMPING);
+                lambda = (lambda * nu).max(MIN_RETRY_DAMPING);
+                nu *= 2.0;
                 if lambda > MAX_DAMPING {
                     break 'outer Termination::SmallStep;
                 }

@@ -10,6 +10,9 @@ pub struct Linearization {
     pub residuals: Vec<Vec<f64>>,
     /// Per factor, per key: whitened Jacobian `W ∂h/∂x_key` (`dim × D`).
     pub jacobians: Vec<Vec<DMatrix<f64>>>,
+    /// Per factor: whether its Jacobians hold a constant (affine factor) that is already
+    /// evaluated, so later evaluations skip them.
+    constant: Vec<bool>,
 }
 
 impl Linearization {
@@ -25,12 +28,13 @@ impl Linearization {
         Linearization {
             residuals,
             jacobians,
+            constant: vec![false; graph.factors.len()],
         }
     }
 
     /// Evaluate the whitened residuals (and Jacobians when `with_jacobians`) of the
     /// factors selected by `mask` (all when `None`) at `states`; returns their cost
-    /// `½ Σ ‖W h‖²`.
+    /// `½ Σ ‖W h‖²`. The constant Jacobians of affine factors are evaluated once.
     pub fn evaluate(
         &mut self,
         graph: &FactorGraph,
@@ -44,7 +48,8 @@ impl Linearization {
                 continue;
             }
             let r = &mut self.residuals[k];
-            if with_jacobians {
+            if with_jacobians && !self.constant[k] {
+                self.constant[k] = f.is_linear();
                 let j = &mut self.jacobians[k];
                 f.evaluate(states, r, Some(j));
                 for jk in j.iter_mut() {

@@ -1,7 +1,8 @@
 //! [`NormalEquations`]: the Gauss-Newton system `(JᵀJ + λ D) Δ = −Jᵀr` in sparse form.
 //! The pattern (upper triangle, state blocks) and its symbolic Cholesky analysis are
 //! made once per problem; each iteration only refills values through a precomputed slot
-//! map and runs faer's numeric factorisation into reused buffers.
+//! map and runs faer's numeric factorisation into reused buffers. The blocks of the affine
+//! factors are constant: they are summed once, on the first assembly, and copied after.
 
 use clamp_api::{Error, FactorGraph, Result};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
@@ -9,7 +10,7 @@ use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering,
 };
-use faer::sparse::{Pair, SparseColMatRef, SymbolicSparseColMat};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
 
 use crate::linearize::Linearization;
@@ -32,18 +33,46 @@ pub struct NormalEquations {
     n: usize,
     d: usize,
     mask: Vec<bool>,
+    /// Whether each factor is affine (its blocks are summed once, into `base`).
+    linear: Vec<bool>,
     pattern: SymbolicSparseColMat<usize>,
     blocks: Vec<Vec<BlockSlots>>,
     diag_slots: Vec<usize>,
+    /// `JᵀJ` of the selected affine factors, once the first assembly has made it.
+    base: Option<Vec<f64>>,
     /// Assembled `JᵀJ` (upper triangle, CSC values).
     values: Vec<f64>,
     /// Assembled gradient `Jᵀr`.
     gradient: Vec<f64>,
-    damped: Vec<f64>,
+    /// The undamped diagonal while [`Self::factor`] runs.
+    saved_diagonal: Vec<f64>,
     symbolic: SymbolicCholesky<usize>,
     l_values: Vec<f64>,
     mem: MemBuffer,
     scratch: faer::Mat<f64>,
+}
+
+/// The upper-triangular block pattern: for every state `b`, the states `a ≤ b` that
+/// share a selected factor with it, ascending (`b` itself last).
+fn block_columns(graph: &FactorGraph, mask: &[bool]) -> Vec<Vec<usize>> {
+    let mut cols: Vec<Vec<usize>> = (0..graph.num_states).map(|b| vec![b]).collect();
+    for (f, on) in graph.factors.iter().zip(mask) {
+        if !on {
+            continue;
+        }
+        for &ka in f.keys() {
+            for &kb in f.keys() {
+                if ka < kb {
+                    cols[kb].push(ka);
+                }
+            }
+        }
+    }
+    for c in &mut cols {
+        c.sort_unstable();
+        c.dedup();
+    }
+    cols
 }
 
 impl NormalEquations {
@@ -51,36 +80,24 @@ impl NormalEquations {
     pub fn new(graph: &FactorGraph, mask: Vec<bool>) -> Result<Self> {
         let d = graph.state_dim;
         let n = d * graph.num_states;
-        let mut idx: Vec<Pair<usize, usize>> = Vec::new();
-        for i in 0..n {
-            idx.push(Pair { row: i, col: i });
-        }
-        for (f, on) in graph.factors.iter().zip(&mask) {
-            if !on {
-                continue;
-            }
-            for &ka in f.keys() {
-                for &kb in f.keys() {
-                    if ka <= kb {
-                        for c in 0..d {
-                            let rows = if ka == kb { c + 1 } else { d };
-                            for r in 0..rows {
-                                idx.push(Pair {
-                                    row: ka * d + r,
-                                    col: kb * d + c,
-                                });
-                            }
-                        }
-                    }
+        let cols = block_columns(graph, &mask);
+        // Column `b d + c` holds `d` rows of every block above the diagonal, then rows
+        // `b d ..= b d + c` of the diagonal block.
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        let mut row_idx = Vec::new();
+        col_ptr.push(0);
+        for (b, above) in cols.iter().enumerate() {
+            for c in 0..d {
+                for &a in &above[..above.len() - 1] {
+                    row_idx.extend(a * d..(a + 1) * d);
                 }
+                row_idx.extend(b * d..=b * d + c);
+                col_ptr.push(row_idx.len());
             }
         }
-        let (pattern, _argsort) = SymbolicSparseColMat::try_new_from_indices(n, n, &idx)
-            .map_err(|e| Error::Numerical(format!("sparse pattern: {e:?}")))?;
-        let slot = |row: usize, col: usize| -> usize {
-            let start = pattern.col_ptr()[col];
-            let rows = &pattern.row_idx()[start..pattern.col_ptr()[col + 1]];
-            start + rows.binary_search(&row).expect("entry is in the pattern")
+        let slot = |a: usize, b: usize, c: usize| -> usize {
+            let pos = cols[b].binary_search(&a).expect("block is in the pattern");
+            col_ptr[b * d + c] + pos * d
         };
         let mut blocks = Vec::with_capacity(graph.factors.len());
         for (f, on) in graph.factors.iter().zip(&mask) {
@@ -88,12 +105,13 @@ impl NormalEquations {
             if *on {
                 for (pa, &ka) in f.keys().iter().enumerate() {
                     for (pb, &kb) in f.keys().iter().enumerate() {
-                        if ka <= kb && !(ka == kb && pa > pb) {
+                        // A repeated key contributes both cross products to its diagonal.
+                        if ka <= kb {
                             fb.push(BlockSlots {
                                 row_key: pa,
                                 col_key: pb,
                                 diagonal: ka == kb,
-                                col_start: (0..d).map(|c| slot(ka * d, kb * d + c)).collect(),
+                                col_start: (0..d).map(|c| slot(ka, kb, c)).collect(),
                             });
                         }
                     }
@@ -101,23 +119,21 @@ impl NormalEquations {
             }
             blocks.push(fb);
         }
-        let diag_slots = (0..n).map(|i| slot(i, i)).collect();
+        let diag_slots = (0..n).map(|i| col_ptr[i + 1] - 1).collect();
         // Factors on at most two consecutive states (the prior, the events, the hinges
         // between states) make the natural order block tridiagonal, which has no fill:
         // keep it. Anything else gets a fill-reducing AMD order.
-        let banded = graph.factors.iter().zip(&mask).all(|(f, on)| {
-            let k = f.keys();
-            !on || k
-                .iter()
-                .max()
-                .zip(k.iter().min())
-                .is_none_or(|(a, b)| a - b <= 1)
-        });
+        let banded = cols
+            .iter()
+            .enumerate()
+            .all(|(b, above)| above.first().is_some_and(|&a| b - a <= 1));
         let ordering = if banded {
             SymmetricOrdering::Identity
         } else {
             SymmetricOrdering::Amd
         };
+        let nnz = row_idx.len();
+        let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         let symbolic = factorize_symbolic_cholesky(
             pattern.as_ref(),
             Side::Upper,
@@ -125,7 +141,6 @@ impl NormalEquations {
             CholeskySymbolicParams::default(),
         )
         .map_err(|e| Error::Numerical(format!("symbolic Cholesky: {e:?}")))?;
-        let nnz = pattern.row_idx().len();
         let req = StackReq::any_of(&[
             symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
             symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
@@ -135,15 +150,17 @@ impl NormalEquations {
         Ok(NormalEquations {
             n,
             d,
+            linear: graph.factors.iter().map(|f| f.is_linear()).collect(),
             mask,
             l_values: vec![0.0; symbolic.len_val()],
             symbolic,
             pattern,
             blocks,
             diag_slots,
+            base: None,
             values: vec![0.0; nnz],
             gradient: vec![0.0; n],
-            damped: vec![0.0; nnz],
+            saved_diagonal: vec![0.0; n],
             mem,
             scratch: faer::Mat::zeros(n, 1),
         })
@@ -174,10 +191,51 @@ impl NormalEquations {
         &self.gradient
     }
 
-    /// Refill `JᵀJ` and `Jᵀr` from a linearisation (whitened, with Jacobians).
+    /// Slots of the diagonal entries in [`Self::hessian_values`], one per unknown.
+    pub fn diagonal_slots(&self) -> &[usize] {
+        &self.diag_slots
+    }
+
+    /// Add factor `k`'s blocks `Jₐᵀ J_b` into `values`.
+    fn add_blocks(
+        blocks: &[BlockSlots],
+        jac: &[nalgebra::DMatrix<f64>],
+        d: usize,
+        values: &mut [f64],
+    ) {
+        for b in blocks {
+            let ja = jac[b.row_key].as_slice();
+            let jb = jac[b.col_key].as_slice();
+            let m = ja.len() / d;
+            for c in 0..d {
+                let cb = &jb[c * m..(c + 1) * m];
+                let rows = if b.diagonal { c + 1 } else { d };
+                let out = &mut values[b.col_start[c]..b.col_start[c] + rows];
+                for (rr, v) in out.iter_mut().enumerate() {
+                    let ca = &ja[rr * m..(rr + 1) * m];
+                    *v += ca.iter().zip(cb).map(|(x, y)| x * y).sum::<f64>();
+                }
+            }
+        }
+    }
+
+    /// Refill `JᵀJ` and `Jᵀr` from a linearisation (whitened, with Jacobians). The
+    /// affine factors' blocks are taken from the first call (their Jacobians are
+    /// constant); their gradients, like everything else, from `lin`.
     pub fn assemble(&mut self, graph: &FactorGraph, lin: &Linearization) {
         let d = self.d;
-        self.values.iter_mut().for_each(|v| *v = 0.0);
+        if self.base.is_none() {
+            let mut base = vec![0.0; self.values.len()];
+            for k in 0..graph.factors.len() {
+                if self.mask[k] && self.linear[k] {
+                    Self::add_blocks(&self.blocks[k], &lin.jacobians[k], d, &mut base);
+                }
+            }
+            self.base = Some(base);
+        }
+        if let Some(base) = &self.base {
+            self.values.copy_from_slice(base);
+        }
         self.gradient.iter_mut().for_each(|v| *v = 0.0);
         for (k, f) in graph.factors.iter().enumerate() {
             if !self.mask[k] {
@@ -186,30 +244,24 @@ impl NormalEquations {
             let jac = &lin.jacobians[k];
             let r = &lin.residuals[k];
             // An inactive factor (a hinge far from every obstacle) adds nothing.
-            if r.iter().all(|v| *v == 0.0) && jac.iter().all(|j| j.iter().all(|v| *v == 0.0)) {
+            let zero_residual = r.iter().all(|v| *v == 0.0);
+            if zero_residual && (self.linear[k] || jac.iter().all(|j| j.iter().all(|v| *v == 0.0)))
+            {
                 continue;
             }
-            let m = f.dim();
-            for (p, &key) in f.keys().iter().enumerate() {
-                let j = &jac[p];
-                let g = &mut self.gradient[key * d..(key + 1) * d];
-                for (c, gc) in g.iter_mut().enumerate() {
-                    let col = j.column(c);
-                    *gc += (0..m).map(|i| col[i] * r[i]).sum::<f64>();
-                }
-            }
-            for b in &self.blocks[k] {
-                let ja = &jac[b.row_key];
-                let jb = &jac[b.col_key];
-                for c in 0..d {
-                    let cb = jb.column(c);
-                    let rows = if b.diagonal { c + 1 } else { d };
-                    let base = b.col_start[c];
-                    for rr in 0..rows {
-                        let ca = ja.column(rr);
-                        self.values[base + rr] += ca.dot(&cb);
+            if !zero_residual {
+                let m = f.dim();
+                for (p, &key) in f.keys().iter().enumerate() {
+                    let j = jac[p].as_slice();
+                    let g = &mut self.gradient[key * d..(key + 1) * d];
+                    for (c, gc) in g.iter_mut().enumerate() {
+                        let col = &j[c * m..(c + 1) * m];
+                        *gc += col.iter().zip(r).map(|(a, b)| a * b).sum::<f64>();
                     }
                 }
+            }
+            if !self.linear[k] {
+                Self::add_blocks(&self.blocks[k], jac, d, &mut self.values);
             }
         }
     }
@@ -217,14 +269,16 @@ impl NormalEquations {
     /// Factor `JᵀJ + λ · diag(max(JᵀJ_ii, floor))` (Marquardt damping; `λ = 0`: plain
     /// Gauss-Newton). Returns `false` when it is not numerically positive definite.
     pub fn factor(&mut self, lambda: f64, floor: f64) -> bool {
-        self.damped.copy_from_slice(&self.values);
+        // Damp the diagonal in place and restore it afterwards (no copy of the values).
         if lambda > 0.0 {
-            for &s in &self.diag_slots {
-                self.damped[s] += lambda * self.values[s].max(floor);
+            for (saved, &s) in self.saved_diagonal.iter_mut().zip(&self.diag_slots) {
+                *saved = self.values[s];
+                self.values[s] += lambda * self.values[s].max(floor);
             }
         }
-        let a = SparseColMatRef::new(self.pattern.as_ref(), &self.damped);
-        self.symbolic
+        let a = SparseColMatRef::new(self.pattern.as_ref(), &self.values);
+        let ok = self
+            .symbolic
             .factorize_numeric_llt(
                 &mut self.l_values,
                 a,
@@ -234,7 +288,34 @@ impl NormalEquations {
                 MemStack::new(&mut self.mem),
                 Default::default(),
             )
-            .is_ok()
+            .is_ok();
+        if lambda > 0.0 {
+            for (saved, &s) in self.saved_diagonal.iter().zip(&self.diag_slots) {
+                self.values[s] = *saved;
+            }
+        }
+        ok
+    }
+
+    /// The decrease of the Gauss-Newton model `½‖r + JΔ‖²` that a step `Δ` solved with
+    /// damping `λ` and diagonal floor `floor` predicts: `½ (−gᵀΔ + λ ΔᵀDΔ)`.
+    pub fn predicted_decrease(&self, step: &[f64], lambda: f64, floor: f64) -> f64 {
+        let g_step: f64 = self.gradient.iter().zip(step).map(|(g, s)| g * s).sum();
+        let damped: f64 = if lambda > 0.0 {
+            self.diag_slots
+                .iter()
+                .zip(step)
+                .map(|(&k, s)| self.values[k].max(floor) * s * s)
+                .sum()
+        } else {
+            0.0
+        };
+        0.5 * (lambda * damped - g_step)
+    }
+
+    /// The slope `gᵀΔ` of the cost along `step` at the point of the last assembly.
+    pub fn directional_derivative(&self, step: &[f64]) -> f64 {
+        self.gradient.iter().zip(step).map(|(g, s)| g * s).sum()
     }
 
     /// Solve the last factored system for the step `Δ = −(H + λD)⁻¹ Jᵀr` into `step`.

@@ -77,27 +77,38 @@ impl HingeFactor {
         &self,
         states: &DMatrix<f64>,
         values: &mut [f64],
+        jacobians: Option<&mut [DMatrix<f64>]>,
+    ) {
+        SCRATCH.with_borrow_mut(|s| self.clearances_with(s, states, values, jacobians));
+    }
+
+    fn clearances_with(
+        &self,
+        s: &mut Scratch,
+        states: &DMatrix<f64>,
+        values: &mut [f64],
         mut jacobians: Option<&mut [DMatrix<f64>]>,
     ) {
         let d = self.position_dim;
         let spheres = self.body.sphere_count();
-        let mut p = vec![0.0; d];
-        let mut centres = vec![Vector3::zeros(); spheres];
-        let mut cj = vec![DMatrix::zeros(3, d); spheres];
+        let want_jac = jacobians.is_some();
+        s.fit(d, spheres, want_jac);
         let a = states.column(self.keys[0]);
         let b = states.column(*self.keys.last().unwrap_or(&self.keys[0]));
         if let Some(jac) = jacobians.as_deref_mut() {
             jac.iter_mut().for_each(|j| j.fill(0.0));
         }
         for (j, w) in self.weights.iter().enumerate() {
+            let p = &mut s.p[..d];
             if self.keys.len() == 1 {
                 p.copy_from_slice(&a.as_slice()[..d]);
             } else {
-                hermite_position(a.as_slice(), b.as_slice(), w, &mut p);
+                hermite_position(a.as_slice(), b.as_slice(), w, p);
             }
-            let want_jac = jacobians.is_some();
+            let centres = &mut s.centres[..spheres];
+            let cj = &mut s.cj[..if want_jac { spheres } else { 0 }];
             self.body
-                .centres(&p, &mut centres, want_jac.then_some(&mut cj[..]));
+                .centres(p, centres, want_jac.then_some(&mut cj[..]));
             for k in 0..spheres {
                 let row = j * spheres + k;
                 let (dist, grad) = if want_jac {
@@ -121,6 +132,40 @@ impl HingeFactor {
             }
         }
     }
+}
+
+/// Per-thread buffers of the hinge evaluation (positions, sphere centres and their
+/// Jacobians), grown on demand, so evaluating allocates nothing after the first call.
+#[derive(Default)]
+struct Scratch {
+    p: Vec<f64>,
+    centres: Vec<Vector3<f64>>,
+    cj: Vec<DMatrix<f64>>,
+}
+
+impl Scratch {
+    fn fit(&mut self, d: usize, spheres: usize, jacobians: bool) {
+        if self.p.len() < d {
+            self.p.resize(d, 0.0);
+        }
+        if self.centres.len() < spheres {
+            self.centres.resize(spheres, Vector3::zeros());
+        }
+        if jacobians {
+            if self.cj.len() < spheres {
+                self.cj.resize(spheres, DMatrix::zeros(3, d));
+            }
+            for m in &mut self.cj[..spheres] {
+                if m.ncols() != d {
+                    *m = DMatrix::zeros(3, d);
+                }
+            }
+        }
+    }
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
 }
 
 impl Factor for HingeFactor {
