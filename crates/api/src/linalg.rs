@@ -27,22 +27,17 @@ pub fn check_spd(m: &DMatrix<f64>, n: usize, origin: &str, field: &str) -> Resul
             "expected finite entries",
         ));
     }
-    let scale = m.amax().max(1.0);
-    for i in 0..n {
-        for j in 0..i {
-            if (m[(i, j)] - m[(j, i)]).abs() > SYMMETRY_TOLERANCE * scale {
-                return Err(Error::input(
-                    origin,
-                    loc(),
-                    InputKind::NotPositiveDefinite,
-                    format!(
-                        "not symmetric: entry ({i},{j}) = {} but ({j},{i}) = {}",
-                        m[(i, j)],
-                        m[(j, i)]
-                    ),
-                ));
-            }
-        }
+    if let Some((i, j)) = asymmetry(m) {
+        return Err(Error::input(
+            origin,
+            loc(),
+            InputKind::NotPositiveDefinite,
+            format!(
+                "not symmetric: entry ({i},{j}) = {} but ({j},{i}) = {}",
+                m[(i, j)],
+                m[(j, i)]
+            ),
+        ));
     }
     if m.clone().cholesky().is_none() {
         return Err(Error::input(
@@ -75,6 +70,16 @@ pub fn check_times(times: &[f64], origin: &str) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+/// The first entry `(i, j)`, `j < i`, of the square `m` that differs from `(j, i)` by more
+/// than [`SYMMETRY_TOLERANCE`] `· max(1, max|m|)`; `None` when `m` is symmetric to it.
+pub fn asymmetry(m: &DMatrix<f64>) -> Option<(usize, usize)> {
+    let n = m.nrows().min(m.ncols());
+    let scale = m.amax().max(1.0);
+    (0..n)
+        .flat_map(|i| (0..i).map(move |j| (i, j)))
+        .find(|&(i, j)| (m[(i, j)] - m[(j, i)]).abs() > SYMMETRY_TOLERANCE * scale)
 }
 
 /// Check that `m` is `rows × cols` with finite entries.

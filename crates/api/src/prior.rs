@@ -5,7 +5,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::{Error, InputKind, Location, Result};
-use crate::linalg::{check_matrix, check_spd, check_times};
+use crate::linalg::{asymmetry, check_matrix, check_spd, check_times};
 
 /// One step of the dynamics: `x_{i+1} = phi · x_i + u + w`, `w ~ N(0, q)`.
 #[derive(Debug, Clone, PartialEq)]
@@ -71,6 +71,45 @@ impl GaussMarkovPrior {
             let u = DMatrix::from_column_slice(tr.u.len(), 1, tr.u.as_slice());
             check_matrix(&u, dim, 1, origin, &format!("transitions[{i}].u"))?;
             check_spd(&tr.q, dim, origin, &format!("transitions[{i}].q"))?;
+        }
+        Ok(GaussMarkovPrior {
+            names,
+            times,
+            initial_mean,
+            initial_cov,
+            transitions,
+        })
+    }
+
+    /// [`GaussMarkovPrior::new`] for producers that have already factored every covariance
+    /// (a learner that floors them through a Cholesky test): in release builds everything
+    /// `new` checks is checked except the Cholesky factorisation of `Σ0` and every `Q`
+    /// (without per-field allocation); whenever a check fails, and in debug builds always,
+    /// `new` itself runs and reports. Readers of files use `new`.
+    pub fn new_factored(
+        origin: &str,
+        names: Vec<String>,
+        times: Vec<f64>,
+        initial_mean: DVector<f64>,
+        initial_cov: DMatrix<f64>,
+        transitions: Vec<Transition>,
+    ) -> Result<Self> {
+        let dim = 2 * names.len();
+        let finite = |m: &[f64]| m.iter().all(|v| v.is_finite());
+        let fits = |m: &DMatrix<f64>| m.shape() == (dim, dim) && finite(m.as_slice());
+        let sym = |m: &DMatrix<f64>| fits(m) && asymmetry(m).is_none();
+        let vector = |v: &DVector<f64>| v.len() == dim && finite(v.as_slice());
+        let cheap = !cfg!(debug_assertions)
+            && dim > 0
+            && times.len() == transitions.len() + 1
+            && check_times(&times, origin).is_ok()
+            && vector(&initial_mean)
+            && sym(&initial_cov)
+            && transitions
+                .iter()
+                .all(|t| fits(&t.phi) && vector(&t.u) && sym(&t.q));
+        if !cheap {
+            return Self::new(origin, names, times, initial_mean, initial_cov, transitions);
         }
         Ok(GaussMarkovPrior {
             names,
@@ -153,6 +192,26 @@ mod tests {
         .unwrap();
         assert_eq!(p.steps(), 3);
         assert_eq!(p.state_dim(), 2);
+    }
+
+    #[test]
+    fn new_factored_accepts_what_new_accepts_and_reports_its_errors() {
+        let (names, times, trs) = tiny(2);
+        let make = |trs: Vec<Transition>| {
+            GaussMarkovPrior::new_factored(
+                "p",
+                names.clone(),
+                times.clone(),
+                DVector::zeros(2),
+                DMatrix::identity(2, 2),
+                trs,
+            )
+        };
+        assert_eq!(make(trs.clone()).unwrap().steps(), 2);
+        let mut bad = trs;
+        bad[1].q[(0, 1)] = 1.0;
+        let e = make(bad).unwrap_err();
+        assert!(e.to_string().contains("transitions[1].q"), "{e}");
     }
 
     #[test]

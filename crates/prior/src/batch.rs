@@ -29,7 +29,7 @@ use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, P
 use clamp_api::{Error, Learned, PriorLearner, Result, Trajectory};
 
 use crate::dense::{cholesky_in_place, solve_in_place};
-use crate::floor::{apply_floor, Floor};
+use crate::floor::{apply_floor_with, Floor, FloorScratch};
 use crate::moments::{effective_count, Moments};
 use crate::options::{
     floor_from, min_weight_from, structure_from, weak_weights, DEFAULT_MIN_WEIGHT,
@@ -87,32 +87,43 @@ pub struct BatchLearner {
     params: BatchParams,
 }
 
-/// Per-block buffers, set up once per learning run.
+/// Per-block buffers, set up once per learning run: nothing is allocated per step.
 struct Work {
+    /// Every demo's `x̃ = [1; x_b]` at the step, `K × q` (demo `k` at `k·q`).
+    x: Vec<f64>,
+    /// Every demo's `x_b⁺`, `K × p`.
+    y: Vec<f64>,
+    /// Every demo's weight at the step.
+    wk: Vec<f64>,
+    /// `w x̃` of one demo.
+    wx: Vec<f64>,
+    e: Vec<f64>,
     g: DMatrix<f64>,
     l: DMatrix<f64>,
-    ct: DMatrix<f64>,
+    /// `X̃ W X₊ᵀ`, then solved in place to `Φ̃ᵀ` (`q × p`).
     phit: DMatrix<f64>,
     phi_tilde: DMatrix<f64>,
     s: DMatrix<f64>,
     s_plain: DMatrix<f64>,
-    xt: Vec<f64>,
-    e: Vec<f64>,
+    floor: FloorScratch,
 }
 
 impl Work {
-    fn new(p: usize) -> Self {
+    fn new(p: usize, demos: usize) -> Self {
         let q = p + 1;
         Work {
+            x: vec![0.0; demos * q],
+            y: vec![0.0; demos * p],
+            wk: vec![0.0; demos],
+            wx: vec![0.0; q],
+            e: vec![0.0; p],
             g: DMatrix::zeros(q, q),
             l: DMatrix::zeros(q, q),
-            ct: DMatrix::zeros(q, p),
             phit: DMatrix::zeros(q, p),
             phi_tilde: DMatrix::zeros(p, q),
             s: DMatrix::zeros(p, p),
             s_plain: DMatrix::zeros(p, p),
-            xt: vec![0.0; q],
-            e: vec![0.0; p],
+            floor: FloorScratch::new(p),
         }
     }
 }
@@ -143,31 +154,39 @@ impl BatchLearner {
     ) -> Result<()> {
         let p = idx.len();
         let q = p + 1;
+        for (k, demo) in demos.iter().enumerate() {
+            let (x, y) = (demo.state(step), demo.state(step + 1));
+            let (xr, yr) = (&mut w.x[k * q..(k + 1) * q], &mut w.y[k * p..(k + 1) * p]);
+            xr[0] = 1.0;
+            for (j, &gi) in idx.iter().enumerate() {
+                xr[j + 1] = x[gi];
+                yr[j] = y[gi];
+            }
+            w.wk[k] = if uniform { 1.0 } else { weights[k][step] };
+        }
         w.g.fill(0.0);
-        w.ct.fill(0.0);
+        w.phit.fill(0.0);
         {
-            let g = w.g.as_mut_slice();
-            let ct = w.ct.as_mut_slice();
-            let xt = &mut w.xt;
-            for (k, demo) in demos.iter().enumerate() {
-                let wk = if uniform { 1.0 } else { weights[k][step] };
+            let (g, ct) = (w.g.as_mut_slice(), w.phit.as_mut_slice());
+            let wx = &mut w.wx;
+            for ((xr, yr), &wk) in w.x.chunks_exact(q).zip(w.y.chunks_exact(p)).zip(&w.wk) {
                 if wk == 0.0 {
                     continue;
                 }
-                let (x, y) = (demo.state(step), demo.state(step + 1));
-                xt[0] = 1.0;
-                for (j, &gi) in idx.iter().enumerate() {
-                    xt[j + 1] = x[gi];
+                for (a, &xa) in wx.iter_mut().zip(xr) {
+                    *a = wk * xa;
                 }
-                for a in 0..q {
-                    let wa = wk * xt[a];
-                    let col = &mut g[a * q..(a + 1) * q];
-                    for b in a..q {
-                        col[b] += wa * xt[b];
+                // The lower triangle of G, column by column.
+                for (a, col) in g.chunks_exact_mut(q).enumerate() {
+                    let wa = wx[a];
+                    for (gb, &xb) in col[a..].iter_mut().zip(&xr[a..]) {
+                        *gb += wa * xb;
                     }
-                    // ct is q × p column-major: entry (a, r) at r·q + a.
-                    for (r, &gi) in idx.iter().enumerate() {
-                        ct[r * q + a] += wa * y[gi];
+                }
+                // X̃ W X₊ᵀ is q × p: column r is Σ w x̃ y_r.
+                for (col, &yv) in ct.chunks_exact_mut(q).zip(yr) {
+                    for (c, &wa) in col.iter_mut().zip(wx.iter()) {
+                        *c += wa * yv;
                     }
                 }
             }
@@ -202,35 +221,33 @@ impl BatchLearner {
             }
             report.add(Some(step), what::RIDGE, eps);
         }
-        w.phit.copy_from(&w.ct);
         solve_in_place(&w.l, &mut w.phit);
         w.phi_tilde.tr_copy_from(&w.phit);
-        // Residual scatter, weighted and plain.
+        // Residual scatter, weighted and plain (lower triangles).
         w.s.fill(0.0);
         w.s_plain.fill(0.0);
         let (mut sw, mut sw2) = (0.0, 0.0);
         {
-            let phi = w.phi_tilde.as_slice();
+            let phit = w.phit.as_slice();
             let (s, sp) = (w.s.as_mut_slice(), w.s_plain.as_mut_slice());
             let e = &mut w.e;
-            for (k, demo) in demos.iter().enumerate() {
-                let wk = if uniform { 1.0 } else { weights[k][step] };
+            for ((xr, yr), &wk) in w.x.chunks_exact(q).zip(w.y.chunks_exact(p)).zip(&w.wk) {
                 sw += wk;
                 sw2 += wk * wk;
-                let (x, y) = (demo.state(step), demo.state(step + 1));
-                // phi_tilde is p × q column-major: entry (r, c) at c·p + r.
-                for (r, &gr) in idx.iter().enumerate() {
-                    let mut v = y[gr] - phi[r];
-                    for (c, &gc) in idx.iter().enumerate() {
-                        v -= phi[(c + 1) * p + r] * x[gc];
+                for ((er, &yv), col) in e.iter_mut().zip(yr).zip(phit.chunks_exact(q)) {
+                    let mut v = yv;
+                    for (&pa, &xa) in col.iter().zip(xr) {
+                        v -= pa * xa;
                     }
-                    e[r] = v;
+                    *er = v;
                 }
                 for b in 0..p {
-                    for a in b..p {
-                        let ee = e[a] * e[b];
-                        s[b * p + a] += wk * ee;
-                        sp[b * p + a] += ee;
+                    let eb = e[b];
+                    let (sc, pc) = (&mut s[b * p..(b + 1) * p], &mut sp[b * p..(b + 1) * p]);
+                    for ((sa, pa), &ea) in sc[b..].iter_mut().zip(&mut pc[b..]).zip(&e[b..]) {
+                        let ee = ea * eb;
+                        *sa += wk * ee;
+                        *pa += ee;
                     }
                 }
             }
@@ -275,7 +292,10 @@ impl PriorLearner for BatchLearner {
         let mut report = Report::default();
         let (mean, cov) = initial_gaussian(&initial, &floor, self.params.min_weight, &mut report);
         let blocks = self.params.structure.blocks(first.position_dim());
-        let mut work: Vec<Work> = blocks.iter().map(|b| Work::new(b.len())).collect();
+        let mut work: Vec<Work> = blocks
+            .iter()
+            .map(|b| Work::new(b.len(), demos.len()))
+            .collect();
         let block_floors: Vec<Vec<f64>> = blocks
             .iter()
             .map(|b| b.iter().map(|&g| floor[g]).collect())
@@ -291,7 +311,7 @@ impl PriorLearner for BatchLearner {
             let mut tr = zero_transition(dim);
             for ((idx, w), f) in blocks.iter().zip(&mut work).zip(&block_floors) {
                 self.fit_block(demos, weights, uniform, i, idx, &scales, w, &mut report)?;
-                if let Some(a) = apply_floor(&mut w.s, f) {
+                if let Some(a) = apply_floor_with(&mut w.s, f, &mut w.floor) {
                     report.add(Some(i), what::FLOOR_Q, a);
                 }
                 scatter_block(&mut tr, idx, &w.phi_tilde, &w.s);

@@ -65,13 +65,34 @@ pub fn backward_in_place(l: &[f64], n: usize, z: &mut [f64]) {
     }
 }
 
-/// Solve `L Lᵀ X = B` in place (`B` is `n × r`), `L` lower triangular.
+/// Solve `L Lᵀ X = B` in place (`B` is `n × r`), `L` lower triangular. The right-hand
+/// sides advance together, one reciprocal of each pivot serving all of them, so that their
+/// independent chains overlap.
 pub fn solve_in_place(l: &DMatrix<f64>, b: &mut DMatrix<f64>) {
     let n = l.nrows();
     let ls = l.as_slice();
-    for col in b.as_mut_slice().chunks_exact_mut(n) {
-        forward_in_place(ls, n, col);
-        backward_in_place(ls, n, col);
+    let bs = b.as_mut_slice();
+    for k in 0..n {
+        let col = &ls[k * n..(k + 1) * n];
+        let inv = 1.0 / col[k];
+        for bc in bs.chunks_exact_mut(n) {
+            let bk = bc[k] * inv;
+            bc[k] = bk;
+            for (bi, &lik) in bc[k + 1..].iter_mut().zip(&col[k + 1..]) {
+                *bi -= lik * bk;
+            }
+        }
+    }
+    for i in (0..n).rev() {
+        let col = &ls[i * n..(i + 1) * n];
+        let inv = 1.0 / col[i];
+        for bc in bs.chunks_exact_mut(n) {
+            let mut s = bc[i];
+            for (&lki, &xk) in col[i + 1..].iter().zip(&bc[i + 1..]) {
+                s -= lki * xk;
+            }
+            bc[i] = s * inv;
+        }
     }
 }
 

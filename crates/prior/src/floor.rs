@@ -10,6 +10,8 @@
 
 use clamp_api::nalgebra::DMatrix;
 
+use crate::eigen::SymmetricEigen;
+
 /// Smallest eigenvalue, relative to the largest, that the floor lets through.
 pub const CONDITION_GUARD: f64 = 1e-10;
 
@@ -32,10 +34,39 @@ impl Floor {
     }
 }
 
+/// Buffers of [`apply_floor_with`] for `n × n` covariances, set up once per learning run.
+#[derive(Debug, Clone)]
+pub struct FloorScratch {
+    inv: Vec<f64>,
+    w: DMatrix<f64>,
+    shifted: Vec<f64>,
+    eig: SymmetricEigen,
+}
+
+impl FloorScratch {
+    /// Buffers for `n × n` covariances.
+    pub fn new(n: usize) -> Self {
+        FloorScratch {
+            inv: vec![0.0; n],
+            w: DMatrix::zeros(n, n),
+            shifted: vec![0.0; n * n],
+            eig: SymmetricEigen::new(n),
+        }
+    }
+}
+
 /// Symmetrise `c` and raise it to at least `diag(f)` (module docs). Returns the largest
 /// increase of a diagonal entry when anything was changed, `None` when `c ⪰ diag(f)`
-/// already held. Non-finite entries are replaced by the floor.
+/// already held. Non-finite entries are replaced by the floor. Afterwards `c` always
+/// passes [`crate::dense::cholesky_slice`] (the same arithmetic as nalgebra's Cholesky, so
+/// it passes `GaussMarkovPrior`'s SPD check too).
 pub fn apply_floor(c: &mut DMatrix<f64>, f: &[f64]) -> Option<f64> {
+    apply_floor_with(c, f, &mut FloorScratch::new(c.nrows()))
+}
+
+/// [`apply_floor`] with preallocated buffers: allocation-free (the eigen-decomposition,
+/// needed when `c ⪰ diag(f)` fails the Cholesky test, is [`SymmetricEigen`]'s).
+pub fn apply_floor_with(c: &mut DMatrix<f64>, f: &[f64], s: &mut FloorScratch) -> Option<f64> {
     let n = c.nrows();
     if c.iter().any(|v| !v.is_finite()) {
         c.fill(0.0);
@@ -44,50 +75,68 @@ pub fn apply_floor(c: &mut DMatrix<f64>, f: &[f64]) -> Option<f64> {
         }
         return Some(f.iter().copied().fold(0.0, f64::max));
     }
-    let inv: Vec<f64> = f.iter().map(|v| 1.0 / v.sqrt()).collect();
-    let mut w = DMatrix::zeros(n, n);
+    // Symmetrise.
     for j in 0..n {
-        for i in 0..n {
-            w[(i, j)] = 0.5 * (c[(i, j)] + c[(j, i)]) * inv[i] * inv[j];
+        for i in 0..j {
+            let v = 0.5 * (c[(i, j)] + c[(j, i)]);
+            c[(i, j)] = v;
+            c[(j, i)] = v;
         }
     }
-    // Fast path: W − I positive definite ⇒ C ≻ F.
-    let mut shifted = w.clone();
-    for j in 0..n {
-        shifted[(j, j)] -= 1.0;
+    for (iv, fv) in s.inv.iter_mut().zip(f) {
+        *iv = 1.0 / fv.sqrt();
     }
-    if crate::dense::cholesky_in_place(&mut shifted) {
+    let inv = &s.inv;
+    {
+        let (cs, ws) = (c.as_slice(), s.w.as_mut_slice());
         for j in 0..n {
-            for i in 0..j {
-                let v = 0.5 * (c[(i, j)] + c[(j, i)]);
-                c[(i, j)] = v;
-                c[(j, i)] = v;
+            for i in 0..n {
+                ws[j * n + i] = cs[j * n + i] * inv[i] * inv[j];
             }
         }
+    }
+    // Fast path: W − I positive definite ⇒ C ≻ F; C itself must factor too (it does
+    // whenever W − I does, barring rounding, and then nothing is changed).
+    s.shifted.copy_from_slice(s.w.as_slice());
+    for j in 0..n {
+        s.shifted[j * n + j] -= 1.0;
+    }
+    if crate::dense::cholesky_slice(&mut s.shifted, n) && factors(c, &mut s.shifted) {
         return None;
     }
-    let eig = w.symmetric_eigen();
-    let top = eig.eigenvalues.max();
+    if !s.eig.compute(s.w.as_slice()) {
+        let eig = s.w.clone().symmetric_eigen();
+        s.eig.values.copy_from_slice(eig.eigenvalues.as_slice());
+        s.eig.vectors.copy_from_slice(eig.eigenvectors.as_slice());
+    }
+    let top = s
+        .eig
+        .values
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
     let low = 1.0_f64.max(top * CONDITION_GUARD);
-    let vals = eig.eigenvalues.map(|v| v.max(low));
-    let v = &eig.eigenvectors;
+    for v in &mut s.eig.values {
+        *v = v.max(low);
+    }
+    let (v, vals) = (&s.eig.vectors, &s.eig.values);
     let mut amount: f64 = 0.0;
     for j in 0..n {
         for i in 0..=j {
-            let mut s = 0.0;
+            let mut sum = 0.0;
             for k in 0..n {
-                s += v[(i, k)] * vals[k] * v[(j, k)];
+                sum += v[k * n + i] * vals[k] * v[k * n + j];
             }
-            let s = s / (inv[i] * inv[j]);
+            let sum = sum / (inv[i] * inv[j]);
             if i == j {
-                amount = amount.max(s - c[(j, j)]);
+                amount = amount.max(sum - c[(j, j)]);
             }
-            c[(i, j)] = s;
-            c[(j, i)] = s;
+            c[(i, j)] = sum;
+            c[(j, i)] = sum;
         }
     }
     let mut bump = 1e-12;
-    while c.clone().cholesky().is_none() && bump < 1.0 {
+    while !factors(c, &mut s.shifted) && bump < 1.0 {
         for j in 0..n {
             let add = bump * c[(j, j)].max(f[j]);
             c[(j, j)] += add;
@@ -95,7 +144,22 @@ pub fn apply_floor(c: &mut DMatrix<f64>, f: &[f64]) -> Option<f64> {
         }
         bump *= 10.0;
     }
+    if !factors(c, &mut s.shifted) {
+        // Unreachable in practice; a positive diagonal always factors.
+        for j in 0..n {
+            let d = c[(j, j)].max(f[j]);
+            c.column_mut(j).fill(0.0);
+            c[(j, j)] = d;
+            amount = amount.max(d);
+        }
+    }
     Some(amount.max(0.0))
+}
+
+/// Whether `c` has a Cholesky factor (computed in `buf`).
+fn factors(c: &DMatrix<f64>, buf: &mut [f64]) -> bool {
+    buf.copy_from_slice(c.as_slice());
+    crate::dense::cholesky_slice(buf, c.nrows())
 }
 
 #[cfg(test)]

@@ -20,7 +20,7 @@ use clamp_api::{
     Error, IncrementalLearner, InputKind, Learned, Location, PriorLearner, Result, Trajectory,
 };
 
-use crate::floor::{apply_floor, Floor};
+use crate::floor::{apply_floor_with, Floor, FloorScratch};
 use crate::mniw::{Mniw, MniwScratch};
 use crate::moments::Moments;
 use crate::options::{
@@ -239,6 +239,11 @@ impl IncrementalLearner for Incremental {
         let min_weight = self.params.min_weight;
         let (mean, cov) = initial_gaussian(&post.initial, &floor, min_weight, &mut report);
         let blocks = self.params.structure.blocks(post.names.len());
+        let block_floors: Vec<Vec<f64>> = blocks
+            .iter()
+            .map(|b| b.iter().map(|&g| floor[g]).collect())
+            .collect();
+        let mut scratch = FloorScratch::new(blocks[0].len());
         let mut transitions = Vec::with_capacity(post.steps.len());
         for (i, step) in post.steps.iter().enumerate() {
             let chosen = if weak_weights(step.sum_w, min_weight) {
@@ -249,10 +254,9 @@ impl IncrementalLearner for Incremental {
                 &step.blocks
             };
             let mut tr = zero_transition(dim);
-            for (idx, post_b) in blocks.iter().zip(chosen) {
+            for ((idx, post_b), f) in blocks.iter().zip(chosen).zip(&block_floors) {
                 let mut q = post_b.q();
-                let f: Vec<f64> = idx.iter().map(|&g| floor[g]).collect();
-                if let Some(a) = apply_floor(&mut q, &f) {
+                if let Some(a) = apply_floor_with(&mut q, f, &mut scratch) {
                     report.add(Some(i), what::FLOOR_Q, a);
                 }
                 scatter_block(&mut tr, idx, &post_b.mean(), &q);

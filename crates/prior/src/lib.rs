@@ -35,6 +35,7 @@
 pub mod batch;
 pub mod dense;
 pub mod dtw;
+pub mod eigen;
 pub mod floor;
 pub mod incremental;
 pub mod mniw;

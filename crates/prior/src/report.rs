@@ -145,7 +145,8 @@ pub fn finish(
     transitions: Vec<Transition>,
     report: LearnReport,
 ) -> Result<Learned> {
-    let prior = GaussMarkovPrior::new(
+    // Σ0 and every Q left the floor, which factors them: no second Cholesky here.
+    let prior = GaussMarkovPrior::new_factored(
         "learned prior",
         template.names().to_vec(),
         template.times().to_vec(),
