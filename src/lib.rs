@@ -24,6 +24,7 @@ pub use clamp_prior as prior;
 pub use clamp_solvers as solvers;
 pub use clamp_weights as weights;
 
+pub mod arm;
 pub mod experiment;
 pub mod plot;
 pub mod scenario;

@@ -1,0 +1,397 @@
+//! Whole-arm reproduction: a task-space prior (over the end effector's `x, y, z`)
+//! reproduced with every joint of a robot arm (the JACO2 by default) in a scene, by MAP
+//! inference over joint states `[q; q̇]`. [`ArmProblem`] says where the arm starts and
+//! ends and what else holds; [`ArmSetup`] assembles the factor graph and the initial guess
+//! once; [`ArmSetup::solve`] runs a solver and returns the joint-space trajectory, the
+//! end-effector path, the solve report and the cost by factor kind ([`ArmReproduction`]).
+//! [`reproduce_arm`] does both in one call.
+//!
+//! ```no_run
+//! use std::sync::Arc;
+//! use clamp::arm::{reproduce_arm, ArmProblem};
+//! use clamp::api::registry::PluginSpec;
+//! use clamp::jaco2::{Endpoint, JACO2_HOME};
+//!
+//! let prior = clamp::api::io::read_prior("prior.json".as_ref())?;
+//! let scene = Arc::new(clamp::api::io::read_scene("room.toml".as_ref())?);
+//! let goal = Endpoint::Position(clamp::api::nalgebra::Vector3::new(0.3, 0.3, 0.4));
+//! let problem = ArmProblem::new(Endpoint::Configuration(JACO2_HOME.to_vec()), goal);
+//! let solver = clamp::registry()?.solver(&PluginSpec::named("gauss-newton", "solver"))?;
+//! let out = reproduce_arm(&prior, scene, problem, solver.as_ref())?;
+//! println!("{} states, converged: {}", out.joints.len(), out.report.converged);
+//! # Ok::<(), clamp::api::Error>(())
+//! ```
+
+use std::sync::Arc;
+
+use nalgebra::{DMatrix, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::api::registry::{PluginSpec, Registry};
+use crate::api::{
+    Body, Error, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location, MapSolver, Result,
+    Scene, SolveReport, TaskMap, Trajectory,
+};
+use crate::jaco2::{
+    mean_path_ik, straight_joint_path, ArmBody, Endpoint, Ik, IkOptions, IkTarget, JACO2_HOME,
+};
+use crate::solvers::clearance::{obstacle_clearances, ObstacleClearance};
+use crate::solvers::factors::{hermite_position, hermite_weights};
+use crate::solvers::linearize::cost_by_kind;
+use crate::solvers::problem::{assemble_arm, ArmParams, Joints};
+
+/// The initial guess of a whole-arm solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum InitialGuess {
+    /// Inverse kinematics of the prior's mean end-effector path, bent through the start
+    /// and goal ([`mean_path_ik`]). The default.
+    #[default]
+    Ik,
+    /// The straight line in joint space from the start to the goal configuration
+    /// ([`straight_joint_path`]); an end-effector endpoint is first solved by IK.
+    Straight,
+}
+
+impl InitialGuess {
+    /// Parse `ik` or `straight`; `origin` names the flag or field in the error.
+    pub fn parse(text: &str, origin: &str) -> Result<Self> {
+        match text {
+            "ik" => Ok(InitialGuess::Ik),
+            "straight" => Ok(InitialGuess::Straight),
+            other => Err(Error::input(
+                origin,
+                Location::Whole,
+                InputKind::InvalidValue,
+                format!("found `{other}`, expected `ik` or `straight`"),
+            )),
+        }
+    }
+}
+
+/// What a whole-arm reproduction should do, besides following the prior.
+pub struct ArmProblem {
+    /// The arm (chain and collision spheres). Default: the JACO2 ([`ArmBody::jaco2`]).
+    pub body: ArmBody,
+    /// Where the motion starts: a configuration (held by the `start` event) or an
+    /// end-effector position.
+    pub start: Endpoint,
+    /// Where it ends: an end-effector position or a configuration (the `goal` event).
+    pub goal: Endpoint,
+    /// Names the start in errors (a flag such as `--start-q`, or a field). Default
+    /// `start`.
+    pub start_origin: String,
+    /// Names the goal in errors. Default `goal`.
+    pub goal_origin: String,
+    /// Other events, e.g. `collision-hinge` (which then covers every body sphere).
+    pub events: Vec<Box<dyn Likelihood>>,
+    /// Settings of the joint-space problem ([`ArmParams`]; its defaults).
+    pub params: ArmParams,
+    /// The initial guess. Default [`InitialGuess::Ik`].
+    pub initial: InitialGuess,
+    /// Seed of the inverse kinematics when the start is an end-effector position.
+    /// Default [`JACO2_HOME`].
+    pub ik_seed: Vec<f64>,
+}
+
+impl ArmProblem {
+    /// A JACO2 problem from `start` to `goal` with every other setting at its default.
+    pub fn new(start: Endpoint, goal: Endpoint) -> Self {
+        ArmProblem {
+            body: ArmBody::jaco2(),
+            start,
+            goal,
+            start_origin: "start".into(),
+            goal_origin: "goal".into(),
+            events: Vec::new(),
+            params: ArmParams::default(),
+            initial: InitialGuess::default(),
+            ik_seed: JACO2_HOME.to_vec(),
+        }
+    }
+}
+
+/// A solved whole-arm reproduction.
+#[derive(Debug, Clone)]
+pub struct ArmReproduction {
+    /// The joint-space trajectory: positions `q1..qn`, velocities `dq1..dqn`.
+    pub joints: Trajectory,
+    /// The end-effector path through the task map: `x, y, z` and `dx, dy, dz`.
+    pub end_effector: Trajectory,
+    /// How the solve went.
+    pub report: SolveReport,
+    /// The cost `½ Σ ‖W h(x)‖²` of the solution by factor kind, in graph order.
+    pub cost_by_kind: Vec<(String, f64)>,
+}
+
+impl ArmReproduction {
+    /// The total cost of the solution.
+    pub fn total_cost(&self) -> f64 {
+        self.cost_by_kind.iter().map(|(_, c)| c).sum()
+    }
+}
+
+/// A whole-arm problem assembled once: graph, initial guess, body and scene. Solve it as
+/// often as wanted (e.g. to time solvers).
+pub struct ArmSetup {
+    graph: FactorGraph,
+    initial: DMatrix<f64>,
+    body: Arc<ArmBody>,
+    scene: Arc<Scene>,
+    names: Vec<String>,
+    times: Vec<f64>,
+}
+
+/// The joint table of `body`'s chain: names `q1..qn`, limits from the URDF.
+pub fn joints_of(body: &ArmBody) -> Joints {
+    let joints = body.robot().joints();
+    Joints {
+        names: (1..=joints.len()).map(|k| format!("q{k}")).collect(),
+        lower: joints.iter().map(|j| j.lower).collect(),
+        upper: joints.iter().map(|j| j.upper).collect(),
+        velocity: joints.iter().map(|j| j.velocity).collect(),
+    }
+}
+
+/// Refuse a configuration of the wrong length, not finite, or outside the joint limits.
+fn check_configuration(q: &[f64], joints: &Joints, origin: &str) -> Result<()> {
+    let n = joints.names.len();
+    if q.len() != n {
+        return Err(Error::input(
+            origin,
+            Location::Whole,
+            InputKind::DimensionMismatch,
+            format!("{} values, expected {n} joint positions (rad)", q.len()),
+        ));
+    }
+    for (k, &v) in q.iter().enumerate() {
+        let (lo, hi) = (joints.lower[k], joints.upper[k]);
+        if !v.is_finite() || v < lo || v > hi {
+            return Err(Error::input(
+                origin,
+                Location::Field(joints.names[k].clone()),
+                InputKind::InvalidValue,
+                format!("found {v}, expected a finite angle within {lo} ..= {hi} rad"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn check_position(p: &Vector3<f64>, origin: &str) -> Result<()> {
+    if let Some(k) = p.iter().position(|v| !v.is_finite()) {
+        return Err(Error::input(
+            origin,
+            Location::Field(format!("[{k}]")),
+            InputKind::NonFinite,
+            format!("found {}, expected a finite position (m)", p[k]),
+        ));
+    }
+    Ok(())
+}
+
+/// The `start` or `goal` event at `end`: the configuration or the end-effector position.
+fn endpoint_event(
+    registry: &Registry,
+    name: &str,
+    end: &Endpoint,
+    origin: &str,
+) -> Result<Box<dyn Likelihood>> {
+    let values: Vec<f64> = match end {
+        Endpoint::Configuration(q) => q.clone(),
+        Endpoint::Position(p) => p.iter().copied().collect(),
+    };
+    let mut spec = PluginSpec::named(name, origin);
+    spec.textual = false;
+    spec.table.insert(
+        "position".into(),
+        toml::Value::Array(values.into_iter().map(toml::Value::Float).collect()),
+    );
+    registry.likelihood(&spec)
+}
+
+/// The configuration of `end`: itself, or the IK of its position from `seed`.
+fn configuration(ik: &mut Ik<'_>, end: &Endpoint, seed: &[f64], origin: &str) -> Result<Vec<f64>> {
+    match end {
+        Endpoint::Configuration(q) => Ok(q.clone()),
+        Endpoint::Position(p) => ik
+            .solve(&IkTarget::Position(*p), seed)
+            .map(|s| s.q)
+            .map_err(|e| e.with_origin(origin)),
+    }
+}
+
+impl ArmSetup {
+    /// Check `problem`, build its events, assemble the whole-arm graph of `prior` in
+    /// `scene` and compute the initial guess. Bad input (a configuration outside the
+    /// limits or in collision, an end-effector position inside an obstacle or out of
+    /// reach, a prior not over `x, y, z`) is an `Err` naming the origin.
+    pub fn new(prior: &GaussMarkovPrior, scene: Arc<Scene>, problem: ArmProblem) -> Result<Self> {
+        let ArmProblem {
+            body,
+            start,
+            goal,
+            start_origin,
+            goal_origin,
+            events: extra,
+            params,
+            initial,
+            ik_seed,
+        } = problem;
+        let joints = joints_of(&body);
+        for (end, origin) in [(&start, &start_origin), (&goal, &goal_origin)] {
+            match end {
+                Endpoint::Configuration(q) => check_configuration(q, &joints, origin)?,
+                Endpoint::Position(p) => check_position(p, origin)?,
+            }
+        }
+        check_configuration(&ik_seed, &joints, "ik_seed")?;
+        let registry = Registry::global()?;
+        let mut events = vec![
+            endpoint_event(registry, "start", &start, &start_origin)?,
+            endpoint_event(registry, "goal", &goal, &goal_origin)?,
+        ];
+        events.extend(extra);
+        let body = Arc::new(body);
+        let graph = assemble_arm(
+            prior,
+            scene.clone(),
+            body.clone(),
+            &joints,
+            &events,
+            &params,
+        )?;
+        let robot = body.robot();
+        let initial = match initial {
+            InitialGuess::Ik => mean_path_ik(
+                robot,
+                prior,
+                Some(&start),
+                Some(&goal),
+                &ik_seed,
+                IkOptions::default(),
+            )?,
+            InitialGuess::Straight => {
+                let mut ik = Ik::new(robot, IkOptions::default())?;
+                let q0 = configuration(&mut ik, &start, &ik_seed, &start_origin)?;
+                let qn = configuration(&mut ik, &goal, &q0, &goal_origin)?;
+                straight_joint_path(robot, &q0, &qn, prior.times())?
+            }
+        };
+        Ok(ArmSetup {
+            graph,
+            initial,
+            body,
+            scene,
+            names: joints.names,
+            times: prior.times().to_vec(),
+        })
+    }
+
+    /// The assembled factor graph.
+    pub fn graph(&self) -> &FactorGraph {
+        &self.graph
+    }
+
+    /// The initial guess (`2n × (N+1)`).
+    pub fn initial(&self) -> &DMatrix<f64> {
+        &self.initial
+    }
+
+    /// The arm.
+    pub fn body(&self) -> &ArmBody {
+        &self.body
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The initial guess as a joint-space trajectory.
+    pub fn initial_trajectory(&self) -> Result<Trajectory> {
+        self.trajectory(self.initial.clone())
+    }
+
+    fn trajectory(&self, states: DMatrix<f64>) -> Result<Trajectory> {
+        Trajectory::new(self.names.clone(), self.times.clone(), states)
+            .map_err(|e| Error::Numerical(format!("the solution is not a valid trajectory: {e}")))
+    }
+
+    /// Solve with `solver` from the initial guess.
+    pub fn solve(&self, solver: &dyn MapSolver) -> Result<ArmReproduction> {
+        let solution = solver.solve(&self.graph, &self.initial)?;
+        let cost = cost_by_kind(&self.graph, &solution.states);
+        let end_effector = end_effector_path(self.body.robot(), &solution.states, &self.times)?;
+        Ok(ArmReproduction {
+            joints: self.trajectory(solution.states)?,
+            end_effector,
+            report: solution.report,
+            cost_by_kind: cost,
+        })
+    }
+}
+
+/// Reproduce `prior` with the arm of `problem` in `scene` by `solver`: [`ArmSetup::new`]
+/// then [`ArmSetup::solve`].
+pub fn reproduce_arm(
+    prior: &GaussMarkovPrior,
+    scene: Arc<Scene>,
+    problem: ArmProblem,
+    solver: &dyn MapSolver,
+) -> Result<ArmReproduction> {
+    ArmSetup::new(prior, scene, problem)?.solve(solver)
+}
+
+/// The task-space path `[m(x_i)]` of joint states `x` (`2n × (N+1)`) through `map`.
+pub fn end_effector_path(map: &dyn TaskMap, x: &DMatrix<f64>, times: &[f64]) -> Result<Trajectory> {
+    let m = map.task_position_dim();
+    let mut y = DMatrix::zeros(2 * m, x.ncols());
+    for i in 0..x.ncols() {
+        map.map(x.column(i).as_slice(), y.column_mut(i).as_mut_slice(), None);
+    }
+    Trajectory::new(map.task_names(), times.to_vec(), y)
+        .map_err(|e| Error::Numerical(format!("the end-effector path is not finite: {e}")))
+}
+
+/// The smallest clearance of `body`'s spheres to each obstacle of `scene` along the
+/// joint-space trajectory `joints`: at every state and at `checks` points of the cubic
+/// Hermite curve between consecutive states (as the `collision-hinge` event's
+/// `checks_between`), measured with the exact scene distance. The `state` of an entry
+/// is the state where it is smallest, or the state that begins the interval.
+pub fn sphere_clearances(
+    scene: &Scene,
+    body: &dyn Body,
+    joints: &Trajectory,
+    checks: usize,
+) -> Vec<ObstacleClearance> {
+    let x = joints.states();
+    let n = body.position_dim();
+    let times = joints.times();
+    let per = checks + 1;
+    let cols = (x.ncols() - 1) * per + 1;
+    let mut dense = DMatrix::zeros(n, cols);
+    let mut q = vec![0.0; n];
+    for i in 0..x.ncols() {
+        dense
+            .column_mut(i * per)
+            .copy_from_slice(&x.column(i).as_slice()[..n]);
+        if i + 1 < x.ncols() {
+            for j in 1..per {
+                let w = hermite_weights(j as f64 / per as f64, times[i + 1] - times[i]);
+                hermite_position(
+                    x.column(i).as_slice(),
+                    x.column(i + 1).as_slice(),
+                    &w,
+                    &mut q,
+                );
+                dense.column_mut(i * per + j).copy_from_slice(&q);
+            }
+        }
+    }
+    let mut out = obstacle_clearances(scene, body, &dense);
+    for c in &mut out {
+        c.state /= per;
+    }
+    out
+}
