@@ -1,8 +1,10 @@
 //! The `clarabel-sqp` solver: sequential quadratic programs in Clarabel. The factors kept
 //! as costs form a Gauss-Newton quadratic model; clearance factors become hard linearised
 //! constraints `sdf(c) + ∇sdf·J Δ ≥ r + ε_hard` (for spheres within an activation
-//! distance), equality factors (start, goal) become equalities or stay costs; a box trust
-//! region is updated on the ℓ1 merit function `f(x) + μ · violation(x)`.
+//! distance), equality factors (start, goal) become equalities or stay costs. The trust
+//! region is in Levenberg-Marquardt form (a damping `½ λ ΔᵀDΔ` in each subproblem, no
+//! extra rows), updated by Nielsen's rule on the ℓ1 merit function `f(x) + μ · violation(x)`.
+//! One Clarabel problem of fixed pattern serves the whole solve ([`QpModel`]).
 
 use std::time::Instant;
 
@@ -15,7 +17,7 @@ use nalgebra::DMatrix;
 use crate::check::check_initial;
 use crate::linearize::Linearization;
 use crate::normal::NormalEquations;
-use crate::qp::{self, Rows, Subproblem};
+use crate::qp::{Objective, QpModel};
 
 /// Parameters of [`ClarabelSqp`].
 #[derive(Debug, Clone, PartialEq)]
@@ -29,10 +31,13 @@ pub struct SqpParams {
     pub activation: f64,
     /// Hold equality factors (start, goal) exactly (`true`, default) or keep them as costs.
     pub hard_endpoints: bool,
-    /// Initial trust region radius, in state units (default 0.1).
-    pub trust_radius: f64,
-    /// Largest trust region radius (default 10).
-    pub max_trust_radius: f64,
+    /// Initial damping `λ` of the Levenberg-Marquardt trust region `½ λ ΔᵀDΔ` added to
+    /// each subproblem, `D` the diagonal of the cost's Hessian (default 1e-8).
+    pub initial_damping: f64,
+    /// Factor `ν` by which `λ` grows after a rejected step, doubling while rejections
+    /// continue; after an accepted step with merit gain ratio `ρ`, `λ` is scaled by
+    /// `max(1/3, 1 − (2ρ − 1)³)` (default 10).
+    pub damping_factor: f64,
     /// Initial ℓ1 penalty `μ` (default 1e3); raised while the subproblems cannot meet
     /// their linearised constraints.
     pub penalty: f64,
@@ -52,8 +57,8 @@ impl Default for SqpParams {
             epsilon: 0.05,
             activation: 0.2,
             hard_endpoints: true,
-            trust_radius: 0.1,
-            max_trust_radius: 10.0,
+            initial_damping: 1e-8,
+            damping_factor: 10.0,
             penalty: 1e3,
             step_tolerance: 1e-8,
             relative_tolerance: 1e-9,
@@ -88,16 +93,16 @@ const PARAMS: &[ParamSpec] = &[
         "start and goal as hard equalities or as costs with their sigma",
     ),
     ParamSpec::new(
-        "trust_radius",
+        "initial_damping",
         ParamType::Float,
-        ParamDefault::Float(0.1),
-        "initial box trust region radius (state units, > 0)",
+        ParamDefault::Float(1e-8),
+        "initial Levenberg-Marquardt trust-region damping, relative to the Hessian diagonal (>= 0)",
     ),
     ParamSpec::new(
-        "max_trust_radius",
+        "damping_factor",
         ParamType::Float,
         ParamDefault::Float(10.0),
-        "largest trust region radius (> 0)",
+        "damping grows by this after a rejected step, doubling while rejections continue (> 1)",
     ),
     ParamSpec::new(
         "penalty",
@@ -133,14 +138,21 @@ pub struct ClarabelSqp {
 }
 
 fn build(p: &Params) -> Result<Box<dyn MapSolver>> {
+    let damping_factor = p.positive("damping_factor")?;
+    if damping_factor <= 1.0 {
+        return Err(p.invalid(
+            "damping_factor",
+            format!("found {damping_factor}, expected > 1"),
+        ));
+    }
     Ok(Box::new(ClarabelSqp {
         params: SqpParams {
             max_iterations: p.usize("max_iterations")?,
             epsilon: p.non_negative("epsilon")?,
             activation: p.non_negative("activation")?,
             hard_endpoints: p.str("endpoints")? == "equality",
-            trust_radius: p.positive("trust_radius")?,
-            max_trust_radius: p.positive("max_trust_radius")?,
+            initial_damping: p.non_negative("initial_damping")?,
+            damping_factor,
             penalty: p.positive("penalty")?,
             step_tolerance: p.non_negative("step_tolerance")?,
             relative_tolerance: p.non_negative("relative_tolerance")?,
@@ -160,8 +172,12 @@ inventory::submit! {
 
 /// Largest penalty the solver raises `μ` to.
 const MAX_PENALTY: f64 = 1e9;
-/// Smallest trust region radius before the solver gives up.
-const MIN_RADIUS: f64 = 1e-12;
+/// Largest damping tried before giving up on a step.
+const MAX_DAMPING: f64 = 1e16;
+/// Damping used after a failed subproblem at zero damping.
+const MIN_RETRY_DAMPING: f64 = 1e-9;
+/// Floor of the diagonal in the damping.
+const DIAGONAL_FLOOR: f64 = 1e-12;
 /// Acceptance threshold of the ratio of actual to predicted merit decrease.
 const ETA: f64 = 0.1;
 
@@ -174,30 +190,74 @@ enum Role {
 }
 
 /// The constraint side of the problem: raw (unwhitened) evaluations of the factors
-/// enforced as constraints.
+/// enforced as constraints, and their rows in the [`QpModel`].
 struct Constraints<'g> {
     graph: &'g FactorGraph,
     roles: Vec<Role>,
     buf: Linearization,
     epsilon: f64,
+    /// Per factor: index of its first equality or inequality row.
+    first_row: Vec<usize>,
+    coefficients: Vec<f64>,
 }
 
-impl Constraints<'_> {
-    /// Evaluate at `x`: the ℓ1 violation, the largest violation, and (when `rows` is
-    /// given) the linearised rows, inequalities only within `activation`.
-    fn evaluate(
-        &mut self,
-        x: &DMatrix<f64>,
-        rows: Option<(&mut Rows, &mut Rows, f64)>,
-    ) -> (f64, f64) {
-        let d = self.graph.state_dim;
-        let with_jac = rows.is_some();
-        let (mut sum, mut max) = (0.0f64, 0.0f64);
-        let mut rows = rows;
-        if let Some((eq, ineq, _)) = rows.as_mut() {
-            eq.clear();
-            ineq.clear();
+impl<'g> Constraints<'g> {
+    fn new(graph: &'g FactorGraph, roles: Vec<Role>, epsilon: f64) -> Self {
+        let (mut me, mut mi) = (0, 0);
+        let first_row = graph
+            .factors
+            .iter()
+            .zip(&roles)
+            .map(|(f, role)| {
+                let counter = if *role == Role::Equality {
+                    &mut me
+                } else {
+                    &mut mi
+                };
+                let first = *counter;
+                if *role != Role::Cost {
+                    *counter += f.dim();
+                }
+                first
+            })
+            .collect();
+        Constraints {
+            graph,
+            roles,
+            buf: Linearization::new(graph),
+            epsilon,
+            first_row,
+            coefficients: Vec::new(),
         }
+    }
+
+    /// The columns read by every equality and every inequality row, for [`QpModel::new`].
+    fn row_columns(&self) -> (Vec<Vec<usize>>, Vec<Vec<usize>>) {
+        let d = self.graph.state_dim;
+        let (mut eq, mut ineq) = (Vec::new(), Vec::new());
+        for (f, role) in self.graph.factors.iter().zip(&self.roles) {
+            let cols: Vec<usize> = f
+                .keys()
+                .iter()
+                .flat_map(|&key| key * d..(key + 1) * d)
+                .collect();
+            let target = match role {
+                Role::Cost => continue,
+                Role::Equality => &mut eq,
+                Role::Clearance => &mut ineq,
+            };
+            target.extend(std::iter::repeat_n(cols, f.dim()));
+        }
+        (eq, ineq)
+    }
+
+    /// Evaluate at `x`: the ℓ1 violation and the largest violation; with a `model`, also
+    /// its linearised rows, inequalities only within `activation` (the others relaxed).
+    fn evaluate(&mut self, x: &DMatrix<f64>, model: Option<(&mut QpModel, f64)>) -> (f64, f64) {
+        let d = self.graph.state_dim;
+        let with_jac = model.is_some();
+        let (mut sum, mut max) = (0.0f64, 0.0f64);
+        let mut model = model;
         for (k, f) in self.graph.factors.iter().enumerate() {
             let role = self.roles[k];
             if role == Role::Cost {
@@ -218,22 +278,21 @@ impl Constraints<'_> {
                 };
                 sum += viol;
                 max = max.max(viol);
-                if let Some((eq, ineq, activation)) = rows.as_mut() {
+                if let Some((qp, activation)) = model.as_mut() {
+                    let index = self.first_row[k] + row;
                     if role == Role::Clearance && value > *activation {
+                        qp.relax_inequality(index);
                         continue;
                     }
-                    let target: &mut Rows = if role == Role::Equality { eq } else { ineq };
-                    let mut coeffs = Vec::new();
-                    for (p, &key) in f.keys().iter().enumerate() {
-                        for c in 0..d {
-                            let a = jac[p][(row, c)];
-                            if a != 0.0 {
-                                coeffs.push((key * d + c, a));
-                            }
-                        }
+                    self.coefficients.clear();
+                    for jp in jac.iter() {
+                        self.coefficients.extend((0..d).map(|c| jp[(row, c)]));
                     }
-                    target.coefficients.push(coeffs);
-                    target.values.push(value);
+                    if role == Role::Equality {
+                        qp.set_equality(index, &self.coefficients, value);
+                    } else {
+                        qp.set_inequality(index, &self.coefficients, value);
+                    }
                 }
             }
         }
@@ -262,20 +321,18 @@ impl MapSolver for ClarabelSqp {
         let mask: Vec<bool> = roles.iter().map(|r| *r == Role::Cost).collect();
         let mut ne = NormalEquations::new(graph, mask.clone())?;
         let mut lin = Linearization::new(graph);
-        let mut cons = Constraints {
-            graph,
-            roles,
-            buf: Linearization::new(graph),
-            epsilon: p.epsilon,
-        };
-        let (mut eq, mut ineq) = (Rows::default(), Rows::default());
+        let mut cons = Constraints::new(graph, roles, p.epsilon);
+        let (eq_cols, ineq_cols) = cons.row_columns();
+        let (col_ptr, row_idx) = ne.pattern();
+        let mut qp = QpModel::new(col_ptr, row_idx, &eq_cols, &ineq_cols);
         let mut x = initial.clone();
         let mut trial = initial.clone();
-        let mut radius = p.trust_radius;
+        let mut lambda = p.initial_damping;
+        let mut nu = p.damping_factor;
         let mut penalty = p.penalty;
         let mut iterations = 0;
         let mut f = lin.evaluate(graph, &x, Some(&mask), true);
-        let (mut viol, mut viol_max) = cons.evaluate(&x, Some((&mut eq, &mut ineq, p.activation)));
+        let (mut viol, mut viol_max) = cons.evaluate(&x, Some((&mut qp, p.activation)));
         let mut costs = vec![f];
         let mut violations = vec![viol_max];
         let termination = 'outer: loop {
@@ -283,27 +340,25 @@ impl MapSolver for ClarabelSqp {
                 break Termination::NumericalFailure("the cost is not finite".into());
             }
             ne.assemble(graph, &lin);
-            let (col_ptr, row_idx) = ne.pattern();
             loop {
                 if iterations >= p.max_iterations {
                     break 'outer Termination::MaxIterations;
                 }
                 iterations += 1;
-                let mut sp = Subproblem {
-                    h_col_ptr: col_ptr,
-                    h_row_idx: row_idx,
+                let mut objective = Objective {
                     h_values: ne.hessian_values(),
+                    diagonal_slots: ne.diagonal_slots(),
                     gradient: ne.gradient(),
-                    equalities: &eq,
-                    inequalities: &ineq,
-                    radius,
+                    damping: lambda,
+                    floor: DIAGONAL_FLOOR,
                     penalty,
                 };
-                let mut step = match qp::solve(&sp) {
+                let mut step = match qp.solve(&objective) {
                     Ok(s) => s,
                     Err(e) => {
-                        radius *= 0.25;
-                        if radius < MIN_RADIUS {
+                        lambda = (lambda * nu).max(MIN_RETRY_DAMPING);
+                        nu *= 2.0;
+                        if lambda > MAX_DAMPING {
                             break 'outer Termination::NumericalFailure(e.0);
                         }
                         continue;
@@ -312,8 +367,8 @@ impl MapSolver for ClarabelSqp {
                 // Raise the penalty while the model leaves constraints it could meet.
                 while step.slack_sum > p.feasibility_tolerance && penalty < MAX_PENALTY {
                     penalty = (penalty * 10.0).min(MAX_PENALTY);
-                    sp.penalty = penalty;
-                    match qp::solve(&sp) {
+                    objective.penalty = penalty;
+                    match qp.solve(&objective) {
                         Ok(s) => step = s,
                         Err(_) => break,
                     }
@@ -336,6 +391,7 @@ impl MapSolver for ClarabelSqp {
                 let (v_trial, vmax_trial) = cons.evaluate(&trial, None);
                 let merit_trial = f_trial + penalty * v_trial;
                 let ratio = (merit - merit_trial) / predicted;
+                let small = step_inf <= p.step_tolerance * (1.0 + inf_norm(x.as_slice()));
                 if ratio.is_finite() && ratio >= ETA {
                     std::mem::swap(&mut x, &mut trial);
                     let decrease = (merit - merit_trial) / merit.abs().max(f64::MIN_POSITIVE);
@@ -343,26 +399,33 @@ impl MapSolver for ClarabelSqp {
                     viol_max = vmax_trial;
                     costs.push(f);
                     violations.push(viol_max);
-                    if ratio > 0.75 && step_inf >= 0.99 * radius {
-                        radius = (2.0 * radius).min(p.max_trust_radius);
-                    } else if ratio < 0.25 {
-                        radius = 0.25 * step_inf.max(MIN_RADIUS);
-                    }
+                    // Nielsen's update of the damping on the gain ratio.
+                    let r = ratio.min(1.0);
+                    lambda *= (1.0 - (2.0 * r - 1.0).powi(3)).max(1.0 / 3.0);
+                    nu = p.damping_factor;
                     let feasible = viol_max <= p.feasibility_tolerance;
-                    if feasible && step_inf <= p.step_tolerance * (1.0 + inf_norm(x.as_slice())) {
+                    if feasible && small {
                         break 'outer Termination::SmallStep;
                     }
                     if feasible && decrease < p.relative_tolerance {
                         break 'outer Termination::RelativeDecrease;
                     }
                     f = lin.evaluate(graph, &x, Some(&mask), true);
-                    let v = cons.evaluate(&x, Some((&mut eq, &mut ineq, p.activation)));
+                    let v = cons.evaluate(&x, Some((&mut qp, p.activation)));
                     viol = v.0;
                     viol_max = v.1;
                     continue 'outer;
                 }
-                radius = 0.25 * step_inf;
-                if radius < MIN_RADIUS {
+                if small {
+                    break 'outer if feasible {
+                        Termination::SmallStep
+                    } else {
+                        Termination::Infeasible
+                    };
+                }
+                lambda = (lambda * nu).max(MIN_RETRY_DAMPING);
+                nu *= 2.0;
+                if lambda > MAX_DAMPING {
                     break 'outer if feasible {
                         Termination::SmallStep
                     } else {
