@@ -7,6 +7,10 @@
 //! band of radius `r`, only cells with `|j − round(i(m−1)/(n−1))| ≤ r` are visited; `r` is
 //! widened to `⌈(m−1)/(n−1)⌉` when smaller, so that a path always exists. Memory is one
 //! direction byte per visited cell plus two rows of costs.
+//!
+//! The local cost stays the Euclidean distance, not its square: measured on 1000 × 1000
+//! 3-D samples, dropping the square root does not make this loop faster (the recurrence
+//! along the row bounds it), and a squared cost would change which path is optimal.
 
 /// A warping path and its accumulated cost.
 #[derive(Debug, Clone, PartialEq)]
@@ -194,6 +198,76 @@ mod tests {
             for s in w.path.windows(2) {
                 let (di, dj) = (s[1].0 - s[0].0, s[1].1 - s[0].1);
                 assert!(di <= 1 && dj <= 1 && di + dj >= 1);
+            }
+        }
+    }
+
+    /// The textbook dynamic program on the whole grid (cells outside the band infinite).
+    fn plain(a: &[f64], b: &[f64], dim: usize, band: Option<usize>) -> Warp {
+        let (n, m) = (a.len() / dim, b.len() / dim);
+        let (lo, hi) = band_limits(n, m, band);
+        let mut d = vec![vec![f64::INFINITY; m]; n];
+        let mut from = vec![vec![DIAG; m]; n];
+        for i in 0..n {
+            for j in lo[i]..=hi[i] {
+                let c = distance(&a[i * dim..(i + 1) * dim], &b[j * dim..(j + 1) * dim]);
+                let get = |i: Option<usize>, j: Option<usize>| match (i, j) {
+                    (Some(i), Some(j)) => d[i][j],
+                    _ => f64::INFINITY,
+                };
+                let diag = get(i.checked_sub(1), j.checked_sub(1));
+                let up = get(i.checked_sub(1), Some(j));
+                let left = get(Some(i), j.checked_sub(1));
+                let (best, f) = if i == 0 && j == 0 {
+                    (0.0, DIAG)
+                } else if diag <= up && diag <= left {
+                    (diag, DIAG)
+                } else if up <= left {
+                    (up, UP)
+                } else {
+                    (left, LEFT)
+                };
+                d[i][j] = best + c;
+                from[i][j] = f;
+            }
+        }
+        let (mut i, mut j) = (n - 1, m - 1);
+        let mut path = vec![(i, j)];
+        while i > 0 || j > 0 {
+            match from[i][j] {
+                DIAG => (i, j) = (i - 1, j - 1),
+                UP => i -= 1,
+                _ => j -= 1,
+            }
+            path.push((i, j));
+        }
+        path.reverse();
+        Warp {
+            cost: d[n - 1][m - 1],
+            path,
+        }
+    }
+
+    #[test]
+    fn matches_the_plain_dynamic_program_exactly() {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(13);
+        for trial in 0..30 {
+            let dim = 1 + trial % 3;
+            let n = rng.random_range(1..60);
+            let m = rng.random_range(1..60);
+            // Coarse values make ties common.
+            let a: Vec<f64> = (0..n * dim)
+                .map(|_| rng.random_range(0..3) as f64)
+                .collect();
+            let b: Vec<f64> = (0..m * dim)
+                .map(|_| rng.random_range(0..3) as f64)
+                .collect();
+            for band in [None, Some(0), Some(3)] {
+                assert_eq!(
+                    dtw(&a, &b, dim, band),
+                    plain(&a, &b, dim, band),
+                    "{trial} {band:?}"
+                );
             }
         }
     }
