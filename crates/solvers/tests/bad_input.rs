@@ -167,13 +167,23 @@ fn solver_parameters_are_checked() {
     for word in [
         "gauss-newton:damping_factor=1",
         "gauss-newton:max_iterations=-2",
-        "clarabel-sqp:trust_radius=0",
-        "clarabel-sqp:endpoints=maybe",
+        "clarabel-sqp:damping_factor=1",
+        "clarabel-sqp:initial_damping=-1",
     ] {
         let e = r
             .solver(&PluginSpec::parse_word(word, "--solver").unwrap())
             .err()
             .unwrap_or_else(|| panic!("{word} must be refused"));
-        assert!(e.is_bad_input(), "{word}: {e}");
+        assert_eq!(
+            e.input_kind(),
+            Some(clamp_api::InputKind::InvalidValue),
+            "{word}: {e}"
+        );
     }
+    // A choice outside its list is a wrong type, named by the registry.
+    let e = r
+        .solver(&PluginSpec::parse_word("clarabel-sqp:endpoints=maybe", "--solver").unwrap())
+        .err()
+        .unwrap();
+    assert_eq!(e.input_kind(), Some(clamp_api::InputKind::WrongType), "{e}");
 }
