@@ -1,4 +1,5 @@
-//! Helpers for reading TOML with errors that name the file and the line or field.
+//! Reading TOML with errors that name the file and the line or field: shared by the
+//! scene reader here and by configuration readers elsewhere (experiments, learn files).
 
 use crate::error::{Error, InputKind, Location, Result};
 
@@ -21,7 +22,7 @@ pub fn parse_toml(text: &str, origin: &str) -> Result<toml::Table> {
 }
 
 /// A TOML value as a finite float, naming `field` otherwise.
-pub(crate) fn float(v: &toml::Value, origin: &str, field: &str) -> Result<f64> {
+pub fn float(v: &toml::Value, origin: &str, field: &str) -> Result<f64> {
     let x = match v {
         toml::Value::Float(f) => *f,
         toml::Value::Integer(i) => *i as f64,
@@ -47,11 +48,7 @@ pub(crate) fn float(v: &toml::Value, origin: &str, field: &str) -> Result<f64> {
 }
 
 /// A TOML value as exactly `N` finite floats.
-pub(crate) fn floats<const N: usize>(
-    v: &toml::Value,
-    origin: &str,
-    field: &str,
-) -> Result<[f64; N]> {
+pub fn floats<const N: usize>(v: &toml::Value, origin: &str, field: &str) -> Result<[f64; N]> {
     let arr = v.as_array().filter(|a| a.len() == N).ok_or_else(|| {
         Error::input(
             origin,
@@ -67,8 +64,8 @@ pub(crate) fn floats<const N: usize>(
     Ok(out)
 }
 
-/// Refuse keys of `table` that are not in `accepted`.
-pub(crate) fn deny_unknown(
+/// Refuse keys of `table` that are not in `accepted`; `prefix` is the table's field path.
+pub fn deny_unknown(
     table: &toml::Table,
     accepted: &[&str],
     origin: &str,
@@ -90,4 +87,44 @@ pub(crate) fn deny_unknown(
         }
     }
     Ok(())
+}
+
+/// A TOML value as a list of finite floats of any length.
+pub fn float_list(v: &toml::Value, origin: &str, field: &str) -> Result<Vec<f64>> {
+    let arr = v.as_array().ok_or_else(|| {
+        Error::input(
+            origin,
+            Location::Field(field.into()),
+            InputKind::WrongType,
+            format!("found `{v}`, expected a list of numbers"),
+        )
+    })?;
+    arr.iter()
+        .enumerate()
+        .map(|(k, x)| float(x, origin, &format!("{field}[{k}]")))
+        .collect()
+}
+
+/// A TOML value as a string.
+pub fn string(v: &toml::Value, origin: &str, field: &str) -> Result<String> {
+    v.as_str().map(str::to_string).ok_or_else(|| {
+        Error::input(
+            origin,
+            Location::Field(field.into()),
+            InputKind::WrongType,
+            format!("found `{v}`, expected a string"),
+        )
+    })
+}
+
+/// A TOML value as a table.
+pub fn table<'a>(v: &'a toml::Value, origin: &str, field: &str) -> Result<&'a toml::Table> {
+    v.as_table().ok_or_else(|| {
+        Error::input(
+            origin,
+            Location::Field(field.into()),
+            InputKind::WrongType,
+            format!("found `{v}`, expected a table"),
+        )
+    })
 }

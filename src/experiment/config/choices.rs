@@ -1,0 +1,124 @@
+//! Plugin choices of an experiment and how a variant overrides them.
+
+use super::err;
+use super::Choices;
+use crate::api::io::{deny_unknown, table};
+use crate::api::registry::{PluginKind, PluginSpec, Registry};
+use crate::api::{InputKind, Result};
+
+pub(super) fn plugin(v: &toml::Value, origin: &str, field: &str) -> Result<PluginSpec> {
+    PluginSpec::from_toml(v, origin, field)
+}
+
+pub(super) fn plugins(v: &toml::Value, origin: &str, field: &str) -> Result<Vec<PluginSpec>> {
+    let arr = v.as_array().ok_or_else(|| {
+        err(
+            origin,
+            field,
+            InputKind::WrongType,
+            "expected a list of plugins",
+        )
+    })?;
+    arr.iter()
+        .enumerate()
+        .map(|(k, e)| plugin(e, origin, &format!("{field}[{k}]")))
+        .collect()
+}
+
+/// Override `base` with `over`: a plugin given with a `name` (or as a word) replaces the
+/// base one; a table without `name` changes only the parameters it gives.
+fn override_plugin(
+    base: &PluginSpec,
+    over: &toml::Value,
+    origin: &str,
+    field: &str,
+) -> Result<PluginSpec> {
+    match over {
+        toml::Value::Table(t) if !t.contains_key("name") => {
+            let mut s = base.clone();
+            for (k, v) in t {
+                s.table.insert(k.clone(), v.clone());
+            }
+            s.textual = base.textual && t.values().all(|v| v.is_str());
+            s.origin = origin.to_string();
+            s.prefix = field.to_string();
+            Ok(s)
+        }
+        other => plugin(other, origin, field),
+    }
+}
+
+impl Choices {
+    pub(super) fn defaults(origin: &str) -> Choices {
+        let named = |n: &str, f: &str| {
+            let mut s = PluginSpec::named(n, origin);
+            s.prefix = f.to_string();
+            s
+        };
+        Choices {
+            preprocess: toml::Table::new(),
+            learner: named("batch", "learner"),
+            weight: named("obstacle-hinge", "weight"),
+            solver: named("gauss-newton", "solver"),
+            events: vec![named("collision-hinge", "events[0]")],
+            body: named("point", "body"),
+        }
+    }
+
+    /// Apply the keys of `t` (the top level or a variant) over these choices.
+    pub(super) fn apply(&mut self, t: &toml::Table, origin: &str, prefix: &str) -> Result<()> {
+        let f = |k: &str| {
+            if prefix.is_empty() {
+                k.to_string()
+            } else {
+                format!("{prefix}.{k}")
+            }
+        };
+        if let Some(v) = t.get("preprocess") {
+            let p = table(v, origin, &f("preprocess"))?;
+            deny_unknown(
+                p,
+                &["align", "velocity", "steps", "band"],
+                origin,
+                &f("preprocess"),
+            )?;
+            for (k, v) in p {
+                self.preprocess.insert(k.clone(), v.clone());
+            }
+        }
+        if let Some(v) = t.get("learner") {
+            self.learner = override_plugin(&self.learner, v, origin, &f("learner"))?;
+        }
+        if let Some(v) = t.get("weight") {
+            self.weight = override_plugin(&self.weight, v, origin, &f("weight"))?;
+        }
+        if let Some(v) = t.get("solver") {
+            self.solver = override_plugin(&self.solver, v, origin, &f("solver"))?;
+        }
+        if let Some(v) = t.get("events") {
+            self.events = plugins(v, origin, &f("events"))?;
+        }
+        if let Some(v) = t.get("body") {
+            self.body = override_plugin(&self.body, v, origin, &f("body"))?;
+        }
+        Ok(())
+    }
+
+    /// Check every plugin choice against the registry (names, parameters, types) and build
+    /// each once, so range errors also surface before any work starts.
+    pub fn check(&self, registry: &Registry) -> Result<()> {
+        registry.learner(&self.learner)?;
+        registry.weight(&self.weight)?;
+        registry.solver(&self.solver)?;
+        for e in &self.events {
+            registry.likelihood(e)?;
+        }
+        if self.body.name == "point" {
+            crate::experiment::point_radius(&self.body)?;
+        } else {
+            registry.check(PluginKind::Body, &self.body)?;
+        }
+        crate::experiment::preprocessing(&self.preprocess, &self.learner.origin)?;
+        Ok(())
+    }
+}
