@@ -3,20 +3,9 @@
 
 use std::f64::consts::PI;
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn clamp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_clamp"))
-        .args(args)
-        .output()
-        .expect("the clamp binary runs")
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.display().to_string()
-}
+use std::process::Output;
+mod common;
+use common::{clamp, write};
 
 /// Header and rows of a CSV written by clamp.
 fn read_csv(path: &str) -> (Vec<String>, Vec<Vec<f64>>) {

@@ -1,20 +1,7 @@
 //! `clamp inspect` and `clamp plugins` end to end: what they print and their exit codes.
 
-use std::path::Path;
-use std::process::{Command, Output};
-
-fn clamp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_clamp"))
-        .args(args)
-        .output()
-        .expect("the clamp binary runs")
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.display().to_string()
-}
+mod common;
+use common::{clamp, write};
 
 #[test]
 fn nan_on_line_7_exits_2_naming_file_and_line() {

@@ -2,20 +2,8 @@
 //! nothing is written when any input is bad.
 
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn clamp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_clamp"))
-        .args(args)
-        .output()
-        .expect("the clamp binary runs")
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.display().to_string()
-}
+mod common;
+use common::{clamp, write};
 
 /// A demo along x at height y = offset, 12 samples over 1.1 s.
 fn demo(dir: &Path, name: &str, offset: f64) -> String {

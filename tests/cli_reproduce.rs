@@ -2,17 +2,12 @@
 //! on non-convergence.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 use clamp::api::nalgebra::{DMatrix, DVector};
 use clamp::api::{io, GaussMarkovPrior, Transition};
-
-fn clamp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_clamp"))
-        .args(args)
-        .output()
-        .expect("the clamp binary runs")
-}
+mod common;
+use common::clamp;
 
 /// A constant-velocity prior in 3-D from the origin along +x, 1 s, `n` steps.
 fn write_prior(dir: &Path, n: usize) -> String {

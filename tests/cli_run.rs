@@ -2,14 +2,8 @@
 //! refused with exit code 2 before any work starts.
 
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn clamp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_clamp"))
-        .args(args)
-        .output()
-        .expect("the clamp binary runs")
-}
+mod common;
+use common::{clamp, write};
 
 const SMALL: &str = r#"
 name = "small"
@@ -39,12 +33,6 @@ name = "weighted"
 name = "plain"
 weight = "uniform"
 "#;
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.display().to_string()
-}
 
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()

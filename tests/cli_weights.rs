@@ -2,20 +2,8 @@
 //! before writing anything.
 
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn clamp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_clamp"))
-        .args(args)
-        .output()
-        .expect("the clamp binary runs")
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.display().to_string()
-}
+mod common;
+use common::{clamp, write};
 
 /// A pass along x at height `y` over `n` samples from x = 0 to x = 1.
 fn pass(y: f64, n: usize) -> String {
