@@ -3,7 +3,6 @@
 
 use std::f64::consts::PI;
 use std::path::Path;
-use std::process::Output;
 mod common;
 use common::{clamp, write};
 
