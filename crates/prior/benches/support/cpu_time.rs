@@ -1,6 +1,6 @@
-//! A criterion measurement of the benchmark thread's own CPU time (Linux:
-//! `/proc/thread-self/schedstat`, nanoseconds on the CPU), so that medians measured on a
-//! loaded machine are not inflated by time the thread spent waiting for a core. Cache and
+//! A criterion measurement of the benchmark thread's own CPU time
+//! (`clock_gettime(CLOCK_THREAD_CPUTIME_ID)`, Linux), so that medians measured on a loaded
+//! machine are not inflated by time the thread spent waiting for a core. Cache and
 //! memory-bandwidth contention still show. Select it with `CLAMP_BENCH_CPU=1`.
 
 use criterion::measurement::{Measurement, ValueFormatter};
@@ -9,11 +9,28 @@ use criterion::Throughput;
 /// Thread CPU time in nanoseconds.
 pub struct CpuTime;
 
+#[repr(C)]
+struct Timespec {
+    tv_sec: i64,
+    tv_nsec: i64,
+}
+
+extern "C" {
+    fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
+}
+
+/// `CLOCK_THREAD_CPUTIME_ID` of Linux.
+const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+
 fn now() -> u64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| s.split_whitespace().next()?.parse().ok())
-        .expect("/proc/thread-self/schedstat (Linux) is needed for CLAMP_BENCH_CPU")
+    let mut t = Timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `t` is a valid, writable timespec (two 64-bit fields on 64-bit Linux).
+    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
+    t.tv_sec as u64 * 1_000_000_000 + t.tv_nsec as u64
 }
 
 impl Measurement for CpuTime {
