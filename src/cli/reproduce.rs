@@ -1,5 +1,8 @@
 //! `clamp reproduce`: MAP reproduction of a learned prior in a scene, under start, goal
 //! and other events, by a chosen solver; writes the trajectory CSV and a JSON report.
+//! With `--robot`, the whole arm reproduces the end-effector prior ([`arm`]).
+
+mod arm;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -29,10 +32,11 @@ pub struct Args {
     /// The reproduction scene (TOML); no scene: free space.
     #[arg(long)]
     scene: Option<PathBuf>,
-    /// Start position `x,y,z` (one value per coordinate of the prior).
+    /// Start position `x,y,z` (one value per coordinate of the prior; with `--robot` the
+    /// end effector's).
     #[arg(long, allow_hyphen_values = true)]
     start: Option<String>,
-    /// Goal position `x,y,z`.
+    /// Goal position `x,y,z` (with `--robot` the end effector's).
     #[arg(long, allow_hyphen_values = true)]
     goal: Option<String>,
     /// Another event as `NAME:key=value,...` (repeatable), e.g.
@@ -52,7 +56,8 @@ pub struct Args {
     /// Radius of the task-space end-effector sphere (m).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     radius: f64,
-    /// Output trajectory CSV (positions and velocities).
+    /// Output trajectory CSV (positions and velocities; with `--robot`
+    /// `t,q1..q7,dq1..dq7`).
     #[arg(long, short)]
     output: PathBuf,
     /// Output report JSON.
@@ -61,10 +66,17 @@ pub struct Args {
     /// Solve this many times and report the median solve time.
     #[arg(long, default_value_t = 1)]
     repeat: usize,
+    #[command(flatten)]
+    arm: arm::ArmArgs,
 }
 
 /// Parse `x,y,z` given to `flag`.
 fn parse_point(text: &str, flag: &str) -> Result<Vec<f64>> {
+    parse_values(text, flag, "x,y,z")
+}
+
+/// Parse comma-separated finite numbers given to `flag`, written like `hint`.
+fn parse_values(text: &str, flag: &str, hint: &str) -> Result<Vec<f64>> {
     text.split(',')
         .enumerate()
         .map(|(k, s)| {
@@ -73,7 +85,7 @@ fn parse_point(text: &str, flag: &str) -> Result<Vec<f64>> {
                     flag,
                     Location::Field(format!("[{k}]")),
                     InputKind::NotANumber,
-                    format!("found `{}`, expected a number (write x,y,z)", s.trim()),
+                    format!("found `{}`, expected a number (write {hint})", s.trim()),
                 )
             })?;
             if v.is_finite() {
@@ -149,6 +161,10 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 /// Reproduce, write the outputs, and exit 1 when the solver did not converge.
 pub fn run(args: Args) -> Result<ExitCode> {
+    if let Some(robot) = args.arm.robot() {
+        let robot = robot.to_string();
+        return arm::run(args, &robot);
+    }
     let registry = Registry::global()?;
     if args.repeat == 0 {
         return Err(Error::input(

@@ -1,0 +1,262 @@
+//! `clamp reproduce --robot jaco2 ...`: whole-arm reproduction of a task-space prior
+//! ([`clamp::arm`]). The start is a configuration (`--start-q q1,..,q7`) or an
+//! end-effector position (`--start x,y,z`), the goal likewise (`--goal-q`, `--goal`).
+//! Writes the joint-space trajectory `t,q1..q7,dq1..dq7` to `-o`, the end-effector path
+//! `t,x,y,z,dx,dy,dz` to `--ee-out` (default `<stem>_ee.csv` beside `-o`) and the report
+//! JSON, whose clearance is every body sphere's minimum per obstacle, at the states and
+//! at `--clearance-checks` points of the Hermite curve between them.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use clamp::api::registry::{PluginSpec, Registry};
+use clamp::api::{io, Error, InputKind, Location, Result, Scene};
+use clamp::arm::{sphere_clearances, ArmProblem, ArmReproduction, ArmSetup, InitialGuess};
+use clamp::jaco2::{robot_by_name, Endpoint};
+use clamp::solvers::problem::ArmParams;
+use nalgebra::Vector3;
+use serde_json::json;
+
+use super::{events_from_file, median, parse_values, Args, REPORT_FORMAT, REPORT_VERSION};
+
+/// The whole-arm options of `clamp reproduce`.
+#[derive(clap::Args)]
+pub struct ArmArgs {
+    /// Reproduce with this robot's whole arm (`jaco2`): the prior acts on its end
+    /// effector through forward kinematics, every body sphere avoids the obstacles.
+    #[arg(long, conflicts_with_all = ["body", "radius"])]
+    robot: Option<String>,
+    /// Start configuration `q1,..,q7` (rad), instead of an end-effector `--start`.
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        conflicts_with = "start",
+        requires = "robot"
+    )]
+    start_q: Option<String>,
+    /// Goal configuration `q1,..,q7` (rad), instead of an end-effector `--goal`.
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        conflicts_with = "goal",
+        requires = "robot"
+    )]
+    goal_q: Option<String>,
+    /// Power spectral density of the joint-space GP prior (rad²/s³, > 0): smaller keeps
+    /// the joint accelerations smaller. Default 1.
+    #[arg(long, allow_hyphen_values = true, requires = "robot")]
+    qc: Option<f64>,
+    /// Initial guess: `ik` of the prior's mean end-effector path, or the `straight` line
+    /// in joint space from the start to the goal configuration.
+    #[arg(long, requires = "robot", value_parser = ["ik", "straight"])]
+    initial: Option<String>,
+    /// Output CSV of the end-effector path `t,x,y,z,dx,dy,dz`; default `<stem>_ee.csv`
+    /// beside `-o`.
+    #[arg(long, requires = "robot")]
+    ee_out: Option<PathBuf>,
+    /// Points of the joint-space Hermite curve between consecutive states at which the
+    /// report's clearance is also measured.
+    #[arg(long, default_value_t = 4, requires = "robot")]
+    clearance_checks: usize,
+}
+
+impl ArmArgs {
+    /// The robot, when whole-arm reproduction is asked for.
+    pub fn robot(&self) -> Option<&str> {
+        self.robot.as_deref()
+    }
+}
+
+fn bad(flag: &str, msg: String) -> Error {
+    Error::input(flag, Location::Whole, InputKind::InvalidValue, msg)
+}
+
+/// The endpoint given by a position flag (`--start`) or a configuration flag
+/// (`--start-q`): exactly one is needed.
+fn endpoint(
+    position: Option<&str>,
+    configuration: Option<&str>,
+    names: [&str; 2],
+) -> Result<(Endpoint, String)> {
+    match (position, configuration) {
+        (Some(text), None) => {
+            let p = parse_values(text, names[0], "x,y,z")?;
+            if p.len() != 3 {
+                return Err(Error::input(
+                    names[0],
+                    Location::Whole,
+                    InputKind::DimensionMismatch,
+                    format!(
+                        "{} values, expected an end-effector position x,y,z",
+                        p.len()
+                    ),
+                ));
+            }
+            Ok((Endpoint::Position(Vector3::from_vec(p)), names[0].into()))
+        }
+        (None, Some(text)) => Ok((
+            Endpoint::Configuration(parse_values(text, names[1], "q1,..,q7")?),
+            names[1].into(),
+        )),
+        _ => Err(Error::input(
+            names[0],
+            Location::Whole,
+            InputKind::MissingField,
+            format!(
+                "whole-arm reproduction needs `{}` (end-effector x,y,z) or `{}` (joint angles)",
+                names[0], names[1]
+            ),
+        )),
+    }
+}
+
+/// `<stem>_ee.csv` beside `output`.
+fn default_ee_path(output: &Path) -> PathBuf {
+    let stem = output
+        .file_stem()
+        .map_or_else(|| "trajectory".into(), |s| s.to_string_lossy().into_owned());
+    output.with_file_name(format!("{stem}_ee.csv"))
+}
+
+/// Whole-arm reproduction with the robot named by `--robot`.
+pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
+    let registry = Registry::global()?;
+    let arm = &args.arm;
+    if args.repeat == 0 {
+        return Err(bad("--repeat", "found 0, expected at least 1".into()));
+    }
+    let body = robot_by_name(robot, "--robot")?;
+    let ee_out = arm
+        .ee_out
+        .clone()
+        .unwrap_or_else(|| default_ee_path(&args.output));
+    let mut outputs = vec![("-o", &args.output), ("--ee-out", &ee_out)];
+    if let Some(r) = &args.report {
+        outputs.push(("--report", r));
+    }
+    for (i, (flag, path)) in outputs.iter().enumerate() {
+        if let Some((other, _)) = outputs[..i].iter().find(|(_, p)| p == path) {
+            return Err(bad(
+                flag,
+                format!(
+                    "`{}` is also given to {other}; expected distinct output files",
+                    path.display()
+                ),
+            ));
+        }
+    }
+    let (start, start_origin) = endpoint(
+        args.start.as_deref(),
+        arm.start_q.as_deref(),
+        ["--start", "--start-q"],
+    )?;
+    let (goal, goal_origin) = endpoint(
+        args.goal.as_deref(),
+        arm.goal_q.as_deref(),
+        ["--goal", "--goal-q"],
+    )?;
+    let params = ArmParams {
+        qc: arm.qc.unwrap_or(ArmParams::default().qc),
+        ..ArmParams::default()
+    };
+    params.validate().map_err(|e| e.with_origin("--qc"))?;
+    let initial = InitialGuess::parse(arm.initial.as_deref().unwrap_or("ik"), "--initial")?;
+
+    let prior = io::read_prior(&args.prior)?;
+    let scene = Arc::new(match &args.scene {
+        Some(p) => io::read_scene(p)?,
+        None => Scene::empty(),
+    });
+    let mut events = Vec::new();
+    for word in &args.events {
+        events.push(registry.likelihood(&PluginSpec::parse_word(word, "--event")?)?);
+    }
+    if let Some(path) = &args.events_file {
+        events.extend(events_from_file(registry, path)?);
+    }
+    let solver = registry.solver(&PluginSpec::parse_word(&args.solver, "--solver")?)?;
+    let mut problem = ArmProblem::new(start, goal);
+    problem.body = body;
+    problem.start_origin = start_origin;
+    problem.goal_origin = goal_origin;
+    problem.events = events;
+    problem.params = params.clone();
+    problem.initial = initial;
+    let setup = ArmSetup::new(&prior, scene.clone(), problem)?;
+
+    let mut seconds = Vec::with_capacity(args.repeat);
+    let mut out: Option<ArmReproduction> = None;
+    for _ in 0..args.repeat {
+        let s = setup.solve(solver.as_ref())?;
+        seconds.push(s.report.seconds);
+        out = Some(s);
+    }
+    let out = out.expect("repeat ≥ 1");
+    let checks = arm.clearance_checks;
+    let clearances = sphere_clearances(&scene, setup.body(), &out.joints, checks);
+    let min_clearance = clearances
+        .iter()
+        .map(|c| c.clearance)
+        .fold(None, |m: Option<f64>, c| Some(m.map_or(c, |m| m.min(c))));
+    let total = out.total_cost();
+    let report = json!({
+        "format": REPORT_FORMAT,
+        "version": REPORT_VERSION,
+        "robot": robot,
+        "initial": initial,
+        "qc": params.qc,
+        "converged": out.report.converged,
+        "solve": out.report,
+        "repeat": args.repeat,
+        "median_seconds": median(seconds.clone()),
+        "seconds": seconds,
+        "cost": {
+            "total": total,
+            "by_kind": out
+                .cost_by_kind
+                .iter()
+                .map(|(k, c)| (k.clone(), json!(c)))
+                .collect::<serde_json::Map<_, _>>(),
+        },
+        "clearance": {
+            "min": min_clearance,
+            "checks_between": checks,
+            "obstacles": clearances,
+        },
+        "outputs": {
+            "trajectory": args.output.display().to_string(),
+            "end_effector": ee_out.display().to_string(),
+        },
+    });
+    let report_text = serde_json::to_string_pretty(&report)
+        .map_err(|e| Error::Numerical(format!("report: {e}")))?;
+
+    io::write_trajectory(&args.output, &out.joints)?;
+    io::write_trajectory(&ee_out, &out.end_effector)?;
+    if let Some(path) = &args.report {
+        io::write_atomic(path, format!("{report_text}\n").as_bytes())?;
+    }
+    let r = &out.report;
+    let status = if r.converged {
+        "converged"
+    } else {
+        "NOT converged"
+    };
+    eprintln!(
+        "{} ({robot}, whole arm): {status} ({:?}) after {} iterations, cost {:.6}, min sphere clearance {}, median solve {:.3} ms; wrote {} and {}",
+        r.solver,
+        r.termination,
+        r.iterations,
+        total,
+        min_clearance.map_or("n/a (no obstacles)".into(), |c| format!("{c:.4} m")),
+        1e3 * median(seconds),
+        args.output.display(),
+        ee_out.display()
+    );
+    Ok(if r.converged {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
