@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use crate::api::nalgebra::{DMatrix, Vector3};
 use crate::api::{PointBody, Scene};
+use crate::solvers::factors::{hermite_position, hermite_weights};
 
 /// How a path compares with the straight line from its start to its goal.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -18,7 +19,10 @@ pub struct PathMetrics {
     /// Path length over the straight-line length.
     pub length_ratio: f64,
     /// Smallest clearance to each obstacle (signed distance minus body radius, m), in
-    /// scene order.
+    /// scene order, over the states and [`SEGMENT_CHECKS`] points between each pair of
+    /// consecutive states on the cubic Hermite curve through their positions and
+    /// velocities — the trajectory clamp plans — so a path cannot slip through a thin
+    /// obstacle between two states unnoticed.
     pub clearance: Vec<f64>,
     /// Smallest clearance to any obstacle (m); `null` in a room without obstacles.
     pub min_clearance: Option<f64>,
@@ -29,6 +33,9 @@ pub struct PathMetrics {
     /// Mean squared jerk `‖d³p/dt³‖²` (m²/s⁶), from second differences of the velocities.
     pub mean_squared_jerk: f64,
 }
+
+/// Points checked on the Hermite curve between consecutive states.
+pub const SEGMENT_CHECKS: usize = 4;
 
 fn point(states: &DMatrix<f64>, d: usize, i: usize) -> Vector3<f64> {
     PointBody::point(&states.column(i).as_slice()[..d])
@@ -71,11 +78,23 @@ pub fn path_metrics(
     }
     let length: f64 = pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
     let straight = (goal - start).norm();
+    let mut checked = pts.clone();
+    let mut between = vec![0.0; d];
+    for i in 0..n.saturating_sub(1) {
+        let (a, b) = (states.column(i), states.column(i + 1));
+        let dt = times[i + 1] - times[i];
+        for k in 1..=SEGMENT_CHECKS {
+            let w = hermite_weights(k as f64 / (SEGMENT_CHECKS + 1) as f64, dt);
+            hermite_position(a.as_slice(), b.as_slice(), &w, &mut between);
+            checked.push(PointBody::point(&between));
+        }
+    }
     let clearance: Vec<f64> = scene
         .obstacles()
         .iter()
         .map(|o| {
-            pts.iter()
+            checked
+                .iter()
                 .map(|p| o.signed_distance(p) - radius)
                 .fold(f64::INFINITY, f64::min)
         })
@@ -168,5 +187,23 @@ mod tests {
         assert!(m.collision && m.min_clearance.unwrap() < 0.0);
         let m = path_metrics(&s, &t, &Vector3::zeros(), &Vector3::x(), &scene, 0.0);
         assert_eq!(m.clearance.len(), 1);
+    }
+
+    #[test]
+    fn a_thin_wall_between_two_states_is_a_collision() {
+        // Three states 0.5 m apart along x; a 2 cm wall at x = 0.25 lies between the first
+        // two, 0.25 m from each state.
+        let (s, t) = line(3, 0.0);
+        let wall = Scene::new(vec![Obstacle::new(
+            None,
+            Shape::Box {
+                size: [0.02, 1.0, 1.0],
+            },
+            Vector3::new(0.3, 0.0, 0.0),
+            Vector3::zeros(),
+        )
+        .unwrap()]);
+        let m = path_metrics(&s, &t, &Vector3::zeros(), &Vector3::x(), &wall, 0.0);
+        assert!(m.collision, "{:?}", m.clearance);
     }
 }
