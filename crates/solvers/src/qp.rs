@@ -209,6 +209,10 @@ impl QpModel {
                     presolve_enable: false,
                     input_sparse_dropzeros: false,
                     max_iter: 200,
+                    // Refinement doubles the cost of an interior-point iteration; the
+                    // regularised LDLᵀ solves are accurate enough for steps (checked
+                    // against the dense reference in tests/linear.rs).
+                    iterative_refinement_enable: false,
                     ..DefaultSettings::default()
                 };
                 let s =

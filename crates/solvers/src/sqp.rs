@@ -15,6 +15,7 @@ use clamp_api::{
 use nalgebra::DMatrix;
 
 use crate::check::check_initial;
+use crate::gauss_newton::GaussNewton;
 use crate::linearize::Linearization;
 use crate::normal::NormalEquations;
 use crate::qp::{Objective, QpModel};
@@ -48,6 +49,11 @@ pub struct SqpParams {
     pub relative_tolerance: f64,
     /// Largest constraint violation counted as feasible (m, default 1e-7).
     pub feasibility_tolerance: f64,
+    /// Start from the `gauss-newton` solution of the soft problem (the clearance
+    /// factors as hinge costs, default `true`) instead of the given initial guess, when
+    /// the graph has clearance factors: the active set is then nearly right and the SQP
+    /// only polishes the hard constraints.
+    pub warm_start: bool,
 }
 
 impl Default for SqpParams {
@@ -63,6 +69,7 @@ impl Default for SqpParams {
             step_tolerance: 1e-8,
             relative_tolerance: 1e-9,
             feasibility_tolerance: 1e-7,
+            warm_start: true,
         }
     }
 }
@@ -128,6 +135,12 @@ const PARAMS: &[ParamSpec] = &[
         ParamDefault::Float(1e-7),
         "largest constraint violation counted as feasible (m)",
     ),
+    ParamSpec::new(
+        "warm_start",
+        ParamType::Choice(&["gauss-newton", "none"]),
+        ParamDefault::Str("gauss-newton"),
+        "start from the gauss-newton solution of the soft (hinge) problem, or from the given guess",
+    ),
 ];
 
 /// SQP with Clarabel subproblems.
@@ -157,6 +170,7 @@ fn build(p: &Params) -> Result<Box<dyn MapSolver>> {
             step_tolerance: p.non_negative("step_tolerance")?,
             relative_tolerance: p.non_negative("relative_tolerance")?,
             feasibility_tolerance: p.non_negative("feasibility_tolerance")?,
+            warm_start: p.str("warm_start")? == "gauss-newton",
         },
     }))
 }
@@ -318,6 +332,7 @@ impl MapSolver for ClarabelSqp {
                 _ => Role::Cost,
             })
             .collect();
+        let has_clearance = roles.contains(&Role::Clearance);
         let mask: Vec<bool> = roles.iter().map(|r| *r == Role::Cost).collect();
         let mut ne = NormalEquations::new(graph, mask.clone())?;
         let mut lin = Linearization::new(graph);
@@ -325,6 +340,19 @@ impl MapSolver for ClarabelSqp {
         let (eq_cols, ineq_cols) = cons.row_columns();
         let (col_ptr, row_idx) = ne.pattern();
         let mut qp = QpModel::new(col_ptr, row_idx, &eq_cols, &ineq_cols);
+        let warm;
+        let initial = if p.warm_start && has_clearance {
+            // A failed or non-finite warm start falls back to the given guess.
+            match GaussNewton::default().solve(graph, initial) {
+                Ok(s) if s.states.iter().all(|v| v.is_finite()) => {
+                    warm = s.states;
+                    &warm
+                }
+                _ => initial,
+            }
+        } else {
+            initial
+        };
         let mut x = initial.clone();
         let mut trial = initial.clone();
         let mut lambda = p.initial_damping;
