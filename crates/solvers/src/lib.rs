@@ -34,6 +34,7 @@
 #![warn(missing_docs)]
 
 pub mod arm;
+mod banded;
 mod check;
 pub mod clearance;
 pub mod events;

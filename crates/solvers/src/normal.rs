@@ -13,6 +13,7 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
 
+use crate::banded::BlockTridiagonal;
 use crate::linearize::Linearization;
 
 /// One block `(key a, key b)` of a factor with `a ≤ b` in state order: for every column
@@ -46,10 +47,19 @@ pub struct NormalEquations {
     gradient: Vec<f64>,
     /// The undamped diagonal while [`Self::factor`] runs.
     saved_diagonal: Vec<f64>,
-    symbolic: SymbolicCholesky<usize>,
-    l_values: Vec<f64>,
-    mem: MemBuffer,
-    scratch: faer::Mat<f64>,
+    cholesky: Cholesky,
+}
+
+/// The factorisation: a block-tridiagonal kernel when every factor touches at most two
+/// consecutive states, faer's sparse Cholesky (AMD order) otherwise.
+enum Cholesky {
+    Banded(BlockTridiagonal),
+    Sparse {
+        symbolic: SymbolicCholesky<usize>,
+        l_values: Vec<f64>,
+        mem: MemBuffer,
+        scratch: faer::Mat<f64>,
+    },
 }
 
 /// The upper-triangular block pattern: for every state `b`, the states `a ≤ b` that
@@ -121,39 +131,47 @@ impl NormalEquations {
         }
         let diag_slots = (0..n).map(|i| col_ptr[i + 1] - 1).collect();
         // Factors on at most two consecutive states (the prior, the events, the hinges
-        // between states) make the natural order block tridiagonal, which has no fill:
-        // keep it. Anything else gets a fill-reducing AMD order.
+        // between states) make the matrix block tridiagonal, which has no fill in the
+        // natural order: a dense-block kernel factors it with no symbolic analysis.
+        // Anything else goes to faer with a fill-reducing AMD order.
         let banded = cols
             .iter()
             .enumerate()
             .all(|(b, above)| above.first().is_some_and(|&a| b - a <= 1));
-        let ordering = if banded {
-            SymmetricOrdering::Identity
-        } else {
-            SymmetricOrdering::Amd
-        };
         let nnz = row_idx.len();
         let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
-        let symbolic = factorize_symbolic_cholesky(
-            pattern.as_ref(),
-            Side::Upper,
-            ordering,
-            CholeskySymbolicParams::default(),
-        )
-        .map_err(|e| Error::Numerical(format!("symbolic Cholesky: {e:?}")))?;
-        let req = StackReq::any_of(&[
-            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
-            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
-        ]);
-        let mem = MemBuffer::try_new(req)
-            .map_err(|_| Error::Numerical("out of memory for the Cholesky scratch".into()))?;
+        let cholesky = if banded {
+            Cholesky::Banded(BlockTridiagonal::new(
+                d,
+                cols.iter().map(|c| c.len() == 2).collect(),
+            ))
+        } else {
+            let symbolic = factorize_symbolic_cholesky(
+                pattern.as_ref(),
+                Side::Upper,
+                SymmetricOrdering::Amd,
+                CholeskySymbolicParams::default(),
+            )
+            .map_err(|e| Error::Numerical(format!("symbolic Cholesky: {e:?}")))?;
+            let req = StackReq::any_of(&[
+                symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+                symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+            ]);
+            let mem = MemBuffer::try_new(req)
+                .map_err(|_| Error::Numerical("out of memory for the Cholesky scratch".into()))?;
+            Cholesky::Sparse {
+                l_values: vec![0.0; symbolic.len_val()],
+                symbolic,
+                mem,
+                scratch: faer::Mat::zeros(n, 1),
+            }
+        };
         Ok(NormalEquations {
             n,
             d,
             linear: graph.factors.iter().map(|f| f.is_linear()).collect(),
             mask,
-            l_values: vec![0.0; symbolic.len_val()],
-            symbolic,
+            cholesky,
             pattern,
             blocks,
             diag_slots,
@@ -161,8 +179,6 @@ impl NormalEquations {
             values: vec![0.0; nnz],
             gradient: vec![0.0; n],
             saved_diagonal: vec![0.0; n],
-            mem,
-            scratch: faer::Mat::zeros(n, 1),
         })
     }
 
@@ -269,6 +285,17 @@ impl NormalEquations {
     /// Factor `JᵀJ + λ · diag(max(JᵀJ_ii, floor))` (Marquardt damping; `λ = 0`: plain
     /// Gauss-Newton). Returns `false` when it is not numerically positive definite.
     pub fn factor(&mut self, lambda: f64, floor: f64) -> bool {
+        let (symbolic, l_values, mem) = match &mut self.cholesky {
+            Cholesky::Banded(bt) => {
+                return bt.factor(self.pattern.col_ptr(), &self.values, lambda, floor)
+            }
+            Cholesky::Sparse {
+                symbolic,
+                l_values,
+                mem,
+                ..
+            } => (symbolic, l_values, mem),
+        };
         // Damp the diagonal in place and restore it afterwards (no copy of the values).
         if lambda > 0.0 {
             for (saved, &s) in self.saved_diagonal.iter_mut().zip(&self.diag_slots) {
@@ -277,15 +304,14 @@ impl NormalEquations {
             }
         }
         let a = SparseColMatRef::new(self.pattern.as_ref(), &self.values);
-        let ok = self
-            .symbolic
+        let ok = symbolic
             .factorize_numeric_llt(
-                &mut self.l_values,
+                l_values,
                 a,
                 Side::Upper,
                 LltRegularization::default(),
                 Par::Seq,
-                MemStack::new(&mut self.mem),
+                MemStack::new(mem),
                 Default::default(),
             )
             .is_ok();
@@ -320,18 +346,32 @@ impl NormalEquations {
 
     /// Solve the last factored system for the step `Δ = −(H + λD)⁻¹ Jᵀr` into `step`.
     pub fn solve_step(&mut self, step: &mut [f64]) {
-        for (i, g) in self.gradient.iter().enumerate() {
-            self.scratch[(i, 0)] = -g;
+        for (s, g) in step.iter_mut().zip(&self.gradient) {
+            *s = -g;
         }
-        self.solve_in_place();
-        for (i, s) in step.iter_mut().enumerate() {
-            *s = self.scratch[(i, 0)];
-        }
+        self.solve_in_place(step);
     }
 
-    fn solve_in_place(&mut self) {
-        let llt = faer::sparse::linalg::cholesky::LltRef::new(&self.symbolic, &self.l_values);
-        let rhs: MatMut<'_, f64> = self.scratch.as_mut();
-        llt.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut self.mem));
+    /// Solve the last factored system `(H + λD) y = rhs` in place.
+    pub fn solve_in_place(&mut self, rhs: &mut [f64]) {
+        match &mut self.cholesky {
+            Cholesky::Banded(bt) => bt.solve_in_place(rhs),
+            Cholesky::Sparse {
+                symbolic,
+                l_values,
+                mem,
+                scratch,
+            } => {
+                for (i, v) in rhs.iter().enumerate() {
+                    scratch[(i, 0)] = *v;
+                }
+                let llt = faer::sparse::linalg::cholesky::LltRef::new(symbolic, l_values);
+                let m: MatMut<'_, f64> = scratch.as_mut();
+                llt.solve_in_place_with_conj(Conj::No, m, Par::Seq, MemStack::new(mem));
+                for (i, v) in rhs.iter_mut().enumerate() {
+                    *v = scratch[(i, 0)];
+                }
+            }
+        }
     }
 }

@@ -1,0 +1,243 @@
+//! [`BlockTridiagonal`]: the Cholesky factorisation `A = L Lᵀ` of a symmetric
+//! block-tridiagonal matrix with `d × d` blocks — the normal equations of a graph whose
+//! factors touch at most two consecutive states. `L` is block lower-bidiagonal, with
+//! lower-triangular diagonal blocks `L_b` and sub-diagonal blocks `U_bᵀ`,
+//! `U_b = L_{b−1}⁻¹ A_{b−1,b}`, so that `L_b L_bᵀ = A_bb − U_bᵀ U_b`. No fill, no symbolic
+//! analysis, about `2 d³` flops per block; all buffers are allocated once.
+
+/// Block-tridiagonal Cholesky factor, read from the upper-triangular CSC values of the
+/// state-block pattern of [`NormalEquations`](crate::normal::NormalEquations).
+pub(crate) struct BlockTridiagonal {
+    d: usize,
+    /// Whether block `b` couples to block `b − 1` (its CSC columns start with `d` rows
+    /// of `A_{b−1,b}`).
+    coupled: Vec<bool>,
+    /// `L_b`, column-major `d × d` (lower triangle used), one per block.
+    diag: Vec<f64>,
+    /// `U_b`, column-major `d × d`, one per block (zero for block 0 and uncoupled ones).
+    upper: Vec<f64>,
+}
+
+impl BlockTridiagonal {
+    /// Buffers for `blocks` diagonal blocks of size `d`; `coupled[b]` says whether
+    /// `A_{b−1,b}` is in the pattern.
+    pub(crate) fn new(d: usize, coupled: Vec<bool>) -> Self {
+        let blocks = coupled.len();
+        BlockTridiagonal {
+            d,
+            coupled,
+            diag: vec![0.0; blocks * d * d],
+            upper: vec![0.0; blocks * d * d],
+        }
+    }
+
+    /// Factor `A + λ · diag(max(A_ii, floor))` from the upper-triangular CSC `values`
+    /// with column pointers `col_ptr` (the layout of the state-block pattern). Returns
+    /// `false` when a pivot is not positive (not numerically positive definite).
+    pub(crate) fn factor(
+        &mut self,
+        col_ptr: &[usize],
+        values: &[f64],
+        lambda: f64,
+        floor: f64,
+    ) -> bool {
+        let d = self.d;
+        let dd = d * d;
+        for b in 0..self.coupled.len() {
+            let (prev, rest) = self.diag.split_at_mut(b * dd);
+            let l = &mut rest[..dd];
+            let u = &mut self.upper[b * dd..(b + 1) * dd];
+            let above = if self.coupled[b] { d } else { 0 };
+            // S = A_bb (lower triangle from the stored upper one), damped.
+            for c in 0..d {
+                let col = &values[col_ptr[b * d + c] + above..col_ptr[b * d + c + 1]];
+                for (r, &v) in col.iter().enumerate() {
+                    l[c + r * d] = v;
+                }
+                let s = &mut l[c + c * d];
+                *s += lambda * s.max(floor);
+            }
+            if above > 0 {
+                // U_b = L_{b−1}⁻¹ A_{b−1,b}, then S −= U_bᵀ U_b.
+                let lp = &prev[(b - 1) * dd..];
+                for c in 0..d {
+                    let start = col_ptr[b * d + c];
+                    let uc = &mut u[c * d..(c + 1) * d];
+                    uc.copy_from_slice(&values[start..start + d]);
+                    for i in 0..d {
+                        let mut v = uc[i];
+                        for k in 0..i {
+                            v -= lp[i + k * d] * uc[k];
+                        }
+                        uc[i] = v / lp[i + i * d];
+                    }
+                }
+                for j in 0..d {
+                    let uj = &u[j * d..(j + 1) * d];
+                    for i in j..d {
+                        let ui = &u[i * d..(i + 1) * d];
+                        l[i + j * d] -= ui.iter().zip(uj).map(|(a, b)| a * b).sum::<f64>();
+                    }
+                }
+            } else {
+                u.fill(0.0);
+            }
+            if !cholesky_in_place(l, d) {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Solve `L Lᵀ x = rhs` in place.
+    pub(crate) fn solve_in_place(&self, x: &mut [f64]) {
+        let d = self.d;
+        let dd = d * d;
+        let blocks = self.coupled.len();
+        // Forward: y_b = L_b⁻¹ (r_b − U_bᵀ y_{b−1}).
+        for b in 0..blocks {
+            let (done, rest) = x.split_at_mut(b * d);
+            let xb = &mut rest[..d];
+            if self.coupled[b] {
+                let yp = &done[(b - 1) * d..];
+                let u = &self.upper[b * dd..(b + 1) * dd];
+                for (c, v) in xb.iter_mut().enumerate() {
+                    *v -= u[c * d..(c + 1) * d]
+                        .iter()
+                        .zip(yp)
+                        .map(|(a, y)| a * y)
+                        .sum::<f64>();
+                }
+            }
+            let l = &self.diag[b * dd..(b + 1) * dd];
+            for i in 0..d {
+                let mut v = xb[i];
+                for k in 0..i {
+                    v -= l[i + k * d] * xb[k];
+                }
+                xb[i] = v / l[i + i * d];
+            }
+        }
+        // Backward: x_b = L_b⁻ᵀ (y_b − U_{b+1} x_{b+1}).
+        for b in (0..blocks).rev() {
+            let (head, tail) = x.split_at_mut((b + 1) * d);
+            let xb = &mut head[b * d..];
+            if b + 1 < blocks && self.coupled[b + 1] {
+                let xn = &tail[..d];
+                let u = &self.upper[(b + 1) * dd..(b + 2) * dd];
+                for (c, &xc) in xn.iter().enumerate() {
+                    for (v, a) in xb.iter_mut().zip(&u[c * d..(c + 1) * d]) {
+                        *v -= a * xc;
+                    }
+                }
+            }
+            let l = &self.diag[b * dd..(b + 1) * dd];
+            for i in (0..d).rev() {
+                let mut v = xb[i];
+                for k in i + 1..d {
+                    v -= l[k + i * d] * xb[k];
+                }
+                xb[i] = v / l[i + i * d];
+            }
+        }
+    }
+}
+
+/// Lower Cholesky factor of the symmetric `d × d` column-major `a` (lower triangle read),
+/// in place; `false` when a pivot is not positive.
+fn cholesky_in_place(a: &mut [f64], d: usize) -> bool {
+    for j in 0..d {
+        let mut s = a[j + j * d];
+        for k in 0..j {
+            s -= a[j + k * d] * a[j + k * d];
+        }
+        if !(s > 0.0 && s.is_finite()) {
+            return false;
+        }
+        let ljj = s.sqrt();
+        a[j + j * d] = ljj;
+        for i in j + 1..d {
+            let mut v = a[i + j * d];
+            for k in 0..j {
+                v -= a[i + k * d] * a[j + k * d];
+            }
+            a[i + j * d] = v / ljj;
+        }
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{DMatrix, DVector};
+
+    /// A random SPD block-tridiagonal matrix (block 2 not coupled to block 1) in the CSC
+    /// layout of the state-block pattern.
+    fn example(d: usize, coupled: &[bool]) -> (DMatrix<f64>, Vec<usize>, Vec<f64>) {
+        let n = d * coupled.len();
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut j = DMatrix::zeros(3 * n, n);
+        for b in 0..coupled.len() {
+            for r in 0..2 * d {
+                for c in 0..d {
+                    j[(3 * b * d + r, b * d + c)] = rnd();
+                    if coupled[b] {
+                        j[(3 * b * d + r, (b - 1) * d + c)] = rnd();
+                    }
+                }
+            }
+        }
+        let a = j.transpose() * &j;
+        let mut col_ptr = vec![0];
+        let mut values = Vec::new();
+        for (b, &cb) in coupled.iter().enumerate() {
+            for c in 0..d {
+                let col = b * d + c;
+                let first = if cb { (b - 1) * d } else { b * d };
+                values.extend((first..=col).map(|r| a[(r, col)]));
+                col_ptr.push(values.len());
+            }
+        }
+        (a, col_ptr, values)
+    }
+
+    #[test]
+    fn matches_a_dense_cholesky_solve() {
+        let d = 3;
+        let coupled = [false, true, false, true, true];
+        let (a, col_ptr, values) = example(d, &coupled);
+        let mut bt = BlockTridiagonal::new(d, coupled.to_vec());
+        let lambda = 0.1;
+        assert!(bt.factor(&col_ptr, &values, lambda, 1e-12));
+        let n = a.nrows();
+        let rhs = DVector::from_fn(n, |i, _| (i as f64 * 0.7).sin());
+        let mut x = rhs.as_slice().to_vec();
+        bt.solve_in_place(&mut x);
+        let mut damped = a.clone();
+        for i in 0..n {
+            damped[(i, i)] += lambda * a[(i, i)];
+        }
+        let dense = damped.cholesky().unwrap().solve(&rhs);
+        let err = (DVector::from_vec(x) - &dense).amax();
+        assert!(err < 1e-10 * dense.amax(), "differs by {err:e}");
+    }
+
+    #[test]
+    fn an_indefinite_matrix_is_refused() {
+        let d = 2;
+        let coupled = [false, true];
+        let (_, col_ptr, mut values) = example(d, &coupled);
+        // Flip the sign of the last diagonal entry.
+        let last = values.len() - 1;
+        values[last] = -values[last];
+        let mut bt = BlockTridiagonal::new(d, coupled.to_vec());
+        assert!(!bt.factor(&col_ptr, &values, 0.0, 0.0));
+    }
+}
