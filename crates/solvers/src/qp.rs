@@ -1,13 +1,13 @@
 //! The elastic (Sℓ1) quadratic subproblem of the SQP, solved by Clarabel:
 //!
 //! ```text
-//! min  ½Δᵀ(H + λD)Δ + gᵀΔ + μ (Σ e⁺ + Σ e⁻ + Σ s)
+//! min  ½Δᵀ(H + λD)Δ + gᵀΔ + μ (Σ e⁺ + Σ e⁻ + t)
 //! s.t. h + JΔ = e⁺ − e⁻                 (equalities)
-//!      c + GΔ + s ≥ ε                    (linearised clearances)
-//!      e⁺, e⁻, s ≥ 0
+//!      c + GΔ + t ≥ ε                    (linearised clearances, one shared slack)
+//!      e⁺, e⁻, t ≥ 0
 //! ```
 //! The slacks make it feasible whatever the linearisation; the penalty `μ` is that of the
-//! ℓ1 merit function; `λD` (`D` the diagonal of `H`) is the Levenberg-Marquardt form of
+//! merit function (ℓ1 over the equalities plus the largest clearance violation); `λD` (`D` the diagonal of `H`) is the Levenberg-Marquardt form of
 //! the trust region, so it needs no rows. [`QpModel`] keeps one Clarabel problem with a
 //! fixed sparsity pattern for a whole solve — every clearance row is present, the ones
 //! out of reach relaxed to `0 ≥ −1` — and updates its data in place per subproblem.
@@ -19,7 +19,7 @@ use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, S
 pub struct Step {
     /// `Δ`.
     pub delta: Vec<f64>,
-    /// Sum of the slacks (the linearised ℓ1 violation at `Δ`).
+    /// Sum of the slacks (the linearised violation at `Δ`, as in the merit function).
     pub slack_sum: f64,
     /// The model value `½ΔᵀHΔ + gᵀΔ + μ Σ slacks` (without the damping term).
     pub model: f64,
@@ -73,8 +73,11 @@ impl QpModel {
         let n = h_col_ptr.len() - 1;
         let me = equalities.len();
         let mi = inequalities.len();
-        let nz = n + 2 * me + mi;
-        let rows = me + mi + 2 * me + mi;
+        // One slack `t` shared by all inequalities (an ℓ∞ elastic term): a slack per
+        // row would add a column and a row each to every interior-point factorisation.
+        let mt = usize::from(mi > 0);
+        let nz = n + 2 * me + mt;
+        let rows = me + mi + 2 * me + mt;
         // Entries (column, row, coefficient id or usize::MAX for the fixed slack entries).
         let mut entries: Vec<(usize, usize, usize, f64)> = Vec::new();
         let mut ids = 0;
@@ -93,9 +96,9 @@ impl QpModel {
             entries.push((n + me + k, k, usize::MAX, 1.0));
         }
         for k in 0..mi {
-            entries.push((n + 2 * me + k, me + k, usize::MAX, -1.0));
+            entries.push((n + 2 * me, me + k, usize::MAX, -1.0));
         }
-        for k in 0..2 * me + mi {
+        for k in 0..2 * me + mt {
             entries.push((n + k, me + mi + k, usize::MAX, -1.0));
         }
         entries.sort_unstable_by_key(|e| (e.0, e.1));

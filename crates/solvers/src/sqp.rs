@@ -3,7 +3,8 @@
 //! constraints `sdf(c) + ∇sdf·J Δ ≥ r + ε_hard` (for spheres within an activation
 //! distance), equality factors (start, goal) become equalities or stay costs. The trust
 //! region is in Levenberg-Marquardt form (a damping `½ λ ΔᵀDΔ` in each subproblem, no
-//! extra rows), updated by Nielsen's rule on the ℓ1 merit function `f(x) + μ · violation(x)`.
+//! extra rows), updated by Nielsen's rule on the exact-penalty merit `f(x) + μ · violation(x)`
+//! (violation: ℓ1 over the equalities plus the largest clearance violation).
 //! One Clarabel problem of fixed pattern serves the whole solve ([`QpModel`]).
 
 use std::time::Instant;
@@ -265,12 +266,14 @@ impl<'g> Constraints<'g> {
         (eq, ineq)
     }
 
-    /// Evaluate at `x`: the ℓ1 violation and the largest violation; with a `model`, also
+    /// Evaluate at `x`: the violation of the merit function (ℓ1 over the equalities plus
+    /// the largest clearance violation, as the subproblem's slacks measure it) and the
+    /// largest violation; with a `model`, also
     /// its linearised rows, inequalities only within `activation` (the others relaxed).
     fn evaluate(&mut self, x: &DMatrix<f64>, model: Option<(&mut QpModel, f64)>) -> (f64, f64) {
         let d = self.graph.state_dim;
         let with_jac = model.is_some();
-        let (mut sum, mut max) = (0.0f64, 0.0f64);
+        let (mut sum, mut max, mut clearance) = (0.0f64, 0.0f64, 0.0f64);
         let mut model = model;
         for (k, f) in self.graph.factors.iter().enumerate() {
             let role = self.roles[k];
@@ -290,7 +293,11 @@ impl<'g> Constraints<'g> {
                     Role::Equality => (v.abs(), v),
                     _ => ((self.epsilon - v).max(0.0), v - self.epsilon),
                 };
-                sum += viol;
+                if role == Role::Equality {
+                    sum += viol;
+                } else {
+                    clearance = clearance.max(viol);
+                }
                 max = max.max(viol);
                 if let Some((qp, activation)) = model.as_mut() {
                     let index = self.first_row[k] + row;
@@ -310,7 +317,7 @@ impl<'g> Constraints<'g> {
                 }
             }
         }
-        (sum, max)
+        (sum + clearance, max)
     }
 }
 
