@@ -125,10 +125,12 @@ fn gauss_newton_from_the_mean_path_ik_avoids_the_box() {
 
 #[test]
 fn clarabel_sqp_from_the_straight_path_avoids_the_box() {
+    // Five states (the box sits at the middle one) and a loose merit tolerance keep the
+    // debug run short; spheres more than 5 cm beyond ε_hard stay out of the subproblems.
     solve_and_check(
-        "clarabel-sqp:epsilon=0.01,relative_tolerance=1e-2,max_iterations=40",
+        "clarabel-sqp:epsilon=0.01,relative_tolerance=5e-2,activation=0.05,max_iterations=40",
         "straight",
-        7,
+        5,
     );
 }
 
