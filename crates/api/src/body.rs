@@ -29,6 +29,29 @@ pub trait Body: Send + Sync {
         jacobians: Option<&mut [DMatrix<f64>]>,
     );
 
+    /// Sphere centres for positions `p` (as [`Body::centres`]), then `∂centre_k/∂p` into
+    /// `jacobians[k]` for the spheres with `wanted(k, &centre_k)` (asked once per sphere,
+    /// in order); the other entries of `jacobians` are unspecified. Lets a caller that
+    /// needs few Jacobians (a collision hinge: only spheres near an obstacle) skip the
+    /// rest. The default computes every Jacobian when any is wanted; bodies that can
+    /// share work between spheres (forward kinematics) override it.
+    fn centres_with_jacobians_of(
+        &self,
+        p: &[f64],
+        centres: &mut [Vector3<f64>],
+        jacobians: &mut [DMatrix<f64>],
+        wanted: &mut dyn FnMut(usize, &Vector3<f64>) -> bool,
+    ) {
+        self.centres(p, centres, None);
+        let mut any = false;
+        for (k, c) in centres.iter().enumerate() {
+            any |= wanted(k, c);
+        }
+        if any {
+            self.centres(p, centres, Some(jacobians));
+        }
+    }
+
     /// The map from this body's joint states to task states (the end effector), when the
     /// body is a robot whose positions are joint angles. Task-space bodies have none (the
     /// default).

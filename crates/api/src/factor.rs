@@ -39,6 +39,13 @@ pub trait Factor: Send + Sync {
         false
     }
 
+    /// Whether every residual row that evaluates to exactly zero also has an all-zero
+    /// Jacobian row (a hinge's inactive rows), so solvers may skip such rows when they
+    /// assemble the normal equations. The default, `false`, promises nothing.
+    fn zero_rows_are_inactive(&self) -> bool {
+        false
+    }
+
     /// Whether (and how) a constrained solver may enforce this factor as hard constraints.
     /// The default, `None`, keeps it a cost for every solver.
     fn constraint_kind(&self) -> Option<ConstraintKind> {

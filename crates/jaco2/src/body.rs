@@ -114,6 +114,25 @@ impl Body for ArmBody {
         }
     }
 
+    /// Forward kinematics once, every centre, then only the wanted Jacobians.
+    fn centres_with_jacobians_of(
+        &self,
+        p: &[f64],
+        centres: &mut [Vector3<f64>],
+        jacobians: &mut [DMatrix<f64>],
+        wanted: &mut dyn FnMut(usize, &Vector3<f64>) -> bool,
+    ) {
+        let mut buf = [Pose::identity(); MAX_DOF + 2];
+        let frames = &mut buf[..self.robot.frame_count()];
+        self.robot.fk(&p[..self.robot.dof()], frames);
+        self.centres_from_frames(frames, centres);
+        for (k, (j, c)) in jacobians.iter_mut().zip(centres.iter()).enumerate() {
+            if wanted(k, c) {
+                self.centre_jacobian(frames, k, c, j);
+            }
+        }
+    }
+
     /// The arm's tip as a [`TaskMap`](clamp_api::TaskMap) (end-effector position and
     /// velocity).
     fn task_map(&self) -> Option<std::sync::Arc<dyn clamp_api::TaskMap>> {

@@ -1,7 +1,7 @@
 //! [`Linearization`]: per-factor buffers for whitened residuals and Jacobians, set up once
 //! per problem and reused by every iteration, and the cost `½ Σ ‖W h(x)‖²`.
 
-use clamp_api::FactorGraph;
+use clamp_api::{FactorGraph, NoiseModel};
 use nalgebra::DMatrix;
 
 /// Whitened residuals and Jacobians of the factors of a graph at one point.
@@ -13,6 +13,10 @@ pub struct Linearization {
     /// Per factor: whether its Jacobians hold a constant (affine factor) that is already
     /// evaluated, so later evaluations skip them.
     constant: Vec<bool>,
+    /// Per factor: whether its zero rows are inactive (a hinge with a row-wise noise
+    /// model), and then its rows with a nonzero residual at the last evaluation.
+    sparse: Vec<bool>,
+    active: Vec<Vec<usize>>,
 }
 
 impl Linearization {
@@ -25,11 +29,27 @@ impl Linearization {
             .iter()
             .map(|f| vec![DMatrix::zeros(f.dim(), d); f.keys().len()])
             .collect();
+        let sparse = graph
+            .factors
+            .iter()
+            .map(|f| {
+                f.zero_rows_are_inactive() && !matches!(f.noise(), NoiseModel::Gaussian { .. })
+            })
+            .collect();
         Linearization {
             residuals,
             jacobians,
             constant: vec![false; graph.factors.len()],
+            sparse,
+            active: graph.factors.iter().map(|_| Vec::new()).collect(),
         }
+    }
+
+    /// The rows of factor `k` that can be nonzero at the last evaluation, when the
+    /// factor's zero rows are inactive ([`clamp_api::Factor::zero_rows_are_inactive`]);
+    /// `None`: every row.
+    pub fn active_rows(&self, k: usize) -> Option<&[usize]> {
+        self.sparse[k].then(|| self.active[k].as_slice())
     }
 
     /// Evaluate the whitened residuals (and Jacobians when `with_jacobians`) of the
@@ -52,8 +72,26 @@ impl Linearization {
                 self.constant[k] = f.is_linear();
                 let j = &mut self.jacobians[k];
                 f.evaluate(states, r, Some(j));
-                for jk in j.iter_mut() {
-                    f.noise().whiten_jacobian(jk);
+                if self.sparse[k] {
+                    // Whiten only the rows that can be nonzero (the noise is row-wise).
+                    let active = &mut self.active[k];
+                    active.clear();
+                    active.extend((0..r.len()).filter(|&i| r[i] != 0.0));
+                    let scale = |i: usize| match f.noise() {
+                        NoiseModel::Isotropic { sigma } => 1.0 / sigma,
+                        NoiseModel::Diagonal { sigmas } => 1.0 / sigmas[i],
+                        NoiseModel::Gaussian { .. } => unreachable!("not row-wise"),
+                    };
+                    for &i in active.iter() {
+                        let w = scale(i);
+                        for jk in j.iter_mut() {
+                            jk.row_mut(i).iter_mut().for_each(|v| *v *= w);
+                        }
+                    }
+                } else {
+                    for jk in j.iter_mut() {
+                        f.noise().whiten_jacobian(jk);
+                    }
                 }
             } else {
                 f.evaluate(states, r, None);

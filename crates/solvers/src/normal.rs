@@ -55,7 +55,7 @@ pub struct NormalEquations {
 enum Cholesky {
     Banded(BlockTridiagonal),
     Sparse {
-        symbolic: SymbolicCholesky<usize>,
+        symbolic: Box<SymbolicCholesky<usize>>,
         l_values: Vec<f64>,
         mem: MemBuffer,
         scratch: faer::Mat<f64>,
@@ -161,7 +161,7 @@ impl NormalEquations {
                 .map_err(|_| Error::Numerical("out of memory for the Cholesky scratch".into()))?;
             Cholesky::Sparse {
                 l_values: vec![0.0; symbolic.len_val()],
-                symbolic,
+                symbolic: Box::new(symbolic),
                 mem,
                 scratch: faer::Mat::zeros(n, 1),
             }
@@ -212,10 +212,12 @@ impl NormalEquations {
         &self.diag_slots
     }
 
-    /// Add factor `k`'s blocks `Jₐᵀ J_b` into `values`.
+    /// Add factor `k`'s blocks `Jₐᵀ J_b` into `values`, over all its rows or only
+    /// `rows`.
     fn add_blocks(
         blocks: &[BlockSlots],
         jac: &[nalgebra::DMatrix<f64>],
+        rows: Option<&[usize]>,
         d: usize,
         values: &mut [f64],
     ) {
@@ -225,11 +227,14 @@ impl NormalEquations {
             let m = ja.len() / d;
             for c in 0..d {
                 let cb = &jb[c * m..(c + 1) * m];
-                let rows = if b.diagonal { c + 1 } else { d };
-                let out = &mut values[b.col_start[c]..b.col_start[c] + rows];
+                let len = if b.diagonal { c + 1 } else { d };
+                let out = &mut values[b.col_start[c]..b.col_start[c] + len];
                 for (rr, v) in out.iter_mut().enumerate() {
                     let ca = &ja[rr * m..(rr + 1) * m];
-                    *v += ca.iter().zip(cb).map(|(x, y)| x * y).sum::<f64>();
+                    *v += match rows {
+                        None => ca.iter().zip(cb).map(|(x, y)| x * y).sum::<f64>(),
+                        Some(rows) => rows.iter().map(|&i| ca[i] * cb[i]).sum::<f64>(),
+                    };
                 }
             }
         }
@@ -244,7 +249,7 @@ impl NormalEquations {
             let mut base = vec![0.0; self.values.len()];
             for k in 0..graph.factors.len() {
                 if self.mask[k] && self.linear[k] {
-                    Self::add_blocks(&self.blocks[k], &lin.jacobians[k], d, &mut base);
+                    Self::add_blocks(&self.blocks[k], &lin.jacobians[k], None, d, &mut base);
                 }
             }
             self.base = Some(base);
@@ -259,6 +264,23 @@ impl NormalEquations {
             }
             let jac = &lin.jacobians[k];
             let r = &lin.residuals[k];
+            let rows = lin.active_rows(k);
+            if let Some(rows) = rows {
+                // Only the active rows of a hinge (the others are zero).
+                if rows.is_empty() {
+                    continue;
+                }
+                let m = f.dim();
+                for (p, &key) in f.keys().iter().enumerate() {
+                    let j = jac[p].as_slice();
+                    let g = &mut self.gradient[key * d..(key + 1) * d];
+                    for (c, gc) in g.iter_mut().enumerate() {
+                        *gc += rows.iter().map(|&i| j[c * m + i] * r[i]).sum::<f64>();
+                    }
+                }
+                Self::add_blocks(&self.blocks[k], jac, Some(rows), d, &mut self.values);
+                continue;
+            }
             // An inactive factor (a hinge far from every obstacle) adds nothing.
             let zero_residual = r.iter().all(|v| *v == 0.0);
             if zero_residual && (self.linear[k] || jac.iter().all(|j| j.iter().all(|v| *v == 0.0)))
@@ -277,7 +299,7 @@ impl NormalEquations {
                 }
             }
             if !self.linear[k] {
-                Self::add_blocks(&self.blocks[k], jac, d, &mut self.values);
+                Self::add_blocks(&self.blocks[k], jac, None, d, &mut self.values);
             }
         }
     }

@@ -134,6 +134,68 @@ impl HingeFactor {
     }
 }
 
+impl HingeFactor {
+    /// The hinge residuals `max(0, ε − g)` of every row with their Jacobians
+    /// `−∂g/∂x_key`, computing a sphere's gradient and centre Jacobian only where the
+    /// hinge is active (its distance first); inactive rows get zero Jacobian rows.
+    fn hinge_with(
+        &self,
+        s: &mut Scratch,
+        states: &DMatrix<f64>,
+        residual: &mut [f64],
+        jac: &mut [DMatrix<f64>],
+    ) {
+        let d = self.position_dim;
+        let spheres = self.body.sphere_count();
+        s.fit(d, spheres, true);
+        let a = states.column(self.keys[0]);
+        let b = states.column(*self.keys.last().unwrap_or(&self.keys[0]));
+        jac.iter_mut().for_each(|j| j.fill(0.0));
+        for (j, w) in self.weights.iter().enumerate() {
+            let p = &mut s.p[..d];
+            if self.keys.len() == 1 {
+                p.copy_from_slice(&a.as_slice()[..d]);
+            } else {
+                hermite_position(a.as_slice(), b.as_slice(), w, p);
+            }
+            let rows = &mut residual[j * spheres..(j + 1) * spheres];
+            let (sdf, body, eps) = (&self.sdf, &self.body, self.epsilon);
+            let mut active = |k: usize, c: &Vector3<f64>| {
+                rows[k] = sdf.distance(c) - body.radius(k);
+                rows[k] < eps
+            };
+            let centres = &mut s.centres[..spheres];
+            let cj = &mut s.cj[..spheres];
+            self.body
+                .centres_with_jacobians_of(p, centres, cj, &mut active);
+            for k in 0..spheres {
+                let row = j * spheres + k;
+                if residual[row] >= eps {
+                    residual[row] = 0.0;
+                    continue;
+                }
+                let (dist, grad) = self.sdf.distance_gradient(&centres[k]);
+                let h = eps - (dist - self.body.radius(k));
+                if h <= 0.0 {
+                    residual[row] = 0.0;
+                    continue;
+                }
+                residual[row] = h;
+                // ∂h/∂p = −∇sdfᵀ ∂c/∂p, then the curve's weights into [p; v] of each key.
+                for c in 0..d {
+                    let gp = -grad.dot(&cj[k].column(c));
+                    jac[0][(row, c)] += w[0] * gp;
+                    jac[0][(row, d + c)] += w[1] * gp;
+                    if jac.len() > 1 {
+                        jac[1][(row, c)] += w[2] * gp;
+                        jac[1][(row, d + c)] += w[3] * gp;
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// Per-thread buffers of the hinge evaluation (positions, sphere centres and their
 /// Jacobians), grown on demand, so evaluating allocates nothing after the first call.
 #[derive(Default)]
@@ -198,28 +260,24 @@ impl Factor for HingeFactor {
         self.clearances(states, values, jacobians);
     }
 
+    fn zero_rows_are_inactive(&self) -> bool {
+        true
+    }
+
     fn evaluate(
         &self,
         states: &DMatrix<f64>,
         residual: &mut [f64],
-        mut jacobians: Option<&mut [DMatrix<f64>]>,
+        jacobians: Option<&mut [DMatrix<f64>]>,
     ) {
-        self.clearances(states, residual, jacobians.as_deref_mut());
-        for (row, r) in residual.iter_mut().enumerate() {
-            let h = self.epsilon - *r;
-            if h > 0.0 {
-                *r = h;
-                if let Some(jac) = jacobians.as_deref_mut() {
-                    for j in jac.iter_mut() {
-                        j.row_mut(row).neg_mut();
-                    }
-                }
-            } else {
-                *r = 0.0;
-                if let Some(jac) = jacobians.as_deref_mut() {
-                    for j in jac.iter_mut() {
-                        j.row_mut(row).fill(0.0);
-                    }
+        match jacobians {
+            Some(jac) => {
+                SCRATCH.with_borrow_mut(|s| self.hinge_with(s, states, residual, jac));
+            }
+            None => {
+                self.clearances(states, residual, None);
+                for r in residual.iter_mut() {
+                    *r = (self.epsilon - *r).max(0.0);
                 }
             }
         }
