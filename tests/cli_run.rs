@@ -259,3 +259,46 @@ fn the_resolved_config_reruns_to_the_same_priors() {
         );
     }
 }
+
+#[test]
+fn a_jaco2_experiment_reproduces_with_the_whole_arm() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/jaco2_reaching.toml"
+    ))
+    .unwrap()
+    .replace("steps = 30", "steps = 12")
+    .replace("demos = 16", "demos = 8");
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write(dir.path(), "arm.toml", &text);
+    let out = dir.path().join("out");
+    let o = clamp(&["run", &exp, "--out", out.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let q = clamp::api::io::read_trajectory(&out.join("weighted/displaced-open.csv")).unwrap();
+    assert_eq!(q.names(), ["q1", "q2", "q3", "q4", "q5", "q6", "q7"]);
+    let ee = clamp::api::io::read_trajectory(&out.join("weighted/displaced-open_ee.csv")).unwrap();
+    assert_eq!(ee.names(), ["x", "y", "z"]);
+    assert_eq!(ee.len(), 13);
+    // The end effector starts where the case says and ends at the scenario's goal.
+    let (a, b) = (ee.position(0), ee.position(12));
+    assert!(
+        (a[0] + 0.4).abs() < 0.01 && (a[1] + 0.08).abs() < 0.01 && (a[2] - 0.2).abs() < 0.01,
+        "{a:?}"
+    );
+    assert!(
+        b[0].abs() < 0.01 && (b[1] + 0.69).abs() < 0.01 && (b[2] - 0.07).abs() < 0.01,
+        "{b:?}"
+    );
+    let m = json(&out.join("metrics.json"));
+    for v in m["variants"].as_array().unwrap() {
+        let c = &v["cases"][0];
+        assert_eq!(c["metrics"]["collision"], false, "{}: {c}", v["name"]);
+        assert!(c["metrics"]["min_clearance"].as_f64().unwrap() > 0.0);
+    }
+    assert!(out.join("plots/arm_weighted_displaced-open.png").is_file());
+}

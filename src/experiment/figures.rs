@@ -90,7 +90,13 @@ pub fn write_figures(
     for (k, pc) in cases.iter().enumerate() {
         let paths: Vec<(&str, &crate::api::Trajectory)> = outcomes
             .iter()
-            .map(|v| (v.name.as_str(), &v.cases[k].trajectory))
+            .map(|v| {
+                let c = &v.cases[k];
+                (
+                    v.name.as_str(),
+                    c.end_effector.as_ref().unwrap_or(&c.trajectory),
+                )
+            })
             .collect();
         let c = &first.cases[k];
         plot::reproductions(
@@ -102,6 +108,32 @@ pub fn write_figures(
         )?;
     }
     for v in outcomes {
+        for c in &v.cases {
+            if c.end_effector.is_none() || c.trajectory.position_dim() != 7 {
+                continue;
+            }
+            let scene = cases
+                .iter()
+                .find(|pc| pc.case.name == c.case)
+                .map_or(&empty, |pc| pc.scene.as_ref());
+            let q: Vec<[f64; 7]> = (0..c.trajectory.len())
+                .map(|i| {
+                    let mut a = [0.0; 7];
+                    a.copy_from_slice(c.trajectory.position(i));
+                    a
+                })
+                .collect();
+            plot::arm(
+                &plots.join(format!("arm_{}_{}", slug(&v.name), slug(&c.case))),
+                &format!(
+                    "{name}: {} / {}, the arm along the reproduction",
+                    v.name, c.case
+                ),
+                scene,
+                &q,
+                (q.len() / 6).max(1),
+            )?;
+        }
         if v.priors.len() > 1 {
             let scenes: Vec<&Scene> = data
                 .demos

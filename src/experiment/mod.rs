@@ -2,6 +2,7 @@
 //! choices, the reproduction cases and `[[variant]]` overrides; every variant runs on the
 //! same data and cases, and the outputs compare them.
 
+mod arm_case;
 mod body;
 mod builtin;
 mod config;

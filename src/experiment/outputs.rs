@@ -166,6 +166,9 @@ pub fn write_outputs(
         write_atomic(&vd.join("weights.csv"), w.as_bytes())?;
         for c in &v.cases {
             write_trajectory(&vd.join(format!("{}.csv", slug(&c.case))), &c.trajectory)?;
+            if let Some(ee) = &c.end_effector {
+                write_trajectory(&vd.join(format!("{}_ee.csv", slug(&c.case))), ee)?;
+            }
         }
     }
     let text = serde_json::to_string_pretty(metrics).expect("metrics serialise") + "\n";

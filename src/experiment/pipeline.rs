@@ -68,9 +68,12 @@ pub struct CaseOutcome {
     pub metrics: PathMetrics,
     /// Final cost by factor kind.
     pub cost_by_kind: Vec<(String, f64)>,
-    /// The reproduced trajectory.
+    /// The reproduced trajectory (joint space for a robot body).
     #[serde(skip)]
     pub trajectory: Trajectory,
+    /// The end-effector path, for a robot body (whole-arm reproduction).
+    #[serde(skip)]
+    pub end_effector: Option<Trajectory>,
 }
 
 /// The outcome of one variant.
@@ -212,6 +215,9 @@ fn reproduce(
     };
     let start = pc.case.start.clone().unwrap_or(mean_start);
     let goal = pc.case.goal.clone().unwrap_or(mean_goal);
+    if c.body.name == "jaco2" {
+        return super::arm_case::reproduce_with_arm(exp, variant, prior, pc, start, goal, registry);
+    }
     let mut events: Vec<Box<dyn Likelihood>> = Vec::new();
     let mut t = toml::Table::new();
     t.insert("position".into(), list(&start));
@@ -278,6 +284,7 @@ fn reproduce(
         metrics,
         cost_by_kind,
         trajectory,
+        end_effector: None,
     })
 }
 

@@ -1,0 +1,95 @@
+//! A case reproduced with the whole JACO2 arm (`body = "jaco2"`): the task-space prior acts
+//! through forward kinematics, the collision hinge covers every body sphere, and the
+//! metrics are those of the end-effector path, with the clearance of every sphere.
+
+use std::sync::Arc;
+
+use super::config::{err, Experiment, Variant};
+use super::metrics::{path_metrics, SEGMENT_CHECKS};
+use super::pipeline::{CaseOutcome, PreparedCase};
+use crate::api::nalgebra::Vector3;
+use crate::api::registry::Registry;
+use crate::api::{GaussMarkovPrior, InputKind, Likelihood, Result, Scene};
+use crate::arm::{reproduce_arm, sphere_clearances, ArmProblem};
+use crate::jaco2::Endpoint;
+
+fn endpoint(v: &[f64], origin: &str, field: &str) -> Result<Endpoint> {
+    match v.len() {
+        3 => Ok(Endpoint::Position(Vector3::new(v[0], v[1], v[2]))),
+        7 => Ok(Endpoint::Configuration(v.to_vec())),
+        n => Err(err(
+            origin,
+            field,
+            InputKind::DimensionMismatch,
+            format!(
+                "{n} values, expected an end-effector position (3) or a JACO2 configuration (7)"
+            ),
+        )),
+    }
+}
+
+/// Reproduce `pc` with the arm; `start` and `goal` are end-effector positions (3 values)
+/// or configurations (7 values).
+pub(super) fn reproduce_with_arm(
+    exp: &Experiment,
+    variant: &Variant,
+    prior: &GaussMarkovPrior,
+    pc: &PreparedCase<'_>,
+    start: Vec<f64>,
+    goal: Vec<f64>,
+    registry: &Registry,
+) -> Result<CaseOutcome> {
+    let field = format!("case[{}]", pc.index + 1);
+    if !pc.case.via.is_empty() {
+        return Err(err(
+            &exp.origin,
+            &format!("{field}.via"),
+            InputKind::InvalidValue,
+            "via-points are not supported with body = \"jaco2\" (they would be joint angles)",
+        ));
+    }
+    let mut problem = ArmProblem::new(
+        endpoint(&start, &exp.origin, &format!("{field}.start"))?,
+        endpoint(&goal, &exp.origin, &format!("{field}.goal"))?,
+    );
+    problem.start_origin = format!("{}: {field}.start", exp.origin);
+    problem.goal_origin = format!("{}: {field}.goal", exp.origin);
+    let c = &variant.choices;
+    problem.events = c
+        .events
+        .iter()
+        .chain(&pc.case.events)
+        .map(|e| registry.likelihood(e))
+        .collect::<Result<Vec<Box<dyn Likelihood>>>>()?;
+    let body = Arc::new(problem.body.clone());
+    let solver = registry.solver(&c.solver)?;
+    let r = reproduce_arm(prior, pc.scene.clone(), problem, solver.as_ref())?;
+    let ee = &r.end_effector;
+    let last = ee.len() - 1;
+    let tip = |i: usize| Vector3::from_column_slice(ee.position(i));
+    let a = if start.len() == 3 {
+        Vector3::from_column_slice(&start)
+    } else {
+        tip(0)
+    };
+    let b = if goal.len() == 3 {
+        Vector3::from_column_slice(&goal)
+    } else {
+        tip(last)
+    };
+    let mut metrics = path_metrics(ee.states(), ee.times(), &a, &b, &Scene::empty(), 0.0);
+    let spheres = sphere_clearances(&pc.scene, body.as_ref(), &r.joints, SEGMENT_CHECKS);
+    metrics.clearance = spheres.iter().map(|s| s.clearance).collect();
+    metrics.min_clearance = metrics.clearance.iter().copied().reduce(f64::min);
+    metrics.collision = metrics.min_clearance.is_some_and(|m| m < 0.0);
+    Ok(CaseOutcome {
+        case: pc.case.name.clone(),
+        start,
+        goal,
+        report: r.report,
+        metrics,
+        cost_by_kind: r.cost_by_kind,
+        trajectory: r.joints,
+        end_effector: Some(r.end_effector),
+    })
+}
