@@ -152,13 +152,7 @@ pub struct ClarabelSqp {
 }
 
 fn build(p: &Params) -> Result<Box<dyn MapSolver>> {
-    let damping_factor = p.positive("damping_factor")?;
-    if damping_factor <= 1.0 {
-        return Err(p.invalid(
-            "damping_factor",
-            format!("found {damping_factor}, expected > 1"),
-        ));
-    }
+    let damping_factor = crate::check::damping_factor(p)?;
     Ok(Box::new(ClarabelSqp {
         params: SqpParams {
             max_iterations: p.usize("max_iterations")?,
