@@ -26,3 +26,17 @@ fn the_builtin_experiment_is_examples_reaching() {
     .unwrap();
     assert_eq!(file, clamp::experiment::BUILTIN_REACHING);
 }
+
+#[test]
+fn the_readme_lists_every_registered_plugin() {
+    let readme =
+        std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
+            .unwrap();
+    for p in clamp::registry().unwrap().plugins() {
+        let row = format!("| {} | `{}` |", p.kind(), p.name);
+        assert!(
+            readme.contains(&row),
+            "README.md's plugin table lacks {row}"
+        );
+    }
+}

@@ -173,7 +173,7 @@ fn build(p: &Params) -> Result<Box<dyn MapSolver>> {
 inventory::submit! {
     Plugin::new(
         "clarabel-sqp",
-        "sequential QPs in Clarabel: hard linearised clearances, trust region, l1 merit",
+        "sequential QPs in Clarabel: hard linearised clearances, Levenberg-Marquardt damping, l1 merit",
         PARAMS,
         Builder::Solver(build),
     )
