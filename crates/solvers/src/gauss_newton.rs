@@ -19,7 +19,8 @@ use crate::normal::NormalEquations;
 pub struct GaussNewtonParams {
     /// Iteration limit, counting rejected trial steps (default 100).
     pub max_iterations: usize,
-    /// Stop when an accepted step lowers the cost by less than this fraction (default 1e-5).
+    /// Stop when an accepted step lowers the cost, or the Gauss-Newton model predicted it
+    /// to lower the cost, by less than this fraction (default 1e-5).
     pub relative_tolerance: f64,
     /// Stop when `‖Δ‖ ≤ tol · (‖x‖ + tol)` (default 1e-10).
     pub step_tolerance: f64,
@@ -54,7 +55,7 @@ const PARAMS: &[ParamSpec] = &[
         "relative_tolerance",
         ParamType::Float,
         ParamDefault::Float(1e-5),
-        "stop when a step lowers the cost by less than this fraction",
+        "stop when a step lowers the cost (actual or predicted) by less than this fraction",
     ),
     ParamSpec::new(
         "step_tolerance",
@@ -211,7 +212,10 @@ impl MapSolver for GaussNewton {
                     };
                     lambda *= (1.0 - (2.0 * r - 1.0).powi(3)).max(1.0 / 3.0);
                     nu = p.damping_factor;
-                    if decrease < p.relative_tolerance {
+                    // The model's decrease too: near the minimum with ρ > 1 (the hinges'
+                    // curvature left out) the actual decrease lags a converged model.
+                    let modelled = predicted / cost.max(f64::MIN_POSITIVE);
+                    if decrease < p.relative_tolerance || modelled < p.relative_tolerance {
                         break 'outer Termination::RelativeDecrease;
                     }
                     if small {
