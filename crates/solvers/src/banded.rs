@@ -41,7 +41,25 @@ impl BlockTridiagonal {
         lambda: f64,
         floor: f64,
     ) -> bool {
-        let d = self.d;
+        match self.d {
+            3 => self.factor_sized::<3>(col_ptr, values, lambda, floor),
+            6 => self.factor_sized::<6>(col_ptr, values, lambda, floor),
+            14 => self.factor_sized::<14>(col_ptr, values, lambda, floor),
+            _ => self.factor_sized::<0>(col_ptr, values, lambda, floor),
+        }
+    }
+
+    /// [`Self::factor`] with the block size known at compile time (`D > 0`: the
+    /// common state sizes, so the block loops unroll) or read at run time (`D = 0`).
+    #[inline(always)]
+    fn factor_sized<const D: usize>(
+        &mut self,
+        col_ptr: &[usize],
+        values: &[f64],
+        lambda: f64,
+        floor: f64,
+    ) -> bool {
+        let d = if D == 0 { self.d } else { D };
         let dd = d * d;
         for b in 0..self.coupled.len() {
             let (prev, rest) = self.diag.split_at_mut(b * dd);
@@ -82,7 +100,7 @@ impl BlockTridiagonal {
             } else {
                 u.fill(0.0);
             }
-            if !cholesky_in_place(l, d) {
+            if !cholesky_in_place::<D>(l, d) {
                 return false;
             }
         }
@@ -91,7 +109,19 @@ impl BlockTridiagonal {
 
     /// Solve `L Lᵀ x = rhs` in place.
     pub(crate) fn solve_in_place(&self, x: &mut [f64]) {
-        let d = self.d;
+        match self.d {
+            3 => self.solve_sized::<3>(x),
+            6 => self.solve_sized::<6>(x),
+            14 => self.solve_sized::<14>(x),
+            _ => self.solve_sized::<0>(x),
+        }
+    }
+
+    /// [`Self::solve_in_place`] with the block size known at compile time (`D > 0`) or
+    /// read at run time (`D = 0`).
+    #[inline(always)]
+    fn solve_sized<const D: usize>(&self, x: &mut [f64]) {
+        let d = if D == 0 { self.d } else { D };
         let dd = d * d;
         let blocks = self.coupled.len();
         // Forward: y_b = L_b⁻¹ (r_b − U_bᵀ y_{b−1}).
@@ -144,8 +174,10 @@ impl BlockTridiagonal {
 }
 
 /// Lower Cholesky factor of the symmetric `d × d` column-major `a` (lower triangle read),
-/// in place; `false` when a pivot is not positive.
-fn cholesky_in_place(a: &mut [f64], d: usize) -> bool {
+/// in place; `false` when a pivot is not positive. `D > 0` fixes `d` at compile time.
+#[inline(always)]
+fn cholesky_in_place<const D: usize>(a: &mut [f64], d: usize) -> bool {
+    let d = if D == 0 { d } else { D };
     for j in 0..d {
         let mut s = a[j + j * d];
         for k in 0..j {
@@ -210,23 +242,25 @@ mod tests {
 
     #[test]
     fn matches_a_dense_cholesky_solve() {
-        let d = 3;
-        let coupled = [false, true, false, true, true];
-        let (a, col_ptr, values) = example(d, &coupled);
-        let mut bt = BlockTridiagonal::new(d, coupled.to_vec());
-        let lambda = 0.1;
-        assert!(bt.factor(&col_ptr, &values, lambda, 1e-12));
-        let n = a.nrows();
-        let rhs = DVector::from_fn(n, |i, _| (i as f64 * 0.7).sin());
-        let mut x = rhs.as_slice().to_vec();
-        bt.solve_in_place(&mut x);
-        let mut damped = a.clone();
-        for i in 0..n {
-            damped[(i, i)] += lambda * a[(i, i)];
+        // The compile-time block sizes (3, 6, 14) and run-time ones (2, 5).
+        for d in [2, 3, 5, 6, 14] {
+            let coupled = [false, true, false, true, true];
+            let (a, col_ptr, values) = example(d, &coupled);
+            let mut bt = BlockTridiagonal::new(d, coupled.to_vec());
+            let lambda = 0.1;
+            assert!(bt.factor(&col_ptr, &values, lambda, 1e-12));
+            let n = a.nrows();
+            let rhs = DVector::from_fn(n, |i, _| (i as f64 * 0.7).sin());
+            let mut x = rhs.as_slice().to_vec();
+            bt.solve_in_place(&mut x);
+            let mut damped = a.clone();
+            for i in 0..n {
+                damped[(i, i)] += lambda * a[(i, i)];
+            }
+            let dense = damped.cholesky().unwrap().solve(&rhs);
+            let err = (DVector::from_vec(x) - &dense).amax();
+            assert!(err < 1e-10 * dense.amax(), "d = {d}: differs by {err:e}");
         }
-        let dense = damped.cholesky().unwrap().solve(&rhs);
-        let err = (DVector::from_vec(x) - &dense).amax();
-        assert!(err < 1e-10 * dense.amax(), "differs by {err:e}");
     }
 
     #[test]

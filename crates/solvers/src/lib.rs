@@ -41,6 +41,7 @@ pub mod events;
 pub mod factors;
 pub mod gauss_newton;
 pub mod initial;
+mod lagrangian;
 pub mod linearize;
 pub mod normal;
 pub mod problem;

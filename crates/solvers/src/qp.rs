@@ -21,8 +21,11 @@ pub struct Step {
     pub delta: Vec<f64>,
     /// Sum of the slacks (the linearised violation at `Δ`, as in the merit function).
     pub slack_sum: f64,
-    /// The model value `½ΔᵀHΔ + gᵀΔ + μ Σ slacks` (without the damping term).
+    /// The model value `½ΔᵀHΔ + gᵀΔ + μ Σ slacks` (without the damping term; `H` the
+    /// model's Hessian, [`Objective::h_values`]).
     pub model: f64,
+    /// The multipliers `z ≥ 0` of the inequality rows (`c + GΔ + t ≥ ε`).
+    pub duals: Vec<f64>,
 }
 
 /// Outcome of a subproblem that Clarabel could not solve.
@@ -32,6 +35,10 @@ pub struct QpFailure(pub String);
 pub struct Objective<'a> {
     /// Upper triangle of `H` in the pattern given to [`QpModel::new`]: values.
     pub h_values: &'a [f64],
+    /// Values of the subproblem's Hessian in the same pattern when it differs from `H`
+    /// (the Lagrangian's, with the constraints' curvature); the model value and the
+    /// damping's diagonal `D` still use `H`.
+    pub curvature: Option<&'a [f64]>,
     /// Slots of the diagonal of `H` in `h_values`.
     pub diagonal_slots: &'a [usize],
     /// Gradient `g`.
@@ -187,11 +194,13 @@ impl QpModel {
     /// Solve the subproblem with the rows set so far and `objective`.
     pub fn solve(&mut self, objective: &Objective<'_>) -> Result<Step, QpFailure> {
         let n = self.n;
-        self.p.nzval.copy_from_slice(objective.h_values);
+        self.p
+            .nzval
+            .copy_from_slice(objective.curvature.unwrap_or(objective.h_values));
         if objective.damping > 0.0 {
             for &s in objective.diagonal_slots {
                 let v = objective.h_values[s];
-                self.p.nzval[s] = v + objective.damping * v.max(objective.floor);
+                self.p.nzval[s] += objective.damping * v.max(objective.floor);
             }
         }
         self.q[..n].copy_from_slice(objective.gradient);
@@ -225,12 +234,17 @@ impl QpModel {
             }
         };
         solver.solve();
+        if std::env::var_os("SQP_TRACE").is_some() {
+            eprintln!("  qp: {} it, {:.3} ms, status {:?}", solver.info.iterations, solver.info.solve_time*1e3, solver.solution.status);
+        }
         let sol = &solver.solution;
         match sol.status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => {}
             other => return Err(QpFailure(format!("QP status {other:?}"))),
         }
         let delta = sol.x[..n].to_vec();
+        let mi = self.slots.len() - self.me;
+        let duals = sol.z[self.me..self.me + mi].to_vec();
         let slack_sum = sol.x[n..].iter().map(|s| s.max(0.0)).sum::<f64>();
         if delta.iter().any(|v| !v.is_finite()) {
             return Err(QpFailure("QP step is not finite".into()));
@@ -253,6 +267,7 @@ impl QpModel {
             model: quad + lin + objective.penalty * slack_sum,
             delta,
             slack_sum,
+            duals,
         })
     }
 }

@@ -17,6 +17,7 @@ use nalgebra::DMatrix;
 
 use crate::check::check_initial;
 use crate::gauss_newton::GaussNewton;
+use crate::lagrangian::{block_tridiagonal_positive_definite, ClearanceCurvature};
 use crate::linearize::Linearization;
 use crate::normal::NormalEquations;
 use crate::qp::{Objective, QpModel};
@@ -341,6 +342,14 @@ impl MapSolver for ClarabelSqp {
         let (eq_cols, ineq_cols) = cons.row_columns();
         let (col_ptr, row_idx) = ne.pattern();
         let mut qp = QpModel::new(col_ptr, row_idx, &eq_cols, &ineq_cols);
+        let clearance_factors: Vec<(usize, usize)> = (0..graph.factors.len())
+            .filter(|&k| cons.roles[k] == Role::Clearance)
+            .map(|k| (k, cons.first_row[k]))
+            .collect();
+        let mut curvature = ClearanceCurvature::new(graph, &clearance_factors, col_ptr, row_idx);
+        let mut z = vec![0.0; ineq_cols.len()];
+        let mut p_values = vec![0.0; row_idx.len()];
+        let use_curvature = std::env::var_os("SQP_NOCURV").is_none();
         let warm;
         let initial = if p.warm_start && has_clearance {
             // A failed or non-finite warm start falls back to the given guess.
@@ -354,6 +363,9 @@ impl MapSolver for ClarabelSqp {
         } else {
             initial
         };
+        if std::env::var_os("SQP_TRACE").is_some() {
+            eprintln!("warm start done {:.2}ms", start.elapsed().as_secs_f64()*1e3);
+        }
         let mut x = initial.clone();
         let mut trial = initial.clone();
         let mut lambda = p.initial_damping;
@@ -369,6 +381,83 @@ impl MapSolver for ClarabelSqp {
                 break Termination::NumericalFailure("the cost is not finite".into());
             }
             ne.assemble(graph, &lin);
+            if std::env::var_os("SQP_EIG").is_some() && z.iter().any(|&v| v > 0.0) {
+                let (cp, ri) = ne.pattern();
+                let n = cp.len() - 1;
+                let dense = |vals: &[f64]| {
+                    let mut m = DMatrix::<f64>::zeros(n, n);
+                    for c in 0..n {
+                        for idx in cp[c]..cp[c + 1] {
+                            m[(ri[idx], c)] = vals[idx];
+                            m[(c, ri[idx])] = vals[idx];
+                        }
+                    }
+                    m
+                };
+                let h = dense(ne.hessian_values());
+                let mut wv = vec![0.0; ri.len()];
+                curvature.add(graph, &mut x, &z, 0.0, 1.0, &mut wv);
+                let w = dense(&wv);
+                let eh = h.clone().symmetric_eigen().eigenvalues;
+                let ew = w.clone().symmetric_eigen().eigenvalues;
+                let ehw = (&h + &w).symmetric_eigen().eigenvalues;
+                let mn = |v: &nalgebra::DVector<f64>| v.iter().cloned().fold(f64::INFINITY, f64::min);
+                let mx = |v: &nalgebra::DVector<f64>| v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+                let neg = ehw.iter().filter(|&&v| v < 0.0).count();
+                eprintln!("  eig H [{:.3e},{:.3e}] -W [{:.3e},{:.3e}] H-W min {:.3e} negatives {}", mn(&eh), mx(&eh), mn(&ew), mx(&ew), mn(&ehw), neg);
+                // active rows: equalities + clearance rows with z > 1e-3 zmax
+                let zmax = inf_norm(&z);
+                let mut rows: Vec<Vec<f64>> = Vec::new();
+                for (k, f) in graph.factors.iter().enumerate() {
+                    let role = cons.roles[k];
+                    if role == Role::Cost { continue; }
+                    let mut r = vec![0.0; f.dim()];
+                    let mut jac = vec![DMatrix::zeros(f.dim(), graph.state_dim); f.keys().len()];
+                    if role == Role::Equality { f.evaluate(&x, &mut r, Some(&mut jac)); } else { f.clearance(&x, &mut r, Some(&mut jac)); }
+                    for row in 0..f.dim() {
+                        if role == Role::Clearance && z[cons.first_row[k] + row] < 1e-3 * zmax { continue; }
+                        let mut a = vec![0.0; n];
+                        for (p, &key) in f.keys().iter().enumerate() { for c in 0..graph.state_dim { a[key*graph.state_dim+c] += jac[p][(row,c)]; } }
+                        rows.push(a);
+                    }
+                }
+                let m = rows.len();
+                let a = DMatrix::from_fn(m, n, |i, j| rows[i][j]);
+                let svd = a.clone().svd(false, true);
+                let vt = svd.v_t.unwrap();
+                // null space = rows of full V^T beyond rank: use QR of A^T instead
+                let _ = vt;
+                let qr = a.transpose().qr();
+                let q = qr.q(); // n x m
+                let proj = DMatrix::<f64>::identity(n, n) - &q * q.transpose();
+                let red = &proj * (&h + &w) * &proj;
+                let er = red.symmetric_eigen().eigenvalues;
+                let negr = er.iter().filter(|&&v| v < -1e-6).count();
+                eprintln!("  active rows {m}, reduced H-W min {:.3e} negatives {negr}", mn(&er));
+                let ata = a.transpose() * &a;
+                let ae = a.rows(0, 6).transpose() * a.rows(0, 6);
+                for rho in [1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7] {
+                    let e1 = (&h + &w + &ae * rho).symmetric_eigen().eigenvalues;
+                    let e2 = (&h + &w + &ata * rho).symmetric_eigen().eigenvalues;
+                    eprintln!("   rho {rho:.0e}: eq only min {:.3e}; eq+active min {:.3e} max {:.3e}", mn(&e1), mn(&e2), mx(&e2));
+                }
+            }
+            let mut theta = if use_curvature && z.iter().any(|&v| v > 0.0) { 1.0 } else { 0.0 };
+            {
+                let (cp, ri) = ne.pattern();
+                while theta > 0.0 {
+                    p_values.copy_from_slice(ne.hessian_values());
+                    curvature.add(graph, &mut x, &z, 0.0, theta, &mut p_values);
+                    let pd = block_tridiagonal_positive_definite(cp, ri, &p_values, graph.state_dim);
+                    if std::env::var_os("SQP_TRACE").is_some() {
+                        eprintln!("  theta {theta} pd {pd:?} zmax {:.3e} nz {}", inf_norm(&z), z.iter().filter(|&&v| v > 0.0).count());
+                    }
+                    if pd == Some(true) {
+                        break;
+                    }
+                    theta = if pd.is_none() || theta < 1e-3 { 0.0 } else { theta * 0.25 };
+                }
+            }
             loop {
                 if iterations >= p.max_iterations {
                     break 'outer Termination::MaxIterations;
@@ -378,6 +467,7 @@ impl MapSolver for ClarabelSqp {
                     h_values: ne.hessian_values(),
                     diagonal_slots: ne.diagonal_slots(),
                     gradient: ne.gradient(),
+                    curvature: (theta > 0.0).then_some(&p_values[..]),
                     damping: lambda,
                     floor: DIAGONAL_FLOOR,
                     penalty,
@@ -406,6 +496,10 @@ impl MapSolver for ClarabelSqp {
                 let predicted = penalty * viol - step.model;
                 let step_inf = inf_norm(&step.delta);
                 let feasible = viol_max <= p.feasibility_tolerance;
+                if predicted <= 1e-14 * (1.0 + merit.abs()) && theta > 0.0 && !(step_inf <= p.step_tolerance * (1.0 + inf_norm(x.as_slice()))) {
+                    theta = 0.0;
+                    continue;
+                }
                 if predicted <= 1e-14 * (1.0 + merit.abs()) {
                     break 'outer if feasible {
                         Termination::RelativeDecrease
@@ -420,8 +514,12 @@ impl MapSolver for ClarabelSqp {
                 let (v_trial, vmax_trial) = cons.evaluate(&trial, None);
                 let merit_trial = f_trial + penalty * v_trial;
                 let ratio = (merit - merit_trial) / predicted;
+                if std::env::var_os("SQP_TRACE").is_some() {
+                    eprintln!("it {iterations}: f {f:.10} viol {viol:.3e} lam {lambda:.1e} mu {penalty:.0e} pred {predicted:.3e} ared {:.3e} ratio {ratio:.4} step {step_inf:.3e} ftrial {f_trial:.10} vtrial {vmax_trial:.3e} t {:.2}ms", merit-merit_trial, start.elapsed().as_secs_f64()*1e3);
+                }
                 let small = step_inf <= p.step_tolerance * (1.0 + inf_norm(x.as_slice()));
                 if ratio.is_finite() && ratio >= ETA {
+                    z.copy_from_slice(&step.duals);
                     std::mem::swap(&mut x, &mut trial);
                     let decrease = (merit - merit_trial) / merit.abs().max(f64::MIN_POSITIVE);
                     f = f_trial;
