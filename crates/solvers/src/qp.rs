@@ -1,15 +1,17 @@
 //! The elastic (Sℓ1) quadratic subproblem of the SQP, solved by Clarabel:
 //!
 //! ```text
-//! min  ½Δᵀ(H + λD)Δ + gᵀΔ + μ (Σ e⁺ + Σ e⁻ + t)
+//! min  ½Δᵀ(P + λD)Δ + qᵀΔ + μ (Σ e⁺ + Σ e⁻ + t)
 //! s.t. h + JΔ = e⁺ − e⁻                 (equalities)
 //!      c + GΔ + t ≥ ε                    (linearised clearances, one shared slack)
 //!      e⁺, e⁻, t ≥ 0
 //! ```
-//! The slacks make it feasible whatever the linearisation; the penalty `μ` is that of the
-//! merit function (ℓ1 over the equalities plus the largest clearance violation); `λD` (`D` the diagonal of `H`) is the Levenberg-Marquardt form of
-//! the trust region, so it needs no rows. [`QpModel`] keeps one Clarabel problem with a
-//! fixed sparsity pattern for a whole solve — every clearance row is present, the ones
+//! `P` and `q` are the cost's Gauss-Newton `H` and `g`, or the Lagrangian's
+//! ([`Objective::subproblem`]). The slacks make it feasible whatever the linearisation;
+//! the penalty `μ` is that of the merit function (ℓ1 over the equalities plus the largest
+//! clearance violation); `λD` (`D` the diagonal of `H`) is the Levenberg-Marquardt form
+//! of the trust region, so it needs no rows. [`QpModel`] keeps one Clarabel problem with
+//! a fixed sparsity pattern for a whole solve — every clearance row is present, the ones
 //! out of reach relaxed to `0 ≥ −1` — and updates its data in place per subproblem.
 
 use clarabel::algebra::CscMatrix;
@@ -35,10 +37,10 @@ pub struct QpFailure(pub String);
 pub struct Objective<'a> {
     /// Upper triangle of `H` in the pattern given to [`QpModel::new`]: values.
     pub h_values: &'a [f64],
-    /// Values of the subproblem's Hessian in the same pattern when it differs from `H`
-    /// (the Lagrangian's, with the constraints' curvature); the model value and the
-    /// damping's diagonal `D` still use `H`.
-    pub curvature: Option<&'a [f64]>,
+    /// The subproblem's Hessian (values in the pattern of `H`) and gradient when they
+    /// differ from `H` and `g` (the Lagrangian's, with the constraints' curvature); the
+    /// model value and the damping's diagonal `D` still use `H` and `g`.
+    pub subproblem: Option<(&'a [f64], &'a [f64])>,
     /// Slots of the diagonal of `H` in `h_values`.
     pub diagonal_slots: &'a [usize],
     /// Gradient `g`.
@@ -196,14 +198,14 @@ impl QpModel {
         let n = self.n;
         self.p
             .nzval
-            .copy_from_slice(objective.curvature.unwrap_or(objective.h_values));
+            .copy_from_slice(objective.subproblem.map_or(objective.h_values, |s| s.0));
         if objective.damping > 0.0 {
             for &s in objective.diagonal_slots {
                 let v = objective.h_values[s];
                 self.p.nzval[s] += objective.damping * v.max(objective.floor);
             }
         }
-        self.q[..n].copy_from_slice(objective.gradient);
+        self.q[..n].copy_from_slice(objective.subproblem.map_or(objective.gradient, |s| s.1));
         self.q[n..].iter_mut().for_each(|v| *v = objective.penalty);
         let solver = match self.solver.as_mut() {
             Some(s) => {
@@ -234,9 +236,6 @@ impl QpModel {
             }
         };
         solver.solve();
-        if std::env::var_os("SQP_TRACE").is_some() {
-            eprintln!("  qp: {} it, {:.3} ms, status {:?}", solver.info.iterations, solver.info.solve_time*1e3, solver.solution.status);
-        }
         let sol = &solver.solution;
         match sol.status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => {}

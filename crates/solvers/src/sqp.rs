@@ -5,6 +5,10 @@
 //! region is in Levenberg-Marquardt form (a damping `½ λ ΔᵀDΔ` in each subproblem, no
 //! extra rows), updated by Nielsen's rule on the exact-penalty merit `f(x) + μ · violation(x)`
 //! (violation: ℓ1 over the equalities plus the largest clearance violation).
+//! From the second subproblem on, its Hessian is the Lagrangian's: the clearances'
+//! curvature `−Σ zᵢ∇²cᵢ` with the last subproblem's multipliers, made convex by an
+//! augmented-Lagrangian term on the equality and active rows ([`LagrangianModel`]); the
+//! linearised clearances alone converge only linearly (a sphere sliding round a box edge).
 //! One Clarabel problem of fixed pattern serves the whole solve ([`QpModel`]).
 
 use std::time::Instant;
@@ -17,7 +21,7 @@ use nalgebra::DMatrix;
 
 use crate::check::check_initial;
 use crate::gauss_newton::GaussNewton;
-use crate::lagrangian::{block_tridiagonal_positive_definite, ClearanceCurvature};
+use crate::lagrangian::{is_positive_definite, LagrangianModel};
 use crate::linearize::Linearization;
 use crate::normal::NormalEquations;
 use crate::qp::{Objective, QpModel};
@@ -56,6 +60,9 @@ pub struct SqpParams {
     /// the graph has clearance factors: the active set is then nearly right and the SQP
     /// only polishes the hard constraints.
     pub warm_start: bool,
+    /// Add the clearances' curvature to each subproblem (the Lagrangian's Hessian,
+    /// convexified; default `true`); `false`: the Gauss-Newton model of the cost alone.
+    pub curvature: bool,
 }
 
 impl Default for SqpParams {
@@ -72,6 +79,7 @@ impl Default for SqpParams {
             relative_tolerance: 1e-9,
             feasibility_tolerance: 1e-7,
             warm_start: true,
+            curvature: true,
         }
     }
 }
@@ -143,6 +151,12 @@ const PARAMS: &[ParamSpec] = &[
         ParamDefault::Str("gauss-newton"),
         "start from the gauss-newton solution of the soft (hinge) problem, or from the given guess",
     ),
+    ParamSpec::new(
+        "curvature",
+        ParamType::Choice(&["lagrangian", "none"]),
+        ParamDefault::Str("lagrangian"),
+        "subproblem Hessian: with the clearances' curvature (convexified), or the cost's alone",
+    ),
 ];
 
 /// SQP with Clarabel subproblems.
@@ -167,6 +181,7 @@ fn build(p: &Params) -> Result<Box<dyn MapSolver>> {
             relative_tolerance: p.non_negative("relative_tolerance")?,
             feasibility_tolerance: p.non_negative("feasibility_tolerance")?,
             warm_start: p.str("warm_start")? == "gauss-newton",
+            curvature: p.str("curvature")? == "lagrangian",
         },
     }))
 }
@@ -188,6 +203,9 @@ const MAX_DAMPING: f64 = 1e16;
 const MIN_RETRY_DAMPING: f64 = 1e-9;
 /// Floor of the diagonal in the damping.
 const DIAGONAL_FLOOR: f64 = 1e-12;
+/// Range of the augmented-Lagrangian weight `ρ` tried to make a curved subproblem
+/// convex, relative to the largest diagonal entry of the cost's Hessian.
+const RHO_RANGE: (f64, f64) = (1e-4, 1e2);
 /// Acceptance threshold of the ratio of actual to predicted merit decrease.
 const ETA: f64 = 0.1;
 
@@ -342,14 +360,22 @@ impl MapSolver for ClarabelSqp {
         let (eq_cols, ineq_cols) = cons.row_columns();
         let (col_ptr, row_idx) = ne.pattern();
         let mut qp = QpModel::new(col_ptr, row_idx, &eq_cols, &ineq_cols);
-        let clearance_factors: Vec<(usize, usize)> = (0..graph.factors.len())
-            .filter(|&k| cons.roles[k] == Role::Clearance)
-            .map(|k| (k, cons.first_row[k]))
-            .collect();
-        let mut curvature = ClearanceCurvature::new(graph, &clearance_factors, col_ptr, row_idx);
-        let mut z = vec![0.0; ineq_cols.len()];
+        let rows_of = |role: Role| -> Vec<(usize, usize)> {
+            (0..graph.factors.len())
+                .filter(|&k| cons.roles[k] == role)
+                .map(|k| (k, cons.first_row[k]))
+                .collect()
+        };
+        let mut lagrangian = LagrangianModel::new(
+            graph,
+            &rows_of(Role::Equality),
+            &rows_of(Role::Clearance),
+            col_ptr,
+            row_idx,
+        );
         let mut p_values = vec![0.0; row_idx.len()];
-        let use_curvature = std::env::var_os("SQP_NOCURV").is_none();
+        let mut q_values = vec![0.0; ne.size()];
+        let mut rho = 0.0f64;
         let warm;
         let initial = if p.warm_start && has_clearance {
             // A failed or non-finite warm start falls back to the given guess.
@@ -363,9 +389,9 @@ impl MapSolver for ClarabelSqp {
         } else {
             initial
         };
-        if std::env::var_os("SQP_TRACE").is_some() {
-            eprintln!("warm start done {:.2}ms", start.elapsed().as_secs_f64()*1e3);
-        }
+        // Multipliers of the clearance rows, from the last accepted subproblem (none
+        // before the first: its model is the Gauss-Newton one).
+        let mut z = vec![0.0; ineq_cols.len()];
         let mut x = initial.clone();
         let mut trial = initial.clone();
         let mut lambda = p.initial_damping;
@@ -381,82 +407,32 @@ impl MapSolver for ClarabelSqp {
                 break Termination::NumericalFailure("the cost is not finite".into());
             }
             ne.assemble(graph, &lin);
-            if std::env::var_os("SQP_EIG").is_some() && z.iter().any(|&v| v > 0.0) {
+            let mut curved = p.curvature && lagrangian.linearize(graph, &mut x, &z, p.epsilon);
+            if curved {
+                // The smallest tried ρ (from a tenth of the last one) that makes the
+                // subproblem convex; none: the Gauss-Newton model alone.
+                let scale = ne
+                    .diagonal_slots()
+                    .iter()
+                    .fold(0.0f64, |m, &s| m.max(ne.hessian_values()[s]));
+                let (lo, hi) = (RHO_RANGE.0 * scale, RHO_RANGE.1 * scale);
+                let mut r = (rho / 10.0).max(lo);
                 let (cp, ri) = ne.pattern();
-                let n = cp.len() - 1;
-                let dense = |vals: &[f64]| {
-                    let mut m = DMatrix::<f64>::zeros(n, n);
-                    for c in 0..n {
-                        for idx in cp[c]..cp[c + 1] {
-                            m[(ri[idx], c)] = vals[idx];
-                            m[(c, ri[idx])] = vals[idx];
-                        }
+                curved = loop {
+                    lagrangian.combine(
+                        ne.hessian_values(),
+                        ne.gradient(),
+                        r,
+                        &mut p_values,
+                        &mut q_values,
+                    );
+                    match is_positive_definite(cp, ri, &p_values, graph.state_dim) {
+                        Some(true) => break true,
+                        Some(false) if r < hi => r *= 10.0,
+                        _ => break false,
                     }
-                    m
                 };
-                let h = dense(ne.hessian_values());
-                let mut wv = vec![0.0; ri.len()];
-                curvature.add(graph, &mut x, &z, 0.0, 1.0, &mut wv);
-                let w = dense(&wv);
-                let eh = h.clone().symmetric_eigen().eigenvalues;
-                let ew = w.clone().symmetric_eigen().eigenvalues;
-                let ehw = (&h + &w).symmetric_eigen().eigenvalues;
-                let mn = |v: &nalgebra::DVector<f64>| v.iter().cloned().fold(f64::INFINITY, f64::min);
-                let mx = |v: &nalgebra::DVector<f64>| v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-                let neg = ehw.iter().filter(|&&v| v < 0.0).count();
-                eprintln!("  eig H [{:.3e},{:.3e}] -W [{:.3e},{:.3e}] H-W min {:.3e} negatives {}", mn(&eh), mx(&eh), mn(&ew), mx(&ew), mn(&ehw), neg);
-                // active rows: equalities + clearance rows with z > 1e-3 zmax
-                let zmax = inf_norm(&z);
-                let mut rows: Vec<Vec<f64>> = Vec::new();
-                for (k, f) in graph.factors.iter().enumerate() {
-                    let role = cons.roles[k];
-                    if role == Role::Cost { continue; }
-                    let mut r = vec![0.0; f.dim()];
-                    let mut jac = vec![DMatrix::zeros(f.dim(), graph.state_dim); f.keys().len()];
-                    if role == Role::Equality { f.evaluate(&x, &mut r, Some(&mut jac)); } else { f.clearance(&x, &mut r, Some(&mut jac)); }
-                    for row in 0..f.dim() {
-                        if role == Role::Clearance && z[cons.first_row[k] + row] < 1e-3 * zmax { continue; }
-                        let mut a = vec![0.0; n];
-                        for (p, &key) in f.keys().iter().enumerate() { for c in 0..graph.state_dim { a[key*graph.state_dim+c] += jac[p][(row,c)]; } }
-                        rows.push(a);
-                    }
-                }
-                let m = rows.len();
-                let a = DMatrix::from_fn(m, n, |i, j| rows[i][j]);
-                let svd = a.clone().svd(false, true);
-                let vt = svd.v_t.unwrap();
-                // null space = rows of full V^T beyond rank: use QR of A^T instead
-                let _ = vt;
-                let qr = a.transpose().qr();
-                let q = qr.q(); // n x m
-                let proj = DMatrix::<f64>::identity(n, n) - &q * q.transpose();
-                let red = &proj * (&h + &w) * &proj;
-                let er = red.symmetric_eigen().eigenvalues;
-                let negr = er.iter().filter(|&&v| v < -1e-6).count();
-                eprintln!("  active rows {m}, reduced H-W min {:.3e} negatives {negr}", mn(&er));
-                let ata = a.transpose() * &a;
-                let ae = a.rows(0, 6).transpose() * a.rows(0, 6);
-                for rho in [1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7] {
-                    let e1 = (&h + &w + &ae * rho).symmetric_eigen().eigenvalues;
-                    let e2 = (&h + &w + &ata * rho).symmetric_eigen().eigenvalues;
-                    eprintln!("   rho {rho:.0e}: eq only min {:.3e}; eq+active min {:.3e} max {:.3e}", mn(&e1), mn(&e2), mx(&e2));
-                }
-            }
-            let mut theta = if use_curvature && z.iter().any(|&v| v > 0.0) { 1.0 } else { 0.0 };
-            {
-                let (cp, ri) = ne.pattern();
-                while theta > 0.0 {
-                    p_values.copy_from_slice(ne.hessian_values());
-                    curvature.add(graph, &mut x, &z, 0.0, theta, &mut p_values);
-                    let pd = block_tridiagonal_positive_definite(cp, ri, &p_values, graph.state_dim);
-                    if std::env::var_os("SQP_TRACE").is_some() {
-                        eprintln!("  theta {theta} pd {pd:?} zmax {:.3e} nz {}", inf_norm(&z), z.iter().filter(|&&v| v > 0.0).count());
-                    }
-                    if pd == Some(true) {
-                        break;
-                    }
-                    theta = if pd.is_none() || theta < 1e-3 { 0.0 } else { theta * 0.25 };
-                }
+                rho = if curved { r } else { 0.0 };
             }
             loop {
                 if iterations >= p.max_iterations {
@@ -465,9 +441,9 @@ impl MapSolver for ClarabelSqp {
                 iterations += 1;
                 let mut objective = Objective {
                     h_values: ne.hessian_values(),
+                    subproblem: curved.then_some((&p_values[..], &q_values[..])),
                     diagonal_slots: ne.diagonal_slots(),
                     gradient: ne.gradient(),
-                    curvature: (theta > 0.0).then_some(&p_values[..]),
                     damping: lambda,
                     floor: DIAGONAL_FLOOR,
                     penalty,
@@ -496,8 +472,11 @@ impl MapSolver for ClarabelSqp {
                 let predicted = penalty * viol - step.model;
                 let step_inf = inf_norm(&step.delta);
                 let feasible = viol_max <= p.feasibility_tolerance;
-                if predicted <= 1e-14 * (1.0 + merit.abs()) && theta > 0.0 && !(step_inf <= p.step_tolerance * (1.0 + inf_norm(x.as_slice()))) {
-                    theta = 0.0;
+                let small = step_inf <= p.step_tolerance * (1.0 + inf_norm(x.as_slice()));
+                if curved && !small && predicted <= 1e-14 * (1.0 + merit.abs()) {
+                    // The curved model's step does not lower the cost's model: retry
+                    // with the Gauss-Newton model alone before calling it converged.
+                    curved = false;
                     continue;
                 }
                 if predicted <= 1e-14 * (1.0 + merit.abs()) {
@@ -514,10 +493,6 @@ impl MapSolver for ClarabelSqp {
                 let (v_trial, vmax_trial) = cons.evaluate(&trial, None);
                 let merit_trial = f_trial + penalty * v_trial;
                 let ratio = (merit - merit_trial) / predicted;
-                if std::env::var_os("SQP_TRACE").is_some() {
-                    eprintln!("it {iterations}: f {f:.10} viol {viol:.3e} lam {lambda:.1e} mu {penalty:.0e} pred {predicted:.3e} ared {:.3e} ratio {ratio:.4} step {step_inf:.3e} ftrial {f_trial:.10} vtrial {vmax_trial:.3e} t {:.2}ms", merit-merit_trial, start.elapsed().as_secs_f64()*1e3);
-                }
-                let small = step_inf <= p.step_tolerance * (1.0 + inf_norm(x.as_slice()));
                 if ratio.is_finite() && ratio >= ETA {
                     z.copy_from_slice(&step.duals);
                     std::mem::swap(&mut x, &mut trial);

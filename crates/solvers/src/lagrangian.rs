@@ -1,0 +1,295 @@
+//! The SQP subproblem's Hessian with the clearances' curvature: the Lagrangian's
+//! `H − Σ zᵢ ∇²cᵢ` (`∇²cᵢ` by central differences of the clearance Jacobians, `z` the
+//! multipliers of the last subproblem), made convex by an augmented-Lagrangian term
+//! `½ ρ ‖a Δ + v‖²` for every equality row and every active clearance row (`a` its
+//! Jacobian row, `v` its value: zero at any subproblem solution that meets those rows,
+//! so it changes no such solution, but it takes out the negative curvature along the
+//! constraints' normals). [`is_positive_definite`] says whether the result is convex
+//! (Clarabel needs it).
+
+use clamp_api::FactorGraph;
+use nalgebra::DMatrix;
+
+/// One constraint factor: where its rows and unknowns are.
+struct Entry {
+    /// Factor index in the graph.
+    factor: usize,
+    /// Whether it is an equality (else a clearance).
+    equality: bool,
+    /// Its first row among the subproblem's equalities or inequalities.
+    first_row: usize,
+    /// Its unknowns (state `key`, component `c` at `key · D + c`), in key order.
+    cols: Vec<usize>,
+    /// For every local pair `a ≤ b` (row-major over the upper triangle), the slot of
+    /// entry `(min(cols[a], cols[b]), max(...))` in the pattern, if it is there.
+    slots: Vec<Option<usize>>,
+    /// Its values and Jacobians (one per key) at the last evaluation.
+    values: Vec<f64>,
+    jacobians: Vec<DMatrix<f64>>,
+}
+
+/// Builds the curvature and augmented terms of the constraint factors in the
+/// upper-triangular pattern of the cost's Hessian.
+pub struct LagrangianModel {
+    d: usize,
+    entries: Vec<Entry>,
+    /// `−Σ zᵢ ∇²cᵢ` (values in the pattern).
+    curvature: Vec<f64>,
+    /// `Σ aᵢᵀaᵢ` over the augmented rows (values in the pattern).
+    normal: Vec<f64>,
+    /// `Σ vᵢ aᵢᵀ` over the augmented rows.
+    normal_gradient: Vec<f64>,
+    plus: Vec<f64>,
+    minus: Vec<f64>,
+    hessian: Vec<f64>,
+    row: Vec<f64>,
+}
+
+/// Relative size of a multiplier (to the largest) above which its row counts as active.
+const ACTIVE: f64 = 1e-6;
+
+impl LagrangianModel {
+    /// For the equality factors `(index, first equality row)` and clearance factors
+    /// `(index, first inequality row)` of `graph`, and the pattern (`col_ptr`,
+    /// `row_idx`: upper triangle, rows sorted within a column).
+    pub fn new(
+        graph: &FactorGraph,
+        equalities: &[(usize, usize)],
+        clearances: &[(usize, usize)],
+        col_ptr: &[usize],
+        row_idx: &[usize],
+    ) -> Self {
+        let d = graph.state_dim;
+        let n = col_ptr.len() - 1;
+        let slot = |r: usize, c: usize| -> Option<usize> {
+            let (lo, hi) = (col_ptr[c], col_ptr[c + 1]);
+            row_idx[lo..hi].binary_search(&r).ok().map(|p| lo + p)
+        };
+        let mut max_m = 0;
+        let tagged = equalities
+            .iter()
+            .map(|&(k, r)| (k, r, true))
+            .chain(clearances.iter().map(|&(k, r)| (k, r, false)));
+        let entries = tagged
+            .map(|(factor, first_row, equality)| {
+                let f = &graph.factors[factor];
+                let cols: Vec<usize> = f
+                    .keys()
+                    .iter()
+                    .flat_map(|&key| key * d..(key + 1) * d)
+                    .collect();
+                let m = cols.len();
+                max_m = max_m.max(m);
+                let mut slots = Vec::with_capacity(m * (m + 1) / 2);
+                for a in 0..m {
+                    for b in a..m {
+                        slots.push(slot(cols[a].min(cols[b]), cols[a].max(cols[b])));
+                    }
+                }
+                Entry {
+                    factor,
+                    equality,
+                    first_row,
+                    cols,
+                    slots,
+                    values: vec![0.0; f.dim()],
+                    jacobians: vec![DMatrix::zeros(f.dim(), d); f.keys().len()],
+                }
+            })
+            .collect();
+        LagrangianModel {
+            d,
+            entries,
+            curvature: vec![0.0; row_idx.len()],
+            normal: vec![0.0; row_idx.len()],
+            normal_gradient: vec![0.0; n],
+            plus: vec![0.0; max_m],
+            minus: vec![0.0; max_m],
+            hessian: vec![0.0; max_m * max_m],
+            row: vec![0.0; max_m],
+        }
+    }
+
+    /// Evaluate entry `e` at `x` (values and Jacobians).
+    fn evaluate(&mut self, graph: &FactorGraph, e: usize, x: &DMatrix<f64>) {
+        let entry = &mut self.entries[e];
+        let f = &graph.factors[entry.factor];
+        if entry.equality {
+            f.evaluate(x, &mut entry.values, Some(&mut entry.jacobians));
+        } else {
+            f.clearance(x, &mut entry.values, Some(&mut entry.jacobians));
+        }
+    }
+
+    /// `Σ_rows z_r ∂c_r/∂x` of entry `e` at its last evaluation into `out`.
+    fn weighted_gradient(&self, e: usize, z: &[f64], out: &mut [f64]) {
+        let entry = &self.entries[e];
+        for (p, jac) in entry.jacobians.iter().enumerate() {
+            for c in 0..self.d {
+                out[p * self.d + c] = (0..entry.values.len())
+                    .map(|r| z[entry.first_row + r] * jac[(r, c)])
+                    .sum();
+            }
+        }
+    }
+
+    /// Add `scale · M` into `out` for the symmetric local matrix `M` (`m × m`,
+    /// row-major) of entry `e`.
+    fn scatter(entry: &Entry, local: &[f64], scale: f64, out: &mut [f64]) {
+        let m = entry.cols.len();
+        let mut s = 0;
+        for a in 0..m {
+            for b in a..m {
+                if let Some(slot) = entry.slots[s] {
+                    out[slot] += scale * 0.5 * (local[a * m + b] + local[b * m + a]);
+                }
+                s += 1;
+            }
+        }
+    }
+
+    /// Linearise at `x` with the inequality multipliers `z` of the last subproblem and
+    /// the hard clearance `epsilon`: the curvature `−Σ zᵢ ∇²cᵢ` of the active clearance
+    /// rows and the augmented terms of the equality rows and active clearance rows.
+    /// Returns whether any clearance row is active. `x` is perturbed and restored.
+    pub fn linearize(
+        &mut self,
+        graph: &FactorGraph,
+        x: &mut DMatrix<f64>,
+        z: &[f64],
+        epsilon: f64,
+    ) -> bool {
+        self.curvature.iter_mut().for_each(|v| *v = 0.0);
+        self.normal.iter_mut().for_each(|v| *v = 0.0);
+        self.normal_gradient.iter_mut().for_each(|v| *v = 0.0);
+        let threshold = ACTIVE * z.iter().fold(0.0f64, |m, v| m.max(*v));
+        let mut plus = std::mem::take(&mut self.plus);
+        let mut minus = std::mem::take(&mut self.minus);
+        let mut hessian = std::mem::take(&mut self.hessian);
+        let mut row = std::mem::take(&mut self.row);
+        let mut any = false;
+        for e in 0..self.entries.len() {
+            let (equality, first, dim, m) = {
+                let entry = &self.entries[e];
+                let dim = entry.values.len();
+                (entry.equality, entry.first_row, dim, entry.cols.len())
+            };
+            let active: Vec<bool> = (0..dim)
+                .map(|r| equality || (threshold > 0.0 && z[first + r] > threshold))
+                .collect();
+            if !active.iter().any(|&a| a) {
+                continue;
+            }
+            if !equality {
+                any = true;
+                // Curvature: central differences of the weighted clearance gradient.
+                for j in 0..m {
+                    let col = self.entries[e].cols[j];
+                    let (comp, state) = (col % self.d, col / self.d);
+                    let x0 = x[(comp, state)];
+                    let h = 1e-5 * (1.0 + x0.abs());
+                    x[(comp, state)] = x0 + h;
+                    self.evaluate(graph, e, x);
+                    self.weighted_gradient(e, z, &mut plus[..m]);
+                    x[(comp, state)] = x0 - h;
+                    self.evaluate(graph, e, x);
+                    self.weighted_gradient(e, z, &mut minus[..m]);
+                    x[(comp, state)] = x0;
+                    for i in 0..m {
+                        hessian[i * m + j] = (plus[i] - minus[i]) / (2.0 * h);
+                    }
+                }
+                Self::scatter(
+                    &self.entries[e],
+                    &hessian[..m * m],
+                    -1.0,
+                    &mut self.curvature,
+                );
+            }
+            self.evaluate(graph, e, x);
+            let entry = &self.entries[e];
+            for (r, _) in active.iter().enumerate().filter(|(_, a)| **a) {
+                for (p, jac) in entry.jacobians.iter().enumerate() {
+                    for c in 0..self.d {
+                        row[p * self.d + c] = jac[(r, c)];
+                    }
+                }
+                let v = if equality {
+                    entry.values[r]
+                } else {
+                    entry.values[r] - epsilon
+                };
+                for a in 0..m {
+                    for b in 0..m {
+                        hessian[a * m + b] = row[a] * row[b];
+                    }
+                    self.normal_gradient[entry.cols[a]] += v * row[a];
+                }
+                Self::scatter(entry, &hessian[..m * m], 1.0, &mut self.normal);
+            }
+        }
+        self.plus = plus;
+        self.minus = minus;
+        self.hessian = hessian;
+        self.row = row;
+        any
+    }
+
+    /// The subproblem's Hessian `H − Σ zᵢ ∇²cᵢ + ρ Σ aᵢᵀaᵢ` into `p` and gradient
+    /// `g + ρ Σ vᵢ aᵢᵀ` into `q`, from the cost's `h` and `g`.
+    pub fn combine(&self, h: &[f64], g: &[f64], rho: f64, p: &mut [f64], q: &mut [f64]) {
+        for (((p, h), w), a) in p.iter_mut().zip(h).zip(&self.curvature).zip(&self.normal) {
+            *p = h + w + rho * a;
+        }
+        for ((q, g), a) in q.iter_mut().zip(g).zip(&self.normal_gradient) {
+            *q = g + rho * a;
+        }
+    }
+}
+
+/// Whether the symmetric matrix with upper triangle `values` in the pattern
+/// (`col_ptr`, `row_idx`) is positive definite, when the pattern is block tridiagonal
+/// in blocks of `d` (`None` otherwise): a block Cholesky factorisation.
+pub fn is_positive_definite(
+    col_ptr: &[usize],
+    row_idx: &[usize],
+    values: &[f64],
+    d: usize,
+) -> Option<bool> {
+    let n = col_ptr.len() - 1;
+    if d == 0 || n % d != 0 {
+        return None;
+    }
+    let mut diag = DMatrix::<f64>::zeros(d, d);
+    let mut off = DMatrix::<f64>::zeros(d, d);
+    let mut previous: Option<nalgebra::Cholesky<f64, nalgebra::Dyn>> = None;
+    for b in 0..n / d {
+        diag.fill(0.0);
+        off.fill(0.0);
+        for c in 0..d {
+            let col = b * d + c;
+            for idx in col_ptr[col]..col_ptr[col + 1] {
+                let r = row_idx[idx];
+                let a = r / d;
+                if a == b {
+                    diag[(r - b * d, c)] = values[idx];
+                    diag[(c, r - b * d)] = values[idx];
+                } else if a + 1 == b {
+                    off[(r - a * d, c)] = values[idx];
+                } else {
+                    return None;
+                }
+            }
+        }
+        if let Some(l) = &previous {
+            // The Schur complement D_b − Bᵀ (L Lᵀ)⁻¹ B, B the block above the diagonal.
+            l.l_dirty().solve_lower_triangular_mut(&mut off);
+            diag -= off.transpose() * &off;
+        }
+        match nalgebra::Cholesky::new(diag.clone()) {
+            Some(l) => previous = Some(l),
+            None => return Some(false),
+        }
+    }
+    Some(true)
+}
