@@ -293,3 +293,135 @@ pub fn is_positive_definite(
     }
     Some(true)
 }
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use clamp_api::{FactorGraph, Obstacle, PointBody, Scene, Shape};
+    use nalgebra::{DMatrix, Vector3};
+
+    use super::{is_positive_definite, LagrangianModel};
+    use crate::factors::HingeFactor;
+
+    /// The full upper-triangular pattern of an `n × n` matrix.
+    fn dense_pattern(n: usize) -> (Vec<usize>, Vec<usize>) {
+        let mut col_ptr = vec![0];
+        let mut row_idx = Vec::new();
+        for c in 0..n {
+            row_idx.extend(0..=c);
+            col_ptr.push(row_idx.len());
+        }
+        (col_ptr, row_idx)
+    }
+
+    #[test]
+    fn the_block_cholesky_test_agrees_with_the_eigenvalues() {
+        // Block tridiagonal, 5 blocks of 3: pseudo-random entries, then diagonal shifts
+        // on both sides of the smallest eigenvalue.
+        let (d, blocks) = (3, 5);
+        let n = d * blocks;
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut m = DMatrix::<f64>::zeros(n, n);
+        for r in 0..n {
+            for c in r..n {
+                if c / d <= r / d + 1 {
+                    let v = next();
+                    m[(r, c)] = v;
+                    m[(c, r)] = v;
+                }
+            }
+        }
+        let lowest = m.clone().symmetric_eigen().eigenvalues.min();
+        // The block-tridiagonal part of the upper triangle, in a banded pattern.
+        let mut col_ptr = vec![0];
+        let mut row_idx = Vec::new();
+        for c in 0..n {
+            let first = (c / d).saturating_sub(1) * d;
+            row_idx.extend(first..=c);
+            col_ptr.push(row_idx.len());
+        }
+        for (shift, want) in [(-lowest + 1e-3, true), (-lowest - 1e-3, false)] {
+            let values: Vec<f64> = (0..n)
+                .flat_map(|c| (col_ptr[c]..col_ptr[c + 1]).map(move |i| (i, c)))
+                .map(|(i, c)| {
+                    let r = row_idx[i];
+                    m[(r, c)] + if r == c { shift } else { 0.0 }
+                })
+                .collect();
+            assert_eq!(
+                is_positive_definite(&col_ptr, &row_idx, &values, d),
+                Some(want),
+                "shift {shift}"
+            );
+        }
+        // A coupling two blocks apart is not block tridiagonal.
+        let (cp, ri) = dense_pattern(n);
+        let identity: Vec<f64> = (0..n)
+            .flat_map(|c| (0..=c).map(move |r| if r == c { 1.0 } else { 0.0 }))
+            .collect();
+        assert_eq!(is_positive_definite(&cp, &ri, &identity, d), None);
+    }
+
+    #[test]
+    fn the_curvature_near_a_box_edge_is_the_distance_to_the_edge() {
+        // A point outside the box's vertical edge at (0.1, 0.1): sdf = distance to the
+        // edge line, whose Hessian is (I − u uᵀ) / r in the horizontal plane.
+        let scene = Scene::new(vec![Obstacle::new(
+            None,
+            Shape::Box {
+                size: [0.2, 0.2, 0.4],
+            },
+            Vector3::zeros(),
+            Vector3::zeros(),
+        )
+        .unwrap()]);
+        let (epsilon, z) = (0.05, 3.0);
+        let hinge = HingeFactor::at_state(
+            0,
+            epsilon,
+            0.01,
+            Arc::new(scene),
+            Arc::new(PointBody::new(3, 0.0)),
+        );
+        let graph = FactorGraph {
+            state_dim: 6,
+            num_states: 1,
+            factors: vec![Box::new(hinge)],
+        };
+        let (col_ptr, row_idx) = dense_pattern(6);
+        let mut model = LagrangianModel::new(&graph, &[], &[(0, 0)], &col_ptr, &row_idx);
+        let (dx, dy) = (0.03, 0.04);
+        let r = (dx * dx + dy * dy as f64).sqrt();
+        let mut x = DMatrix::from_column_slice(6, 1, &[0.1 + dx, 0.1 + dy, 0.05, 1.0, 0.0, 0.0]);
+        let x0 = x.clone();
+        assert!(model.linearize(&graph, &mut x, &[z], epsilon));
+        assert_eq!(x, x0, "the point is restored");
+        let u = [dx / r, dy / r, 0.0];
+        let slot = |r: usize, c: usize| col_ptr[c] + r;
+        for c in 0..6 {
+            for row in 0..=c {
+                let want = if c < 2 {
+                    let delta = if row == c { 1.0 } else { 0.0 };
+                    -z * (delta - u[row] * u[c]) / r
+                } else {
+                    0.0
+                };
+                let got = model.curvature[slot(row, c)];
+                assert!((got - want).abs() < 1e-5, "({row}, {c}): {got} vs {want}");
+                // The augmented term: a aᵀ with a = ∇c = (u, 0).
+                let a = |k: usize| if k < 3 { u[k] } else { 0.0 };
+                let normal = model.normal[slot(row, c)];
+                assert!((normal - a(row) * a(c)).abs() < 1e-9);
+            }
+        }
+        for (k, g) in model.normal_gradient.iter().enumerate() {
+            let a = if k < 3 { u[k] } else { 0.0 };
+            assert!((g - (r - epsilon) * a).abs() < 1e-9, "{k}: {g}");
+        }
+    }
+}
