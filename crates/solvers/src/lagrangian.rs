@@ -323,7 +323,9 @@ mod tests {
         let n = d * blocks;
         let mut seed = 7u64;
         let mut next = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
         let mut m = DMatrix::<f64>::zeros(n, n);
@@ -395,8 +397,8 @@ mod tests {
         };
         let (col_ptr, row_idx) = dense_pattern(6);
         let mut model = LagrangianModel::new(&graph, &[], &[(0, 0)], &col_ptr, &row_idx);
-        let (dx, dy) = (0.03, 0.04);
-        let r = (dx * dx + dy * dy as f64).sqrt();
+        let (dx, dy) = (0.03f64, 0.04f64);
+        let r = (dx * dx + dy * dy).sqrt();
         let mut x = DMatrix::from_column_slice(6, 1, &[0.1 + dx, 0.1 + dy, 0.05, 1.0, 0.0, 0.0]);
         let x0 = x.clone();
         assert!(model.linearize(&graph, &mut x, &[z], epsilon));
