@@ -260,9 +260,11 @@ pub fn is_positive_definite(
     if d == 0 || n % d != 0 {
         return None;
     }
-    let mut diag = DMatrix::<f64>::zeros(d, d);
-    let mut off = DMatrix::<f64>::zeros(d, d);
-    let mut previous: Option<nalgebra::Cholesky<f64, nalgebra::Dyn>> = None;
+    // Column-major d × d buffers: the diagonal block (then its Cholesky factor, lower),
+    // the block above it, and the previous factor.
+    let mut diag = vec![0.0; d * d];
+    let mut off = vec![0.0; d * d];
+    let mut previous = vec![0.0; d * d];
     for b in 0..n / d {
         diag.fill(0.0);
         off.fill(0.0);
@@ -272,26 +274,57 @@ pub fn is_positive_definite(
                 let r = row_idx[idx];
                 let a = r / d;
                 if a == b {
-                    diag[(r - b * d, c)] = values[idx];
-                    diag[(c, r - b * d)] = values[idx];
+                    diag[c * d + (r - b * d)] = values[idx];
+                    diag[(r - b * d) * d + c] = values[idx];
                 } else if a + 1 == b {
-                    off[(r - a * d, c)] = values[idx];
+                    off[c * d + (r - a * d)] = values[idx];
                 } else {
                     return None;
                 }
             }
         }
-        if let Some(l) = &previous {
-            // The Schur complement D_b − Bᵀ (L Lᵀ)⁻¹ B, B the block above the diagonal.
-            l.l_dirty().solve_lower_triangular_mut(&mut off);
-            diag -= off.transpose() * &off;
+        if b > 0 {
+            // The Schur complement D_b − Yᵀ Y, Y = L⁻¹ B with B the block above the
+            // diagonal and L the previous factor.
+            for c in 0..d {
+                let y = &mut off[c * d..(c + 1) * d];
+                for i in 0..d {
+                    let s: f64 = (0..i).map(|k| previous[k * d + i] * y[k]).sum();
+                    y[i] = (y[i] - s) / previous[i * d + i];
+                }
+            }
+            for c in 0..d {
+                for r in 0..d {
+                    let s: f64 = (0..d).map(|k| off[r * d + k] * off[c * d + k]).sum();
+                    diag[c * d + r] -= s;
+                }
+            }
         }
-        match nalgebra::Cholesky::new(diag.clone()) {
-            Some(l) => previous = Some(l),
-            None => return Some(false),
+        if !cholesky_in_place(&mut diag, d) {
+            return Some(false);
         }
+        std::mem::swap(&mut diag, &mut previous);
     }
     Some(true)
+}
+
+/// The lower Cholesky factor of the symmetric `d × d` column-major `m`, in place (its
+/// lower triangle); `false` when `m` is not positive definite.
+fn cholesky_in_place(m: &mut [f64], d: usize) -> bool {
+    for j in 0..d {
+        let s: f64 = (0..j).map(|k| m[k * d + j] * m[k * d + j]).sum();
+        let pivot = m[j * d + j] - s;
+        if pivot.is_nan() || pivot <= 0.0 {
+            return false;
+        }
+        let l = pivot.sqrt();
+        m[j * d + j] = l;
+        for i in j + 1..d {
+            let s: f64 = (0..j).map(|k| m[k * d + i] * m[k * d + j]).sum();
+            m[j * d + i] = (m[j * d + i] - s) / l;
+        }
+    }
+    true
 }
 
 #[cfg(test)]
