@@ -23,6 +23,8 @@ struct Entry {
     /// For every local pair `a ≤ b` (row-major over the upper triangle), the slot of
     /// entry `(min(cols[a], cols[b]), max(...))` in the pattern, if it is there.
     slots: Vec<Option<usize>>,
+    /// Whether every entry of its blocks is in the pattern (else it is left out).
+    complete: bool,
     /// Its values and Jacobians (one per key) at the last evaluation.
     values: Vec<f64>,
     jacobians: Vec<DMatrix<f64>>,
@@ -89,6 +91,7 @@ impl LagrangianModel {
                 Entry {
                     factor,
                     equality,
+                    complete: slots.iter().all(|s| s.is_some()),
                     first_row,
                     cols,
                     slots,
@@ -151,13 +154,16 @@ impl LagrangianModel {
     /// Linearise at `x` with the inequality multipliers `z` of the last subproblem and
     /// the hard clearance `epsilon`: the curvature `−Σ zᵢ ∇²cᵢ` of the active clearance
     /// rows and the augmented terms of the equality rows and active clearance rows.
-    /// Returns whether any clearance row is active. `x` is perturbed and restored.
+    /// Returns whether any clearance row is active; factors with an active row whose
+    /// blocks are not all in the pattern are left out and pushed to `uncovered`. `x` is
+    /// perturbed and restored.
     pub fn linearize(
         &mut self,
         graph: &FactorGraph,
         x: &mut DMatrix<f64>,
         z: &[f64],
         epsilon: f64,
+        uncovered: &mut Vec<usize>,
     ) -> bool {
         self.curvature.iter_mut().for_each(|v| *v = 0.0);
         self.normal.iter_mut().for_each(|v| *v = 0.0);
@@ -178,6 +184,10 @@ impl LagrangianModel {
                 .map(|r| equality || (threshold > 0.0 && z[first + r] > threshold))
                 .collect();
             if !active.iter().any(|&a| a) {
+                continue;
+            }
+            if !self.entries[e].complete {
+                uncovered.push(self.entries[e].factor);
                 continue;
             }
             if !equality {
@@ -434,7 +444,9 @@ mod tests {
         let r = (dx * dx + dy * dy).sqrt();
         let mut x = DMatrix::from_column_slice(6, 1, &[0.1 + dx, 0.1 + dy, 0.05, 1.0, 0.0, 0.0]);
         let x0 = x.clone();
-        assert!(model.linearize(&graph, &mut x, &[z], epsilon));
+        let mut uncovered = Vec::new();
+        assert!(model.linearize(&graph, &mut x, &[z], epsilon, &mut uncovered));
+        assert!(uncovered.is_empty());
         assert_eq!(x, x0, "the point is restored");
         let u = [dx / r, dy / r, 0.0];
         let slot = |r: usize, c: usize| col_ptr[c] + r;

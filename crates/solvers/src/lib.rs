@@ -46,6 +46,7 @@ pub mod linearize;
 pub mod normal;
 pub mod problem;
 mod qp;
+mod qp_pattern;
 pub mod sqp;
 
 pub use clamp_api::GaussMarkovPrior;

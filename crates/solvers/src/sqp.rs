@@ -25,6 +25,7 @@ use crate::lagrangian::{is_positive_definite, LagrangianModel};
 use crate::linearize::Linearization;
 use crate::normal::NormalEquations;
 use crate::qp::{Objective, QpModel};
+use crate::qp_pattern::QpPattern;
 
 /// Parameters of [`ClarabelSqp`].
 #[derive(Debug, Clone, PartialEq)]
@@ -334,6 +335,51 @@ impl<'g> Constraints<'g> {
     }
 }
 
+/// The blocks `(a, b)`, `a ≤ b`, of a factor on `keys`.
+fn blocks_of(keys: &[usize]) -> impl Iterator<Item = (usize, usize)> + '_ {
+    keys.iter()
+        .flat_map(move |&a| keys.iter().map(move |&b| (a.min(b), a.max(b))))
+}
+
+/// The equality and the clearance factors, each with its first row.
+type FactorRows = (Vec<(usize, usize)>, Vec<(usize, usize)>);
+
+/// The subproblem's storage: the stored part of the Hessian's pattern, the Clarabel
+/// problem and the Lagrangian's terms in it, and the values of `H`, `P` and `q`.
+struct Subproblem {
+    pattern: QpPattern,
+    qp: QpModel,
+    lagrangian: LagrangianModel,
+    h: Vec<f64>,
+    p: Vec<f64>,
+    q: Vec<f64>,
+}
+
+impl Subproblem {
+    /// For `pattern`, the columns of the equality and inequality rows, and the
+    /// equality and clearance factors with their first rows.
+    fn new(
+        graph: &FactorGraph,
+        pattern: QpPattern,
+        eq_cols: &[Vec<usize>],
+        ineq_cols: &[Vec<usize>],
+        rows: &FactorRows,
+    ) -> Self {
+        let (col_ptr, row_idx) = pattern.pattern();
+        let qp = QpModel::new(col_ptr, row_idx, eq_cols, ineq_cols);
+        let lagrangian = LagrangianModel::new(graph, &rows.0, &rows.1, col_ptr, row_idx);
+        let n = col_ptr.len() - 1;
+        Subproblem {
+            h: vec![0.0; pattern.len()],
+            p: vec![0.0; pattern.len()],
+            q: vec![0.0; n],
+            pattern,
+            qp,
+            lagrangian,
+        }
+    }
+}
+
 fn inf_norm(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| m.max(x.abs()))
 }
@@ -358,23 +404,13 @@ impl MapSolver for ClarabelSqp {
         let mut lin = Linearization::new(graph);
         let mut cons = Constraints::new(graph, roles, p.epsilon);
         let (eq_cols, ineq_cols) = cons.row_columns();
-        let (col_ptr, row_idx) = ne.pattern();
-        let mut qp = QpModel::new(col_ptr, row_idx, &eq_cols, &ineq_cols);
         let rows_of = |role: Role| -> Vec<(usize, usize)> {
             (0..graph.factors.len())
                 .filter(|&k| cons.roles[k] == role)
                 .map(|k| (k, cons.first_row[k]))
                 .collect()
         };
-        let mut lagrangian = LagrangianModel::new(
-            graph,
-            &rows_of(Role::Equality),
-            &rows_of(Role::Clearance),
-            col_ptr,
-            row_idx,
-        );
-        let mut p_values = vec![0.0; row_idx.len()];
-        let mut q_values = vec![0.0; ne.size()];
+        let rows = (rows_of(Role::Equality), rows_of(Role::Clearance));
         let mut rho = 0.0f64;
         let warm;
         let initial = if p.warm_start && has_clearance {
@@ -399,7 +435,31 @@ impl MapSolver for ClarabelSqp {
         let mut penalty = p.penalty;
         let mut iterations = 0;
         let mut f = lin.evaluate(graph, &x, Some(&mask), true);
-        let (mut viol, mut viol_max) = cons.evaluate(&x, Some((&mut qp, p.activation)));
+        ne.assemble(graph, &lin);
+        // Stored whole: the blocks of the nonlinear cost factors, of the equalities
+        // (their augmented term) and of the clearance factors violated at the start
+        // (likely active: their curvature); other clearance factors' blocks are added
+        // when their rows become active.
+        cons.evaluate(&x, None);
+        let dense = (0..graph.factors.len())
+            .filter(|&k| match cons.roles[k] {
+                Role::Cost => !graph.factors[k].is_linear(),
+                Role::Equality => true,
+                Role::Clearance => cons.buf.residuals[k].iter().any(|&c| c <= p.epsilon),
+            })
+            .flat_map(|k| blocks_of(graph.factors[k].keys()))
+            .collect();
+        let (col_ptr, row_idx) = ne.pattern();
+        let pattern = QpPattern::new(
+            col_ptr,
+            row_idx,
+            ne.hessian_values(),
+            dense,
+            graph.state_dim,
+        );
+        let mut sub = Subproblem::new(graph, pattern, &eq_cols, &ineq_cols, &rows);
+        let (mut viol, mut viol_max) = cons.evaluate(&x, Some((&mut sub.qp, p.activation)));
+        let mut uncovered = Vec::new();
         let mut costs = vec![f];
         let mut violations = vec![viol_max];
         let termination = 'outer: loop {
@@ -407,7 +467,33 @@ impl MapSolver for ClarabelSqp {
                 break Termination::NumericalFailure("the cost is not finite".into());
             }
             ne.assemble(graph, &lin);
-            let mut curved = p.curvature && lagrangian.linearize(graph, &mut x, &z, p.epsilon);
+            let (cp, ri) = ne.pattern();
+            let mut curved = false;
+            // A second pass sees every active factor stored (its blocks were just added).
+            for _ in 0..2 {
+                uncovered.clear();
+                curved = p.curvature
+                    && sub
+                        .lagrangian
+                        .linearize(graph, &mut x, &z, p.epsilon, &mut uncovered);
+                // Store the blocks of newly active clearance factors (and any nonzero of
+                // the cost left out): a new Clarabel problem, rows refilled.
+                let mut blocks = sub
+                    .pattern
+                    .dropped_nonzero_blocks(cp, ri, ne.hessian_values());
+                blocks.extend(
+                    uncovered
+                        .iter()
+                        .flat_map(|&k| blocks_of(graph.factors[k].keys())),
+                );
+                if !sub.pattern.add_dense(blocks, cp, ri) {
+                    break;
+                }
+                let pattern = std::mem::replace(&mut sub.pattern, QpPattern::empty());
+                sub = Subproblem::new(graph, pattern, &eq_cols, &ineq_cols, &rows);
+                cons.evaluate(&x, Some((&mut sub.qp, p.activation)));
+            }
+            sub.pattern.gather(ne.hessian_values(), &mut sub.h);
             if curved {
                 // The smallest tried ρ (from a tenth of the last one) that makes the
                 // subproblem convex; none: the Gauss-Newton model alone.
@@ -417,16 +503,11 @@ impl MapSolver for ClarabelSqp {
                     .fold(0.0f64, |m, &s| m.max(ne.hessian_values()[s]));
                 let (lo, hi) = (RHO_RANGE.0 * scale, RHO_RANGE.1 * scale);
                 let mut r = (rho / 10.0).max(lo);
-                let (cp, ri) = ne.pattern();
+                let (sp, si) = sub.pattern.pattern();
                 curved = loop {
-                    lagrangian.combine(
-                        ne.hessian_values(),
-                        ne.gradient(),
-                        r,
-                        &mut p_values,
-                        &mut q_values,
-                    );
-                    match is_positive_definite(cp, ri, &p_values, graph.state_dim) {
+                    sub.lagrangian
+                        .combine(&sub.h, ne.gradient(), r, &mut sub.p, &mut sub.q);
+                    match is_positive_definite(sp, si, &sub.p, graph.state_dim) {
                         Some(true) => break true,
                         Some(false) if r < hi => r *= 10.0,
                         _ => break false,
@@ -440,15 +521,15 @@ impl MapSolver for ClarabelSqp {
                 }
                 iterations += 1;
                 let mut objective = Objective {
-                    h_values: ne.hessian_values(),
-                    subproblem: curved.then_some((&p_values[..], &q_values[..])),
-                    diagonal_slots: ne.diagonal_slots(),
+                    h_values: &sub.h,
+                    subproblem: curved.then_some((&sub.p[..], &sub.q[..])),
+                    diagonal_slots: sub.pattern.diagonal_slots(),
                     gradient: ne.gradient(),
                     damping: lambda,
                     floor: DIAGONAL_FLOOR,
                     penalty,
                 };
-                let mut step = match qp.solve(&objective) {
+                let mut step = match sub.qp.solve(&objective) {
                     Ok(s) => s,
                     Err(e) => {
                         lambda = (lambda * nu).max(MIN_RETRY_DAMPING);
@@ -463,7 +544,7 @@ impl MapSolver for ClarabelSqp {
                 while step.slack_sum > p.feasibility_tolerance && penalty < MAX_PENALTY {
                     penalty = (penalty * 10.0).min(MAX_PENALTY);
                     objective.penalty = penalty;
-                    match qp.solve(&objective) {
+                    match sub.qp.solve(&objective) {
                         Ok(s) => step = s,
                         Err(_) => break,
                     }
@@ -513,7 +594,7 @@ impl MapSolver for ClarabelSqp {
                         break 'outer Termination::RelativeDecrease;
                     }
                     f = lin.evaluate(graph, &x, Some(&mask), true);
-                    let v = cons.evaluate(&x, Some((&mut qp, p.activation)));
+                    let v = cons.evaluate(&x, Some((&mut sub.qp, p.activation)));
                     viol = v.0;
                     viol_max = v.1;
                     continue 'outer;
