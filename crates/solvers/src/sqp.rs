@@ -207,6 +207,8 @@ const DIAGONAL_FLOOR: f64 = 1e-12;
 /// Range of the augmented-Lagrangian weight `ρ` tried to make a curved subproblem
 /// convex, relative to the largest diagonal entry of the cost's Hessian.
 const RHO_RANGE: (f64, f64) = (1e-4, 1e2);
+/// Reach (in states) of the band of blocks stored around an active clearance factor.
+const NEIGHBOURS: usize = 2;
 /// Acceptance threshold of the ratio of actual to predicted merit decrease.
 const ETA: f64 = 0.1;
 
@@ -339,6 +341,19 @@ impl<'g> Constraints<'g> {
 fn blocks_of(keys: &[usize]) -> impl Iterator<Item = (usize, usize)> + '_ {
     keys.iter()
         .flat_map(move |&a| keys.iter().map(move |&b| (a.min(b), a.max(b))))
+}
+
+/// The blocks of a clearance factor on `keys` and the band of states within
+/// [`NEIGHBOURS`] of them, for a factor that became active while not stored: the contact
+/// is sliding along the path, so the factors next to it are the likely next ones (stored
+/// ahead, they need no new Clarabel problem).
+fn clearance_blocks(keys: &[usize]) -> impl Iterator<Item = (usize, usize)> + '_ {
+    let lo = keys
+        .iter()
+        .min()
+        .map_or(0, |k| k.saturating_sub(NEIGHBOURS));
+    let hi = keys.iter().max().map_or(0, |k| k + NEIGHBOURS);
+    blocks_of(keys).chain((lo..=hi).flat_map(move |a| [(a, a), (a, a + 1)]))
 }
 
 /// The equality and the clearance factors, each with its first row.
@@ -484,7 +499,7 @@ impl MapSolver for ClarabelSqp {
                 blocks.extend(
                     uncovered
                         .iter()
-                        .flat_map(|&k| blocks_of(graph.factors[k].keys())),
+                        .flat_map(|&k| clearance_blocks(graph.factors[k].keys())),
                 );
                 if !sub.pattern.add_dense(blocks, cp, ri) {
                     break;
