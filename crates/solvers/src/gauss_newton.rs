@@ -10,6 +10,7 @@ use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, P
 use clamp_api::{FactorGraph, MapSolver, Result, Solution, SolveReport, Termination};
 use nalgebra::DMatrix;
 
+use crate::acceleration::GeodesicAcceleration;
 use crate::check::check_initial;
 use crate::linearize::Linearization;
 use crate::normal::NormalEquations;
@@ -30,6 +31,39 @@ pub struct GaussNewtonParams {
     /// rejection in a row. After an accepted step with gain ratio `ρ`, `λ` is scaled by
     /// `max(1/3, 1 − (2ρ − 1)³)` (Nielsen's rule) and `ν` reset (default 10).
     pub damping_factor: f64,
+    /// When to bend each step by its geodesic acceleration (one more residual
+    /// evaluation of the nonlinear factors per iteration; default
+    /// [`Acceleration::Auto`]).
+    pub acceleration: Acceleration,
+}
+
+/// When [`GaussNewton`] bends its steps by their geodesic acceleration
+/// (Transtrum & Sethna's second-order correction, `crate::acceleration`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Acceleration {
+    /// When the graph has a nonlinear factor that is not a hinge: residuals that curve
+    /// smoothly (an arm's forward kinematics). A hinge on the task-space point curves
+    /// only at obstacle edges, where its rows switch on and off; there the bend costs
+    /// iterations (measured: 13 instead of 11 at N = 100) as well as the evaluation.
+    Auto,
+    /// Always.
+    On,
+    /// Never: plain Levenberg-Marquardt steps.
+    Off,
+}
+
+impl Acceleration {
+    /// Whether to bend the steps of `graph`.
+    pub fn applies_to(self, graph: &FactorGraph) -> bool {
+        match self {
+            Acceleration::On => true,
+            Acceleration::Off => false,
+            Acceleration::Auto => graph
+                .factors
+                .iter()
+                .any(|f| !f.is_linear() && !f.zero_rows_are_inactive()),
+        }
+    }
 }
 
 impl Default for GaussNewtonParams {
@@ -40,6 +74,7 @@ impl Default for GaussNewtonParams {
             step_tolerance: 1e-10,
             initial_damping: 1e-8,
             damping_factor: 10.0,
+            acceleration: Acceleration::Auto,
         }
     }
 }
@@ -75,6 +110,12 @@ const PARAMS: &[ParamSpec] = &[
         ParamDefault::Float(10.0),
         "damping grows by this after a rejected step, doubling while rejections continue (> 1)",
     ),
+    ParamSpec::new(
+        "acceleration",
+        ParamType::Choice(&["auto", "on", "off"]),
+        ParamDefault::Str("auto"),
+        "bend each step by its geodesic acceleration: auto = when a nonlinear factor other than a hinge is present",
+    ),
 ];
 
 /// Levenberg-Marquardt Gauss-Newton with faer's sparse Cholesky.
@@ -93,6 +134,11 @@ fn build(p: &Params) -> Result<Box<dyn MapSolver>> {
             step_tolerance: p.non_negative("step_tolerance")?,
             initial_damping: p.non_negative("initial_damping")?,
             damping_factor,
+            acceleration: match p.str("acceleration")? {
+                "on" => Acceleration::On,
+                "off" => Acceleration::Off,
+                _ => Acceleration::Auto,
+            },
         },
     }))
 }
@@ -117,6 +163,15 @@ const DIAGONAL_FLOOR: f64 = 1e-12;
 const EXTRAPOLATE: f64 = 1.5;
 /// Longest extension of a step, as a multiple of it.
 const MAX_EXTRAPOLATION: f64 = 8.0;
+/// Shortest and longest backtrack along a rejected step, as a fraction of it.
+const MIN_BACKTRACK: f64 = 0.1;
+const MAX_BACKTRACK: f64 = 0.5;
+/// Sufficient decrease (Armijo) of a backtracked step, as a fraction of its slope.
+const ARMIJO: f64 = 1e-4;
+/// Factor on `λ` after a backtracked step (the full step was too long: damp a little
+/// more, far less than after a rejection). Measured on the whole-arm bench: 1 → 51
+/// iterations, 2 → 39, 4 → 67.
+const BACKTRACK_DAMPING: f64 = 2.0;
 
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
@@ -134,6 +189,8 @@ impl MapSolver for GaussNewton {
         let mut lin = Linearization::new(graph);
         let mut lin_trial = Linearization::new(graph);
         let mut lin_ext = Linearization::new(graph);
+        let mut accel = GeodesicAcceleration::new(graph);
+        let accelerate = p.acceleration.applies_to(graph);
         let mut ext = initial.clone();
         let mut x = initial.clone();
         let mut trial = initial.clone();
@@ -164,17 +221,25 @@ impl MapSolver for GaussNewton {
                     }
                 }
                 ne.solve_step(&mut step);
-                let step_norm = norm(&step);
-                if !step_norm.is_finite() {
+                if !norm(&step).is_finite() {
                     break 'outer Termination::NumericalFailure("the step is not finite".into());
                 }
+                // The gain ratio compares with the model's decrease along the plain step
+                // (as Transtrum & Sethna do): the bent one is not the model's minimiser.
                 let predicted = ne.predicted_decrease(&step, lambda, DIAGONAL_FLOOR);
+                if accelerate {
+                    accel.bend(graph, &mut ne, &lin, &x, &mut step);
+                }
+                let step_norm = norm(&step);
                 for ((t, xi), s) in trial.iter_mut().zip(x.iter()).zip(&step) {
                     *t = xi + s;
                 }
                 let small = step_norm <= p.step_tolerance * (norm(x.as_slice()) + p.step_tolerance);
                 let trial_cost = lin_trial.evaluate(graph, &trial, None, true);
                 let rho = (cost - trial_cost) / predicted;
+                // The cost taken, the model's decrease for the step taken, and its gain
+                // ratio, when a point is accepted.
+                let mut accepted = None;
                 if trial_cost.is_finite() && trial_cost <= cost {
                     let mut trial_cost = trial_cost;
                     if rho > EXTRAPOLATE {
@@ -198,24 +263,62 @@ impl MapSolver for GaussNewton {
                             }
                         }
                     }
+                    accepted = Some((trial_cost, predicted, rho));
+                } else if !small
+                    && iterations < p.max_iterations
+                    && ne.directional_derivative(&step) < 0.0
+                {
+                    // Backtrack along the rejected direction before damping more: the
+                    // step is usually right but too long (it ran into an obstacle the
+                    // model did not see), and raising λ costs a factorisation and
+                    // shrinks the step by far more than needed.
+                    iterations += 1;
+                    let slope = ne.directional_derivative(&step);
+                    // ΔᵀJᵀJΔ, from the model's decrease −gᵀΔ − ½ ΔᵀJᵀJΔ.
+                    let quad = 2.0 * (-slope - ne.model_decrease(&step));
+                    let curv = trial_cost - cost - slope;
+                    let alpha = if trial_cost.is_finite() && curv > 0.0 {
+                        (-slope / (2.0 * curv)).clamp(MIN_BACKTRACK, MAX_BACKTRACK)
+                    } else {
+                        MIN_BACKTRACK
+                    };
+                    for ((t, xi), s) in ext.iter_mut().zip(x.iter()).zip(&step) {
+                        *t = xi + alpha * s;
+                    }
+                    let c = lin_ext.evaluate(graph, &ext, None, true);
+                    if c.is_finite() && c <= cost + ARMIJO * alpha * slope {
+                        // The model's decrease along αΔ.
+                        let pa = -alpha * slope - 0.5 * alpha * alpha * quad;
+                        std::mem::swap(&mut trial, &mut ext);
+                        std::mem::swap(&mut lin_trial, &mut lin_ext);
+                        accepted = Some((c, pa, f64::NAN));
+                        lambda *= BACKTRACK_DAMPING;
+                    }
+                }
+                if let Some((trial_cost, predicted, rho)) = accepted {
                     std::mem::swap(&mut x, &mut trial);
                     std::mem::swap(&mut lin, &mut lin_trial);
                     let decrease = (cost - trial_cost) / cost.max(f64::MIN_POSITIVE);
                     cost = trial_cost;
                     costs.push(cost);
                     // Nielsen's update: shrink by up to 3 on a step the model predicted
-                    // well, keep it on a poor one.
-                    let r = if rho.is_finite() {
-                        rho.clamp(0.0, 1.0)
-                    } else {
-                        0.0
-                    };
-                    lambda *= (1.0 - (2.0 * r - 1.0).powi(3)).max(1.0 / 3.0);
+                    // well, keep it on a poor one (a backtracked step keeps it).
+                    if !rho.is_nan() {
+                        let r = if rho.is_finite() {
+                            rho.clamp(0.0, 1.0)
+                        } else {
+                            0.0
+                        };
+                        lambda *= (1.0 - (2.0 * r - 1.0).powi(3)).max(1.0 / 3.0);
+                    }
                     nu = p.damping_factor;
                     // The model's decrease too: near the minimum with ρ > 1 (the hinges'
                     // curvature left out) the actual decrease lags a converged model.
+                    // A backtracked step (ρ = NaN) says nothing about convergence.
                     let modelled = predicted / cost.max(f64::MIN_POSITIVE);
-                    if decrease < p.relative_tolerance || modelled < p.relative_tolerance {
+                    if !rho.is_nan()
+                        && (decrease < p.relative_tolerance || modelled < p.relative_tolerance)
+                    {
                         break 'outer Termination::RelativeDecrease;
                     }
                     if small {

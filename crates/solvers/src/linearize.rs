@@ -103,6 +103,45 @@ impl Linearization {
     }
 }
 
+impl Linearization {
+    /// The linearised change of every factor's whitened residual along `step` (`D (N+1)`,
+    /// state-major): `J_k Δ` per factor into `out` (one vector per factor, of its
+    /// dimension), zero for the factors `mask` leaves out and for the rows a hinge has
+    /// inactive here.
+    pub fn jacobian_times(
+        &self,
+        graph: &FactorGraph,
+        step: &[f64],
+        mask: Option<&[bool]>,
+        out: &mut [Vec<f64>],
+    ) {
+        let d = graph.state_dim;
+        for (k, f) in graph.factors.iter().enumerate() {
+            let o = &mut out[k];
+            o.iter_mut().for_each(|v| *v = 0.0);
+            if mask.is_some_and(|m| !m[k]) {
+                continue;
+            }
+            let m = o.len();
+            let rows = self.active_rows(k);
+            for (jk, &key) in self.jacobians[k].iter().zip(f.keys()) {
+                let s = &step[key * d..(key + 1) * d];
+                let j = jk.as_slice();
+                for (c, &sc) in s.iter().enumerate() {
+                    let col = &j[c * m..(c + 1) * m];
+                    match rows {
+                        Some(rows) => rows.iter().for_each(|&i| o[i] += col[i] * sc),
+                        None if sc != 0.0 => {
+                            o.iter_mut().zip(col).for_each(|(v, a)| *v += a * sc);
+                        }
+                        None => {}
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// The cost `½ Σ ‖W h(x)‖²` of every factor of `graph` at `states`, split by factor kind
 /// (in order of first appearance).
 pub fn cost_by_kind(graph: &FactorGraph, states: &DMatrix<f64>) -> Vec<(String, f64)> {

@@ -207,6 +207,26 @@ impl NormalEquations {
         &self.gradient
     }
 
+    /// The diagonal of the assembled `JᵀJ`, one entry per unknown.
+    pub fn diagonal(&self) -> impl Iterator<Item = f64> + '_ {
+        self.diag_slots.iter().map(|&k| self.values[k])
+    }
+
+    /// The model decrease `−gᵀs − ½ sᵀ JᵀJ s` of the Gauss-Newton model at the last
+    /// assembly for any step `s`.
+    pub fn model_decrease(&self, step: &[f64]) -> f64 {
+        let (col_ptr, row_idx) = (self.pattern.col_ptr(), self.pattern.row_idx());
+        let mut quad = 0.0;
+        for (j, &sj) in step.iter().enumerate() {
+            let range = col_ptr[j]..col_ptr[j + 1];
+            for (&i, &h) in row_idx[range.clone()].iter().zip(&self.values[range]) {
+                let v = h * step[i] * sj;
+                quad += if i == j { v } else { 2.0 * v };
+            }
+        }
+        -self.directional_derivative(step) - 0.5 * quad
+    }
+
     /// Slots of the diagonal entries in [`Self::hessian_values`], one per unknown.
     pub fn diagonal_slots(&self) -> &[usize] {
         &self.diag_slots
@@ -263,43 +283,74 @@ impl NormalEquations {
                 continue;
             }
             let jac = &lin.jacobians[k];
-            let r = &lin.residuals[k];
-            let rows = lin.active_rows(k);
-            if let Some(rows) = rows {
+            if let Some(rows) = lin.active_rows(k) {
                 // Only the active rows of a hinge (the others are zero).
-                if rows.is_empty() {
-                    continue;
+                if !rows.is_empty() {
+                    Self::add_blocks(&self.blocks[k], jac, Some(rows), d, &mut self.values);
                 }
-                let m = f.dim();
-                for (p, &key) in f.keys().iter().enumerate() {
-                    let j = jac[p].as_slice();
-                    let g = &mut self.gradient[key * d..(key + 1) * d];
-                    for (c, gc) in g.iter_mut().enumerate() {
-                        *gc += rows.iter().map(|&i| j[c * m + i] * r[i]).sum::<f64>();
-                    }
-                }
-                Self::add_blocks(&self.blocks[k], jac, Some(rows), d, &mut self.values);
-                continue;
-            }
-            // An inactive factor (a hinge far from every obstacle) adds nothing.
-            let zero_residual = r.iter().all(|v| *v == 0.0);
-            if zero_residual && (self.linear[k] || jac.iter().all(|j| j.iter().all(|v| *v == 0.0)))
+            } else if !self.linear[k]
+                && (lin.residuals[k].iter().any(|v| *v != 0.0)
+                    || jac.iter().any(|j| j.iter().any(|v| *v != 0.0)))
             {
-                continue;
-            }
-            if !zero_residual {
-                let m = f.dim();
-                for (p, &key) in f.keys().iter().enumerate() {
-                    let j = jac[p].as_slice();
-                    let g = &mut self.gradient[key * d..(key + 1) * d];
-                    for (c, gc) in g.iter_mut().enumerate() {
-                        let col = &j[c * m..(c + 1) * m];
-                        *gc += col.iter().zip(r).map(|(a, b)| a * b).sum::<f64>();
-                    }
-                }
-            }
-            if !self.linear[k] {
                 Self::add_blocks(&self.blocks[k], jac, None, d, &mut self.values);
+            }
+            Self::add_gradient(
+                f.keys(),
+                jac,
+                &lin.residuals[k],
+                lin.active_rows(k),
+                d,
+                &mut self.gradient,
+            );
+        }
+    }
+
+    /// Add `Jᵀ r` of one factor (Jacobians `jac`, one per key; over all rows or only
+    /// `rows`) into `out`.
+    fn add_gradient(
+        keys: &[usize],
+        jac: &[nalgebra::DMatrix<f64>],
+        r: &[f64],
+        rows: Option<&[usize]>,
+        d: usize,
+        out: &mut [f64],
+    ) {
+        let nothing = match rows {
+            Some(rows) => rows.is_empty(),
+            None => r.iter().all(|v| *v == 0.0),
+        };
+        if nothing {
+            return;
+        }
+        let m = r.len();
+        for (p, &key) in keys.iter().enumerate() {
+            let j = jac[p].as_slice();
+            let g = &mut out[key * d..(key + 1) * d];
+            for (c, gc) in g.iter_mut().enumerate() {
+                let col = &j[c * m..(c + 1) * m];
+                *gc += match rows {
+                    Some(rows) => rows.iter().map(|&i| col[i] * r[i]).sum::<f64>(),
+                    None => col.iter().zip(r).map(|(a, b)| a * b).sum::<f64>(),
+                };
+            }
+        }
+    }
+
+    /// `Jᵀ v` for per-factor vectors `v` (one per factor, of its dimension) with the
+    /// Jacobians of `lin`, over the factors this system holds; rows a hinge has
+    /// inactive at `lin` are left out, as in the assembled gradient.
+    pub fn transpose_times(
+        &self,
+        graph: &FactorGraph,
+        lin: &Linearization,
+        v: &[Vec<f64>],
+        out: &mut [f64],
+    ) {
+        out.iter_mut().for_each(|o| *o = 0.0);
+        for (k, f) in graph.factors.iter().enumerate() {
+            if self.mask[k] {
+                let rows = lin.active_rows(k);
+                Self::add_gradient(f.keys(), &lin.jacobians[k], &v[k], rows, self.d, out);
             }
         }
     }

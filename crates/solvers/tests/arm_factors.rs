@@ -10,7 +10,7 @@ use std::sync::Arc;
 use clamp_api::{Body, Factor, MapSolver, Scene, TaskMap};
 use clamp_solvers::factors::{GP_PRIOR_KIND, JOINT_LIMIT_KIND};
 use clamp_solvers::problem::{assemble_arm, ArmParams, Joints};
-use clamp_solvers::GaussNewton;
+use clamp_solvers::{Acceleration, GaussNewton, GaussNewtonParams};
 use common::*;
 use nalgebra::{DMatrix, Vector3};
 use rand::rngs::StdRng;
@@ -271,15 +271,33 @@ fn the_toy_arm_reaches_a_task_space_goal() {
         x0[(0, i)] = 0.3;
         x0[(1, i)] = 0.5;
     }
-    let s = GaussNewton::default().solve(&g, &x0).unwrap();
-    assert!(s.report.converged, "{:?}", s.report);
-    let mut y = [0.0; 6];
-    ToyArm.map(s.states.column(10).as_slice(), &mut y, None);
-    assert!(
-        (Vector3::new(y[0], y[1], y[2]) - Vector3::new(0.35248, 0.90388, 0.15)).norm() < 1e-3,
-        "{y:?} {:?} {:?}",
-        s.report,
-        clamp_solvers::linearize::cost_by_kind(&g, &s.states)
-    );
-    assert!((s.states[(0, 0)] - 0.3).abs() < 1e-2 && (s.states[(1, 0)] - 0.5).abs() < 1e-2);
+    // The mapped factors curve: `auto` bends the steps; plain steps get there too.
+    assert!(Acceleration::Auto.applies_to(&g));
+    let mut costs = Vec::new();
+    for acceleration in [Acceleration::Auto, Acceleration::Off] {
+        let solver = GaussNewton {
+            params: GaussNewtonParams {
+                acceleration,
+                ..GaussNewtonParams::default()
+            },
+        };
+        let s = solver.solve(&g, &x0).unwrap();
+        assert!(s.report.converged, "{acceleration:?}: {:?}", s.report);
+        assert!(
+            s.report.cost.windows(2).all(|w| w[1] <= w[0]),
+            "{:?}",
+            s.report.cost
+        );
+        let mut y = [0.0; 6];
+        ToyArm.map(s.states.column(10).as_slice(), &mut y, None);
+        assert!(
+            (Vector3::new(y[0], y[1], y[2]) - Vector3::new(0.35248, 0.90388, 0.15)).norm() < 1e-3,
+            "{acceleration:?}: {y:?} {:?} {:?}",
+            s.report,
+            clamp_solvers::linearize::cost_by_kind(&g, &s.states)
+        );
+        assert!((s.states[(0, 0)] - 0.3).abs() < 1e-2 && (s.states[(1, 0)] - 0.5).abs() < 1e-2);
+        costs.push(*s.report.cost.last().unwrap());
+    }
+    assert!((costs[0] - costs[1]).abs() <= 1e-4 * costs[1], "{costs:?}");
 }

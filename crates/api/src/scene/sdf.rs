@@ -15,17 +15,26 @@ impl Scene {
     /// skipped without evaluating their shape.
     #[inline]
     pub fn nearest(&self, p: &Vector3<f64>) -> Option<(usize, f64)> {
+        self.nearest_below(p, f64::INFINITY)
+    }
+
+    /// [`Self::nearest`] among the obstacles closer than `limit`: `None` when no obstacle
+    /// is (or the scene is empty). Obstacles whose bounding ball is at least `limit` (or
+    /// the best distance so far) away are skipped without evaluating their shape.
+    #[inline]
+    pub fn nearest_below(&self, p: &Vector3<f64>, limit: f64) -> Option<(usize, f64)> {
         let mut best: Option<(usize, f64)> = None;
         for (k, o) in self.obstacles().iter().enumerate() {
-            if let Some((_, d)) = best {
-                // Lower bound: d_k ≥ |p − c_k| − r_k; skip when it cannot beat `d`.
-                let reach = d + o.bounding_radius();
+            let bound = best.map_or(limit, |(_, d)| d.min(limit));
+            if bound < f64::INFINITY {
+                // Lower bound: d_k ≥ |p − c_k| − r_k; skip when it cannot beat `bound`.
+                let reach = bound + o.bounding_radius();
                 if reach <= 0.0 || (p - o.position()).norm_squared() >= reach * reach {
                     continue;
                 }
             }
             let d = o.signed_distance(p);
-            if best.is_none_or(|(_, b)| d < b) {
+            if d < limit && best.is_none_or(|(_, b)| d < b) {
                 best = Some((k, d));
             }
         }
@@ -37,6 +46,14 @@ impl SignedDistance for Scene {
     #[inline]
     fn distance(&self, p: &Vector3<f64>) -> f64 {
         self.nearest(p).map_or(FAR, |(_, d)| d)
+    }
+
+    #[inline]
+    fn distance_below(&self, p: &Vector3<f64>, limit: f64) -> Option<f64> {
+        match self.nearest_below(p, limit) {
+            Some((_, d)) => Some(d),
+            None => (self.obstacles().is_empty() && FAR < limit).then_some(FAR),
+        }
     }
 
     /// The distance and gradient of the nearest obstacle (`+z` in an empty scene); the
@@ -140,5 +157,27 @@ mod tests {
             assert_eq!(d, brute);
             assert!((g.norm() - 1.0).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn distance_below_a_limit_is_the_distance_when_it_is_below() {
+        let scene = clutter(30);
+        for k in 0..2000 {
+            let t = k as f64;
+            let p = Vector3::new((t * 0.37).sin(), (t * 0.53).cos(), (t * 0.71).sin()) * 1.2;
+            let limit = 0.4 * (t * 0.29).sin();
+            let d = scene.distance(&p);
+            assert_eq!(
+                scene.distance_below(&p, limit),
+                (d < limit).then_some(d),
+                "{p} {limit}"
+            );
+        }
+        let empty = Scene::empty();
+        assert_eq!(empty.distance_below(&Vector3::zeros(), 1.0), None);
+        assert_eq!(
+            empty.distance_below(&Vector3::zeros(), f64::INFINITY),
+            Some(FAR)
+        );
     }
 }

@@ -96,7 +96,7 @@ impl HingeFactor {
         let a = states.column(self.keys[0]);
         let b = states.column(*self.keys.last().unwrap_or(&self.keys[0]));
         if let Some(jac) = jacobians.as_deref_mut() {
-            jac.iter_mut().for_each(|j| j.fill(0.0));
+            jac.iter_mut().for_each(|j| j.as_mut_slice().fill(0.0));
         }
         for (j, w) in self.weights.iter().enumerate() {
             let p = &mut s.p[..d];
@@ -150,7 +150,7 @@ impl HingeFactor {
         s.fit(d, spheres, true);
         let a = states.column(self.keys[0]);
         let b = states.column(*self.keys.last().unwrap_or(&self.keys[0]));
-        jac.iter_mut().for_each(|j| j.fill(0.0));
+        jac.iter_mut().for_each(|j| j.as_mut_slice().fill(0.0));
         for (j, w) in self.weights.iter().enumerate() {
             let p = &mut s.p[..d];
             if self.keys.len() == 1 {
@@ -161,7 +161,9 @@ impl HingeFactor {
             let rows = &mut residual[j * spheres..(j + 1) * spheres];
             let (sdf, body, eps) = (&self.sdf, &self.body, self.epsilon);
             let mut active = |k: usize, c: &Vector3<f64>| {
-                rows[k] = sdf.distance(c) - body.radius(k);
+                let r = body.radius(k);
+                // Beyond the margin the row is inactive: `eps` marks it so.
+                rows[k] = sdf.distance_below(c, eps + r).map_or(eps, |d| d - r);
                 rows[k] < eps
             };
             let centres = &mut s.centres[..spheres];
@@ -191,6 +193,35 @@ impl HingeFactor {
                         jac[1][(row, d + c)] += w[3] * gp;
                     }
                 }
+            }
+        }
+    }
+}
+
+impl HingeFactor {
+    /// The hinge residuals `max(0, ε − g)` alone: a sphere's distance is evaluated only
+    /// when it can be below the margin ([`SignedDistance::distance_below`]).
+    fn hinge_values(&self, s: &mut Scratch, states: &DMatrix<f64>, residual: &mut [f64]) {
+        let d = self.position_dim;
+        let spheres = self.body.sphere_count();
+        s.fit(d, spheres, false);
+        let a = states.column(self.keys[0]);
+        let b = states.column(*self.keys.last().unwrap_or(&self.keys[0]));
+        for (j, w) in self.weights.iter().enumerate() {
+            let p = &mut s.p[..d];
+            if self.keys.len() == 1 {
+                p.copy_from_slice(&a.as_slice()[..d]);
+            } else {
+                hermite_position(a.as_slice(), b.as_slice(), w, p);
+            }
+            let centres = &mut s.centres[..spheres];
+            self.body.centres(p, centres, None);
+            for (k, c) in centres.iter().enumerate() {
+                let r = self.body.radius(k);
+                residual[j * spheres + k] = self
+                    .sdf
+                    .distance_below(c, self.epsilon + r)
+                    .map_or(0.0, |dist| (self.epsilon - (dist - r)).max(0.0));
             }
         }
     }
@@ -274,12 +305,7 @@ impl Factor for HingeFactor {
             Some(jac) => {
                 SCRATCH.with_borrow_mut(|s| self.hinge_with(s, states, residual, jac));
             }
-            None => {
-                self.clearances(states, residual, None);
-                for r in residual.iter_mut() {
-                    *r = (self.epsilon - *r).max(0.0);
-                }
-            }
+            None => SCRATCH.with_borrow_mut(|s| self.hinge_values(s, states, residual)),
         }
     }
 }

@@ -91,7 +91,7 @@ impl Factor for JointLimitFactor {
         let n = self.lower.len();
         let x = states.column(self.keys[0]);
         let mut jac = jacobians.map(|j| {
-            j[0].fill(0.0);
+            j[0].as_mut_slice().fill(0.0);
             &mut j[0]
         });
         for k in 0..n {
