@@ -33,6 +33,7 @@
 //! ```
 #![warn(missing_docs)]
 
+mod acceleration;
 pub mod arm;
 mod banded;
 mod check;
@@ -50,5 +51,5 @@ mod qp_pattern;
 pub mod sqp;
 
 pub use clamp_api::GaussMarkovPrior;
-pub use gauss_newton::{GaussNewton, GaussNewtonParams};
+pub use gauss_newton::{Acceleration, GaussNewton, GaussNewtonParams};
 pub use sqp::{ClarabelSqp, SqpParams};
