@@ -14,8 +14,10 @@ pub(crate) struct BlockTridiagonal {
     coupled: Vec<bool>,
     /// `L_b`, column-major `d × d` (lower triangle used), one per block.
     diag: Vec<f64>,
-    /// `U_b`, column-major `d × d`, one per block (zero for block 0 and uncoupled ones).
+    /// `U_b`, row-major `d × d`, one per block (zero for block 0 and uncoupled ones).
     upper: Vec<f64>,
+    /// `1 / (L_b)_ii`, so the substitutions multiply (a division is ~10× slower).
+    inverse_pivots: Vec<f64>,
 }
 
 impl BlockTridiagonal {
@@ -28,6 +30,7 @@ impl BlockTridiagonal {
             coupled,
             diag: vec![0.0; blocks * d * d],
             upper: vec![0.0; blocks * d * d],
+            inverse_pivots: vec![0.0; blocks * d],
         }
     }
 
@@ -64,6 +67,7 @@ impl BlockTridiagonal {
         for b in 0..self.coupled.len() {
             let (prev, rest) = self.diag.split_at_mut(b * dd);
             let l = &mut rest[..dd];
+            let (inv_prev, inv_rest) = self.inverse_pivots.split_at_mut(b * d);
             let u = &mut self.upper[b * dd..(b + 1) * dd];
             let above = if self.coupled[b] { d } else { 0 };
             // S = A_bb (lower triangle from the stored upper one), damped.
@@ -76,31 +80,41 @@ impl BlockTridiagonal {
                 *s += lambda * s.max(floor);
             }
             if above > 0 {
-                // U_b = L_{b−1}⁻¹ A_{b−1,b}, then S −= U_bᵀ U_b.
-                let lp = &prev[(b - 1) * dd..];
+                // U_b = L_{b−1}⁻¹ A_{b−1,b} (row-major: forward substitution one row of
+                // U at a time, over all its columns), then S −= U_bᵀ U_b (one rank-one
+                // update per row of U).
+                let lp = &prev[(b - 1) * dd..b * dd];
                 for c in 0..d {
                     let start = col_ptr[b * d + c];
-                    let uc = &mut u[c * d..(c + 1) * d];
-                    uc.copy_from_slice(&values[start..start + d]);
-                    for i in 0..d {
-                        let mut v = uc[i];
-                        for k in 0..i {
-                            v -= lp[i + k * d] * uc[k];
-                        }
-                        uc[i] = v / lp[i + i * d];
+                    for (r, &v) in values[start..start + d].iter().enumerate() {
+                        u[r * d + c] = v;
                     }
                 }
-                for j in 0..d {
-                    let uj = &u[j * d..(j + 1) * d];
-                    for i in j..d {
-                        let ui = &u[i * d..(i + 1) * d];
-                        l[i + j * d] -= ui.iter().zip(uj).map(|(a, b)| a * b).sum::<f64>();
+                for i in 0..d {
+                    let (done, rest) = u.split_at_mut(i * d);
+                    let ui = &mut rest[..d];
+                    for k in 0..i {
+                        let lik = lp[i + k * d];
+                        for (a, &b) in ui.iter_mut().zip(&done[k * d..(k + 1) * d]) {
+                            *a -= lik * b;
+                        }
+                    }
+                    let inv = inv_prev[(b - 1) * d + i];
+                    ui.iter_mut().for_each(|a| *a *= inv);
+                }
+                for k in 0..d {
+                    let uk = &u[k * d..(k + 1) * d];
+                    for j in 0..d {
+                        let ukj = uk[j];
+                        for (s, &a) in l[j * d + j..(j + 1) * d].iter_mut().zip(&uk[j..]) {
+                            *s -= a * ukj;
+                        }
                     }
                 }
             } else {
                 u.fill(0.0);
             }
-            if !cholesky_in_place::<D>(l, d) {
+            if !cholesky_in_place::<D>(l, &mut inv_rest[..d], d) {
                 return false;
             }
         }
@@ -131,21 +145,22 @@ impl BlockTridiagonal {
             if self.coupled[b] {
                 let yp = &done[(b - 1) * d..];
                 let u = &self.upper[b * dd..(b + 1) * dd];
-                for (c, v) in xb.iter_mut().enumerate() {
-                    *v -= u[c * d..(c + 1) * d]
-                        .iter()
-                        .zip(yp)
-                        .map(|(a, y)| a * y)
-                        .sum::<f64>();
+                // x_b −= U_bᵀ y_{b−1}, U row-major: one axpy per row.
+                for (k, &y) in yp[..d].iter().enumerate() {
+                    for (v, a) in xb.iter_mut().zip(&u[k * d..(k + 1) * d]) {
+                        *v -= a * y;
+                    }
                 }
             }
             let l = &self.diag[b * dd..(b + 1) * dd];
-            for i in 0..d {
-                let mut v = xb[i];
-                for k in 0..i {
-                    v -= l[i + k * d] * xb[k];
+            let inv = &self.inverse_pivots[b * d..(b + 1) * d];
+            // Column by column: the updates of the rows below are independent.
+            for k in 0..d {
+                let xk = xb[k] * inv[k];
+                xb[k] = xk;
+                for (v, &a) in xb[k + 1..].iter_mut().zip(&l[k * d + k + 1..(k + 1) * d]) {
+                    *v -= a * xk;
                 }
-                xb[i] = v / l[i + i * d];
             }
         }
         // Backward: x_b = L_b⁻ᵀ (y_b − U_{b+1} x_{b+1}).
@@ -155,28 +170,33 @@ impl BlockTridiagonal {
             if b + 1 < blocks && self.coupled[b + 1] {
                 let xn = &tail[..d];
                 let u = &self.upper[(b + 1) * dd..(b + 2) * dd];
-                for (c, &xc) in xn.iter().enumerate() {
-                    for (v, a) in xb.iter_mut().zip(&u[c * d..(c + 1) * d]) {
-                        *v -= a * xc;
-                    }
+                // x_b −= U_{b+1} x_{b+1}: a dot product per row.
+                for (k, v) in xb.iter_mut().enumerate() {
+                    *v -= u[k * d..(k + 1) * d]
+                        .iter()
+                        .zip(xn)
+                        .map(|(a, x)| a * x)
+                        .sum::<f64>();
                 }
             }
             let l = &self.diag[b * dd..(b + 1) * dd];
+            let inv = &self.inverse_pivots[b * d..(b + 1) * d];
             for i in (0..d).rev() {
                 let mut v = xb[i];
                 for k in i + 1..d {
                     v -= l[k + i * d] * xb[k];
                 }
-                xb[i] = v / l[i + i * d];
+                xb[i] = v * inv[i];
             }
         }
     }
 }
 
 /// Lower Cholesky factor of the symmetric `d × d` column-major `a` (lower triangle read),
-/// in place; `false` when a pivot is not positive. `D > 0` fixes `d` at compile time.
+/// in place, with the reciprocals of its pivots in `inv`; `false` when a pivot is not
+/// positive. `D > 0` fixes `d` at compile time.
 #[inline(always)]
-fn cholesky_in_place<const D: usize>(a: &mut [f64], d: usize) -> bool {
+fn cholesky_in_place<const D: usize>(a: &mut [f64], inv: &mut [f64], d: usize) -> bool {
     let d = if D == 0 { d } else { D };
     for j in 0..d {
         let mut s = a[j + j * d];
@@ -188,12 +208,14 @@ fn cholesky_in_place<const D: usize>(a: &mut [f64], d: usize) -> bool {
         }
         let ljj = s.sqrt();
         a[j + j * d] = ljj;
+        let r = 1.0 / ljj;
+        inv[j] = r;
         for i in j + 1..d {
             let mut v = a[i + j * d];
             for k in 0..j {
                 v -= a[i + k * d] * a[j + k * d];
             }
-            a[i + j * d] = v / ljj;
+            a[i + j * d] = v * r;
         }
     }
     true
