@@ -189,8 +189,10 @@ impl MapSolver for GaussNewton {
         let mut lin = Linearization::new(graph);
         let mut lin_trial = Linearization::new(graph);
         let mut lin_ext = Linearization::new(graph);
-        let mut accel = GeodesicAcceleration::new(graph);
-        let accelerate = p.acceleration.applies_to(graph);
+        let mut accel = p
+            .acceleration
+            .applies_to(graph)
+            .then(|| GeodesicAcceleration::new(graph));
         let mut ext = initial.clone();
         let mut x = initial.clone();
         let mut trial = initial.clone();
@@ -227,8 +229,8 @@ impl MapSolver for GaussNewton {
                 // The gain ratio compares with the model's decrease along the plain step
                 // (as Transtrum & Sethna do): the bent one is not the model's minimiser.
                 let predicted = ne.predicted_decrease(&step, lambda, DIAGONAL_FLOOR);
-                if accelerate {
-                    accel.bend(graph, &mut ne, &lin, &x, &mut step);
+                if let Some(a) = accel.as_mut() {
+                    a.bend(graph, &mut ne, &lin, &x, &mut step);
                 }
                 let step_norm = norm(&step);
                 for ((t, xi), s) in trial.iter_mut().zip(x.iter()).zip(&step) {

@@ -16,8 +16,8 @@ use faer::{Conj, MatMut, Par, Side};
 use crate::banded::BlockTridiagonal;
 use crate::linearize::Linearization;
 
-/// One block `(key a, key b)` of a factor with `a ≤ b` in state order: for every column
-/// `c` of the block, the value slot of its first row.
+/// One block `(key a, key b)` of a factor with `a ≤ b` in state order: column `c` of the
+/// block starts at value slot `col_ptr[first_col + c] + offset`.
 struct BlockSlots {
     /// Position of the row key among the factor's keys.
     row_key: usize,
@@ -25,8 +25,11 @@ struct BlockSlots {
     col_key: usize,
     /// Whether this is a diagonal block (only its upper triangle is stored).
     diagonal: bool,
-    /// Slot of entry `(row_block_start, col_block_start + c)` for each `c`.
-    col_start: Vec<usize>,
+    /// First matrix column of the block (`b · D`).
+    first_col: usize,
+    /// Offset of the block's rows within each of its columns (`D ·` its position among
+    /// the blocks of state `b`'s columns).
+    offset: usize,
 }
 
 /// The sparse normal equations of a subset of a graph's factors.
@@ -37,7 +40,9 @@ pub struct NormalEquations {
     /// Whether each factor is affine (its blocks are summed once, into `base`).
     linear: Vec<bool>,
     pattern: SymbolicSparseColMat<usize>,
-    blocks: Vec<Vec<BlockSlots>>,
+    /// The blocks of every factor, flat; factor `k`'s are `blocks[block_range[k]..]`.
+    blocks: Vec<BlockSlots>,
+    block_range: Vec<std::ops::Range<usize>>,
     diag_slots: Vec<usize>,
     /// `JᵀJ` of the selected affine factors, once the first assembly has made it.
     base: Option<Vec<f64>>,
@@ -105,29 +110,30 @@ impl NormalEquations {
                 col_ptr.push(row_idx.len());
             }
         }
-        let slot = |a: usize, b: usize, c: usize| -> usize {
-            let pos = cols[b].binary_search(&a).expect("block is in the pattern");
-            col_ptr[b * d + c] + pos * d
-        };
-        let mut blocks = Vec::with_capacity(graph.factors.len());
+        let mut blocks = Vec::new();
+        let mut block_range = Vec::with_capacity(graph.factors.len());
         for (f, on) in graph.factors.iter().zip(&mask) {
-            let mut fb = Vec::new();
+            let first = blocks.len();
             if *on {
                 for (pa, &ka) in f.keys().iter().enumerate() {
                     for (pb, &kb) in f.keys().iter().enumerate() {
                         // A repeated key contributes both cross products to its diagonal.
                         if ka <= kb {
-                            fb.push(BlockSlots {
+                            let pos = cols[kb]
+                                .binary_search(&ka)
+                                .expect("block is in the pattern");
+                            blocks.push(BlockSlots {
                                 row_key: pa,
                                 col_key: pb,
                                 diagonal: ka == kb,
-                                col_start: (0..d).map(|c| slot(ka, kb, c)).collect(),
+                                first_col: kb * d,
+                                offset: pos * d,
                             });
                         }
                     }
                 }
             }
-            blocks.push(fb);
+            block_range.push(first..blocks.len());
         }
         let diag_slots = (0..n).map(|i| col_ptr[i + 1] - 1).collect();
         // Factors on at most two consecutive states (the prior, the events, the hinges
@@ -174,6 +180,7 @@ impl NormalEquations {
             cholesky,
             pattern,
             blocks,
+            block_range,
             diag_slots,
             base: None,
             values: vec![0.0; nnz],
@@ -236,6 +243,7 @@ impl NormalEquations {
     /// `rows`.
     fn add_blocks(
         blocks: &[BlockSlots],
+        col_ptr: &[usize],
         jac: &[nalgebra::DMatrix<f64>],
         rows: Option<&[usize]>,
         d: usize,
@@ -248,7 +256,8 @@ impl NormalEquations {
             for c in 0..d {
                 let cb = &jb[c * m..(c + 1) * m];
                 let len = if b.diagonal { c + 1 } else { d };
-                let out = &mut values[b.col_start[c]..b.col_start[c] + len];
+                let start = col_ptr[b.first_col + c] + b.offset;
+                let out = &mut values[start..start + len];
                 for (rr, v) in out.iter_mut().enumerate() {
                     let ca = &ja[rr * m..(rr + 1) * m];
                     *v += match rows {
@@ -269,7 +278,14 @@ impl NormalEquations {
             let mut base = vec![0.0; self.values.len()];
             for k in 0..graph.factors.len() {
                 if self.mask[k] && self.linear[k] {
-                    Self::add_blocks(&self.blocks[k], &lin.jacobians[k], None, d, &mut base);
+                    Self::add_blocks(
+                        &self.blocks[self.block_range[k].clone()],
+                        self.pattern.col_ptr(),
+                        &lin.jacobians[k],
+                        None,
+                        d,
+                        &mut base,
+                    );
                 }
             }
             self.base = Some(base);
@@ -286,13 +302,27 @@ impl NormalEquations {
             if let Some(rows) = lin.active_rows(k) {
                 // Only the active rows of a hinge (the others are zero).
                 if !rows.is_empty() {
-                    Self::add_blocks(&self.blocks[k], jac, Some(rows), d, &mut self.values);
+                    Self::add_blocks(
+                        &self.blocks[self.block_range[k].clone()],
+                        self.pattern.col_ptr(),
+                        jac,
+                        Some(rows),
+                        d,
+                        &mut self.values,
+                    );
                 }
             } else if !self.linear[k]
                 && (lin.residuals[k].iter().any(|v| *v != 0.0)
                     || jac.iter().any(|j| j.iter().any(|v| *v != 0.0)))
             {
-                Self::add_blocks(&self.blocks[k], jac, None, d, &mut self.values);
+                Self::add_blocks(
+                    &self.blocks[self.block_range[k].clone()],
+                    self.pattern.col_ptr(),
+                    jac,
+                    None,
+                    d,
+                    &mut self.values,
+                );
             }
             Self::add_gradient(
                 f.keys(),
