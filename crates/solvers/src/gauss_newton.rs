@@ -187,8 +187,6 @@ impl MapSolver for GaussNewton {
         // The linearisation at the iterate and at the trial point: a trial is evaluated
         // with its Jacobians, so an accepted one needs no second evaluation.
         let mut lin = Linearization::new(graph);
-        let mut lin_trial = Linearization::new(graph);
-        let mut lin_ext = Linearization::new(graph);
         let mut accel = p
             .acceleration
             .applies_to(graph)
@@ -198,6 +196,9 @@ impl MapSolver for GaussNewton {
         let mut trial = initial.clone();
         let mut step = vec![0.0; ne.size()];
         let mut cost = lin.evaluate(graph, &x, None, true);
+        // Copies hold the affine factors' constant Jacobians already.
+        let mut lin_trial = lin.clone();
+        let mut lin_ext = lin.clone();
         let mut costs = vec![cost];
         let mut lambda = p.initial_damping;
         // Nielsen's growth factor of the damping after a rejected step.

@@ -5,6 +5,7 @@ use clamp_api::{FactorGraph, NoiseModel};
 use nalgebra::DMatrix;
 
 /// Whitened residuals and Jacobians of the factors of a graph at one point.
+#[derive(Clone)]
 pub struct Linearization {
     /// Per factor: whitened residual `W h(x)`.
     pub residuals: Vec<Vec<f64>>,
