@@ -34,9 +34,18 @@ fn the_readme_lists_every_registered_plugin() {
             .unwrap();
     for p in clamp::registry().unwrap().plugins() {
         let row = format!("| {} | `{}` |", p.kind(), p.name);
-        assert!(
-            readme.contains(&row),
-            "README.md's plugin table lacks {row}"
-        );
+        let line = readme.lines().find(|l| l.starts_with(&row));
+        let Some(line) = line else {
+            panic!("README.md's plugin table lacks {row}");
+        };
+        // Every parameter is listed in the row.
+        for param in p.params {
+            assert!(
+                line.contains(&format!("`{}`", param.name)),
+                "README.md's row of {} lacks its parameter `{}`",
+                p.name,
+                param.name
+            );
+        }
     }
 }
