@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 
-use super::Scene;
+use super::{Obstacle, Scene};
 use crate::sdf::SignedDistance;
 
 /// Distance reported where there is no obstacle at all (an empty scene): far enough to
@@ -15,7 +15,19 @@ impl Scene {
     /// skipped without evaluating their shape.
     #[inline]
     pub fn nearest(&self, p: &Vector3<f64>) -> Option<(usize, f64)> {
-        self.nearest_below(p, f64::INFINITY)
+        let mut best: Option<(usize, f64)> = None;
+        for (k, o) in self.obstacles().iter().enumerate() {
+            if let Some((_, d)) = best {
+                if o.beyond(p, d) {
+                    continue;
+                }
+            }
+            let d = o.signed_distance(p);
+            if best.is_none_or(|(_, b)| d < b) {
+                best = Some((k, d));
+            }
+        }
+        best
     }
 
     /// [`Self::nearest`] among the obstacles closer than `limit`: `None` when no obstacle
@@ -26,19 +38,25 @@ impl Scene {
         let mut best: Option<(usize, f64)> = None;
         for (k, o) in self.obstacles().iter().enumerate() {
             let bound = best.map_or(limit, |(_, d)| d.min(limit));
-            if bound < f64::INFINITY {
-                // Lower bound: d_k ≥ |p − c_k| − r_k; skip when it cannot beat `bound`.
-                let reach = bound + o.bounding_radius();
-                if reach <= 0.0 || (p - o.position()).norm_squared() >= reach * reach {
-                    continue;
-                }
+            if o.beyond(p, bound) {
+                continue;
             }
             let d = o.signed_distance(p);
-            if d < limit && best.is_none_or(|(_, b)| d < b) {
+            if d < bound {
                 best = Some((k, d));
             }
         }
         best
+    }
+}
+
+impl Obstacle {
+    /// Whether the bounding ball shows the obstacle's distance at `p` is at least `bound`
+    /// (`d ≥ |p − c| − r ≥ bound`), so its shape need not be evaluated.
+    #[inline(always)]
+    fn beyond(&self, p: &Vector3<f64>, bound: f64) -> bool {
+        let reach = bound + self.bounding_radius();
+        reach <= 0.0 || (p - self.position()).norm_squared() >= reach * reach
     }
 }
 
