@@ -10,6 +10,8 @@
 use clamp_api::FactorGraph;
 use nalgebra::DMatrix;
 
+use crate::banded::BlockTridiagonal;
+
 /// One constraint factor: where its rows and unknowns are.
 struct Entry {
     /// Factor index in the graph.
@@ -259,7 +261,9 @@ impl LagrangianModel {
 
 /// Whether the symmetric matrix with upper triangle `values` in the pattern
 /// (`col_ptr`, `row_idx`) is positive definite, when the pattern is block tridiagonal
-/// in blocks of `d` (`None` otherwise): a block Cholesky factorisation.
+/// in blocks of `d` (`None` otherwise): the entries are laid out as the state-block
+/// pattern of the normal equations (absent ones zero) and factored by the
+/// block-tridiagonal Cholesky kernel.
 pub fn is_positive_definite(
     col_ptr: &[usize],
     row_idx: &[usize],
@@ -270,71 +274,29 @@ pub fn is_positive_definite(
     if d == 0 || n % d != 0 {
         return None;
     }
-    // Column-major d × d buffers: the diagonal block (then its Cholesky factor, lower),
-    // the block above it, and the previous factor.
-    let mut diag = vec![0.0; d * d];
-    let mut off = vec![0.0; d * d];
-    let mut previous = vec![0.0; d * d];
-    for b in 0..n / d {
-        diag.fill(0.0);
-        off.fill(0.0);
-        for c in 0..d {
-            let col = b * d + c;
-            for idx in col_ptr[col]..col_ptr[col + 1] {
-                let r = row_idx[idx];
-                let a = r / d;
-                if a == b {
-                    diag[c * d + (r - b * d)] = values[idx];
-                    diag[(r - b * d) * d + c] = values[idx];
-                } else if a + 1 == b {
-                    off[c * d + (r - a * d)] = values[idx];
-                } else {
-                    return None;
-                }
-            }
-        }
-        if b > 0 {
-            // The Schur complement D_b − Yᵀ Y, Y = L⁻¹ B with B the block above the
-            // diagonal and L the previous factor.
-            for c in 0..d {
-                let y = &mut off[c * d..(c + 1) * d];
-                for i in 0..d {
-                    let s: f64 = (0..i).map(|k| previous[k * d + i] * y[k]).sum();
-                    y[i] = (y[i] - s) / previous[i * d + i];
-                }
-            }
-            for c in 0..d {
-                for r in 0..d {
-                    let s: f64 = (0..d).map(|k| off[r * d + k] * off[c * d + k]).sum();
-                    diag[c * d + r] -= s;
-                }
-            }
-        }
-        if !cholesky_in_place(&mut diag, d) {
-            return Some(false);
-        }
-        std::mem::swap(&mut diag, &mut previous);
+    // Column `b d + c` of the layout: the d rows of the block above (b > 0), then rows
+    // `b d ..= b d + c`.
+    let mut dense_ptr = Vec::with_capacity(n + 1);
+    dense_ptr.push(0);
+    for col in 0..n {
+        let (b, c) = (col / d, col % d);
+        let above = if b > 0 { d } else { 0 };
+        dense_ptr.push(dense_ptr[col] + above + c + 1);
     }
-    Some(true)
-}
-
-/// The lower Cholesky factor of the symmetric `d × d` column-major `m`, in place (its
-/// lower triangle); `false` when `m` is not positive definite.
-fn cholesky_in_place(m: &mut [f64], d: usize) -> bool {
-    for j in 0..d {
-        let s: f64 = (0..j).map(|k| m[k * d + j] * m[k * d + j]).sum();
-        let pivot = m[j * d + j] - s;
-        if pivot.is_nan() || pivot <= 0.0 {
-            return false;
-        }
-        let l = pivot.sqrt();
-        m[j * d + j] = l;
-        for i in j + 1..d {
-            let s: f64 = (0..j).map(|k| m[k * d + i] * m[k * d + j]).sum();
-            m[j * d + i] = (m[j * d + i] - s) / l;
+    let mut dense = vec![0.0; dense_ptr[n]];
+    for col in 0..n {
+        let b = col / d;
+        let first = if b > 0 { (b - 1) * d } else { 0 };
+        for idx in col_ptr[col]..col_ptr[col + 1] {
+            let r = row_idx[idx];
+            if r < first || r > col {
+                return None;
+            }
+            dense[dense_ptr[col] + r - first] = values[idx];
         }
     }
-    true
+    let coupled = (0..n / d).map(|b| b > 0).collect();
+    Some(BlockTridiagonal::new(d, coupled).factor(&dense_ptr, &dense, 0.0, 0.0))
 }
 
 #[cfg(test)]

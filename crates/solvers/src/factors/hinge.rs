@@ -72,6 +72,16 @@ impl HingeFactor {
         }
     }
 
+    /// The position `p` of a check point with curve weights `w` between states `a` and
+    /// `b` (state `a` itself for the hinge at a state).
+    fn point(&self, a: &[f64], b: &[f64], w: &[f64; 4], p: &mut [f64]) {
+        if self.keys.len() == 1 {
+            p.copy_from_slice(&a[..p.len()]);
+        } else {
+            hermite_position(a, b, w, p);
+        }
+    }
+
     /// Clearances `g = sdf(c) − r` of every row, and optionally `∂g/∂x_key`.
     fn clearances(
         &self,
@@ -100,11 +110,7 @@ impl HingeFactor {
         }
         for (j, w) in self.weights.iter().enumerate() {
             let p = &mut s.p[..d];
-            if self.keys.len() == 1 {
-                p.copy_from_slice(&a.as_slice()[..d]);
-            } else {
-                hermite_position(a.as_slice(), b.as_slice(), w, p);
-            }
+            self.point(a.as_slice(), b.as_slice(), w, p);
             let centres = &mut s.centres[..spheres];
             let cj = &mut s.cj[..if want_jac { spheres } else { 0 }];
             self.body
@@ -153,11 +159,7 @@ impl HingeFactor {
         jac.iter_mut().for_each(|j| j.as_mut_slice().fill(0.0));
         for (j, w) in self.weights.iter().enumerate() {
             let p = &mut s.p[..d];
-            if self.keys.len() == 1 {
-                p.copy_from_slice(&a.as_slice()[..d]);
-            } else {
-                hermite_position(a.as_slice(), b.as_slice(), w, p);
-            }
+            self.point(a.as_slice(), b.as_slice(), w, p);
             let rows = &mut residual[j * spheres..(j + 1) * spheres];
             let (sdf, body, eps) = (&self.sdf, &self.body, self.epsilon);
             let mut active = |k: usize, c: &Vector3<f64>| {
@@ -209,11 +211,7 @@ impl HingeFactor {
         let b = states.column(*self.keys.last().unwrap_or(&self.keys[0]));
         for (j, w) in self.weights.iter().enumerate() {
             let p = &mut s.p[..d];
-            if self.keys.len() == 1 {
-                p.copy_from_slice(&a.as_slice()[..d]);
-            } else {
-                hermite_position(a.as_slice(), b.as_slice(), w, p);
-            }
+            self.point(a.as_slice(), b.as_slice(), w, p);
             let centres = &mut s.centres[..spheres];
             self.body.centres(p, centres, None);
             for (k, c) in centres.iter().enumerate() {
