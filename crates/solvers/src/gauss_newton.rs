@@ -240,8 +240,8 @@ impl MapSolver for GaussNewton {
                 let small = step_norm <= p.step_tolerance * (norm(x.as_slice()) + p.step_tolerance);
                 let trial_cost = lin_trial.evaluate(graph, &trial, None, true);
                 let rho = (cost - trial_cost) / predicted;
-                // The cost taken, the model's decrease for the step taken, and its gain
-                // ratio, when a point is accepted.
+                // The cost taken, the model's decrease for the step taken, its gain ratio,
+                // and whether it was backtracked, when a point is accepted.
                 let mut accepted = None;
                 if trial_cost.is_finite() && trial_cost <= cost {
                     let mut trial_cost = trial_cost;
@@ -266,7 +266,7 @@ impl MapSolver for GaussNewton {
                             }
                         }
                     }
-                    accepted = Some((trial_cost, predicted, rho));
+                    accepted = Some((trial_cost, predicted, rho, false));
                 } else if !small
                     && iterations < p.max_iterations
                     && ne.directional_derivative(&step) < 0.0
@@ -294,11 +294,11 @@ impl MapSolver for GaussNewton {
                         let pa = -alpha * slope - 0.5 * alpha * alpha * quad;
                         std::mem::swap(&mut trial, &mut ext);
                         std::mem::swap(&mut lin_trial, &mut lin_ext);
-                        accepted = Some((c, pa, f64::NAN));
+                        accepted = Some((c, pa, (cost - c) / pa, true));
                         lambda *= BACKTRACK_DAMPING;
                     }
                 }
-                if let Some((trial_cost, predicted, rho)) = accepted {
+                if let Some((trial_cost, predicted, rho, backtracked)) = accepted {
                     std::mem::swap(&mut x, &mut trial);
                     std::mem::swap(&mut lin, &mut lin_trial);
                     let decrease = (cost - trial_cost) / cost.max(f64::MIN_POSITIVE);
@@ -306,7 +306,7 @@ impl MapSolver for GaussNewton {
                     costs.push(cost);
                     // Nielsen's update: shrink by up to 3 on a step the model predicted
                     // well, keep it on a poor one (a backtracked step keeps it).
-                    if !rho.is_nan() {
+                    if !backtracked {
                         let r = if rho.is_finite() {
                             rho.clamp(0.0, 1.0)
                         } else {
@@ -317,9 +317,9 @@ impl MapSolver for GaussNewton {
                     nu = p.damping_factor;
                     // The model's decrease too: near the minimum with ρ > 1 (the hinges'
                     // curvature left out) the actual decrease lags a converged model.
-                    // A backtracked step (ρ = NaN) says nothing about convergence.
+                    // A backtracked step says nothing about convergence.
                     let modelled = predicted / cost.max(f64::MIN_POSITIVE);
-                    if !rho.is_nan()
+                    if !backtracked
                         && (decrease < p.relative_tolerance || modelled < p.relative_tolerance)
                     {
                         break 'outer Termination::RelativeDecrease;
