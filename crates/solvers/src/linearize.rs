@@ -102,9 +102,7 @@ impl Linearization {
         }
         cost
     }
-}
 
-impl Linearization {
     /// The linearised change of every factor's whitened residual along `step` (`D (N+1)`,
     /// state-major): `J_k Δ` per factor into `out` (one vector per factor, of its
     /// dimension), zero for the factors `mask` leaves out and for the rows a hinge has

@@ -278,14 +278,9 @@ impl NormalEquations {
             let mut base = vec![0.0; self.values.len()];
             for k in 0..graph.factors.len() {
                 if self.mask[k] && self.linear[k] {
-                    Self::add_blocks(
-                        &self.blocks[self.block_range[k].clone()],
-                        self.pattern.col_ptr(),
-                        &lin.jacobians[k],
-                        None,
-                        d,
-                        &mut base,
-                    );
+                    let blocks = &self.blocks[self.block_range[k].clone()];
+                    let col_ptr = self.pattern.col_ptr();
+                    Self::add_blocks(blocks, col_ptr, &lin.jacobians[k], None, d, &mut base);
                 }
             }
             self.base = Some(base);
@@ -299,30 +294,18 @@ impl NormalEquations {
                 continue;
             }
             let jac = &lin.jacobians[k];
+            let blocks = &self.blocks[self.block_range[k].clone()];
+            let col_ptr = self.pattern.col_ptr();
             if let Some(rows) = lin.active_rows(k) {
                 // Only the active rows of a hinge (the others are zero).
                 if !rows.is_empty() {
-                    Self::add_blocks(
-                        &self.blocks[self.block_range[k].clone()],
-                        self.pattern.col_ptr(),
-                        jac,
-                        Some(rows),
-                        d,
-                        &mut self.values,
-                    );
+                    Self::add_blocks(blocks, col_ptr, jac, Some(rows), d, &mut self.values);
                 }
             } else if !self.linear[k]
                 && (lin.residuals[k].iter().any(|v| *v != 0.0)
                     || jac.iter().any(|j| j.iter().any(|v| *v != 0.0)))
             {
-                Self::add_blocks(
-                    &self.blocks[self.block_range[k].clone()],
-                    self.pattern.col_ptr(),
-                    jac,
-                    None,
-                    d,
-                    &mut self.values,
-                );
+                Self::add_blocks(blocks, col_ptr, jac, None, d, &mut self.values);
             }
             Self::add_gradient(
                 f.keys(),

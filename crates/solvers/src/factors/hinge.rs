@@ -198,9 +198,7 @@ impl HingeFactor {
             }
         }
     }
-}
 
-impl HingeFactor {
     /// The hinge residuals `max(0, ε − g)` alone: a sphere's distance is evaluated only
     /// when it can be below the margin ([`SignedDistance::distance_below`]).
     fn hinge_values(&self, s: &mut Scratch, states: &DMatrix<f64>, residual: &mut [f64]) {
