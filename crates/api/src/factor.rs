@@ -64,6 +64,23 @@ pub trait Factor: Send + Sync {
     ) {
     }
 
+    /// For a factor whose rows are hinges `h_i = max(0, a_i(x))` (its zero rows are
+    /// inactive, [`Factor::zero_rows_are_inactive`]): the unwhitened arguments `a_i(x)`
+    /// of every row into `values` (`dim()` long; negative where a row is off: how far it
+    /// is from switching on) and their Jacobians into `jacobians` (`keys().len()`
+    /// matrices of `dim() × D`). Returns whether it did: the default returns `false` and
+    /// leaves the outputs untouched, and a solver then models the factor by its
+    /// residual alone. Gauss-Newton asks for the hinges a rejected step ran into, to
+    /// model them one-sided (`max(0, a + JΔ)`) where they are off.
+    fn hinge_arguments(
+        &self,
+        _states: &DMatrix<f64>,
+        _values: &mut [f64],
+        _jacobians: &mut [DMatrix<f64>],
+    ) -> bool {
+        false
+    }
+
     /// Evaluate the unwhitened residual `h(x)` into `residual` (`dim()` long). `states` is
     /// the `D × (N+1)` matrix of all states (column `i` = state `i`). When `jacobians` is
     /// given (`keys().len()` matrices of `dim() × D`), fill `∂h/∂x_key` for each key.

@@ -54,9 +54,12 @@ impl NoiseModel {
             NoiseModel::Gaussian {
                 sqrt_information: r,
             } => {
-                // Row i of an upper-triangular R reads only e[i..]: overwrite top down.
-                for i in 0..e.len() {
-                    e[i] = (i..e.len()).map(|j| r[(i, j)] * e[j]).sum();
+                // Row i of an upper-triangular R reads only e[i..]: overwrite top down
+                // (R column-major: entry (i, j) at i + j n).
+                let n = e.len();
+                let rs = r.as_slice();
+                for i in 0..n {
+                    e[i] = (i..n).map(|j| rs[i + j * n] * e[j]).sum();
                 }
             }
         }

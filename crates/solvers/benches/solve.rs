@@ -1,7 +1,8 @@
 //! Solve-time benches: task space (D = 6), three boxes, a start away from the prior's.
-//! `gauss-newton` at N = 100 and 250, `clarabel-sqp` at N = 100, a growth table for
-//! N = 50..800, and the parts of one Gauss-Newton iteration (factor evaluation and
-//! assembly vs numeric factorisation and solve; the symbolic analysis on its own).
+//! `gauss-newton` at N = 100 and 250, `clarabel-sqp` at N = 100, growth tables for
+//! N = 50..800 (the default solver, and `damping=variance,hinge_retry=true`), and the
+//! parts of one Gauss-Newton iteration (factor evaluation and assembly vs numeric
+//! factorisation and solve; the symbolic analysis on its own).
 
 use std::hint::black_box;
 use std::sync::Arc;
@@ -115,20 +116,32 @@ fn solves(c: &mut Criterion) {
 }
 
 fn growth(c: &mut Criterion) {
-    let gn = solver("gauss-newton");
-    let mut group = c.benchmark_group("gauss-newton-growth");
-    for n in [50, 100, 200, 400, 800] {
-        let (g, x0) = problem(n);
-        let r = gn.solve(&g, &x0).unwrap().report;
-        eprintln!(
-            "growth N={n}: {} iterations, {:?}",
-            r.iterations, r.termination
-        );
-        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
-            b.iter(|| black_box(gn.solve(&g, &x0).unwrap()))
-        });
+    // The default solver, and the damping metric and hinge retry that keep the
+    // iteration count nearly flat in N.
+    for (group_name, word) in [
+        ("gauss-newton-growth", "gauss-newton"),
+        (
+            "gauss-newton-growth-variance-retry",
+            "gauss-newton:damping=variance,hinge_retry=true",
+        ),
+    ] {
+        let gn = solver(word);
+        let mut group = c.benchmark_group(group_name);
+        for n in [50, 100, 200, 400, 800] {
+            let (g, x0) = problem(n);
+            let r = gn.solve(&g, &x0).unwrap().report;
+            eprintln!(
+                "{group_name} N={n}: {} iterations, {:?}, cost {:.4}",
+                r.iterations,
+                r.termination,
+                r.cost.last().unwrap()
+            );
+            group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+                b.iter(|| black_box(gn.solve(&g, &x0).unwrap()))
+            });
+        }
+        group.finish();
     }
-    group.finish();
 }
 
 fn parts(c: &mut Criterion) {

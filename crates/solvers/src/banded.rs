@@ -121,6 +121,88 @@ impl BlockTridiagonal {
         true
     }
 
+    /// The diagonal of `A⁻¹` for the last factored `A = L Lᵀ` into `out` (one entry per
+    /// unknown): the inverse's diagonal blocks by the backward recursion
+    /// `Σ_b = L_b⁻ᵀ L_b⁻¹ + M_b Σ_{b+1} M_bᵀ`, `M_b = L_b⁻ᵀ U_{b+1}` (Takahashi's, for a
+    /// block-bidiagonal factor), `O(d³)` per block.
+    pub(crate) fn inverse_diagonal(&self, out: &mut [f64]) {
+        match self.d {
+            3 => self.inverse_diagonal_sized::<3>(out),
+            6 => self.inverse_diagonal_sized::<6>(out),
+            14 => self.inverse_diagonal_sized::<14>(out),
+            _ => self.inverse_diagonal_sized::<0>(out),
+        }
+    }
+
+    /// [`Self::inverse_diagonal`] with the block size known at compile time (`D > 0`)
+    /// or read at run time (`D = 0`).
+    fn inverse_diagonal_sized<const D: usize>(&self, out: &mut [f64]) {
+        let d = if D == 0 { self.d } else { D };
+        let dd = d * d;
+        // Column-major d × d work blocks: L_b⁻¹, M_b, M_b Σ_{b+1}, Σ_b and Σ_{b+1}.
+        let mut inv_l = vec![0.0; dd];
+        let mut m = vec![0.0; dd];
+        let mut ms = vec![0.0; dd];
+        let mut sigma = vec![0.0; dd];
+        let mut next = vec![0.0; dd];
+        for b in (0..self.coupled.len()).rev() {
+            let l = &self.diag[b * dd..(b + 1) * dd];
+            let piv = &self.inverse_pivots[b * d..(b + 1) * d];
+            // L⁻¹ by forward substitution of the unit vectors (lower triangular).
+            inv_l.fill(0.0);
+            for j in 0..d {
+                let col = &mut inv_l[j * d..(j + 1) * d];
+                col[j] = piv[j];
+                for i in j + 1..d {
+                    let v: f64 = (j..i).map(|k| l[i + k * d] * col[k]).sum();
+                    col[i] = -v * piv[i];
+                }
+            }
+            // Σ_b = L⁻ᵀ L⁻¹: entry (i, j) is column i of L⁻¹ dotted with column j (the
+            // upper triangle, i ≤ j; columns start at their diagonal).
+            for j in 0..d {
+                let cj = &inv_l[j * d..(j + 1) * d];
+                for i in 0..=j {
+                    let ci = &inv_l[i * d..(i + 1) * d];
+                    sigma[i + j * d] = ci[j..].iter().zip(&cj[j..]).map(|(a, c)| a * c).sum();
+                }
+            }
+            if b + 1 < self.coupled.len() && self.coupled[b + 1] {
+                // M = L⁻ᵀ U_{b+1} (U row-major): (i, j) = Σ_k L⁻¹(k, i) U(k, j).
+                let u = &self.upper[(b + 1) * dd..(b + 2) * dd];
+                for j in 0..d {
+                    for i in 0..d {
+                        m[i + j * d] = (i..d).map(|k| inv_l[k + i * d] * u[k * d + j]).sum();
+                    }
+                }
+                // MS = M Σ_{b+1} (Σ_{b+1} holds its upper triangle), then the upper
+                // triangle of Σ_b += MS Mᵀ.
+                let sym = |r: usize, c: usize| {
+                    if r <= c {
+                        next[r + c * d]
+                    } else {
+                        next[c + r * d]
+                    }
+                };
+                for j in 0..d {
+                    for i in 0..d {
+                        ms[i + j * d] = (0..d).map(|k| m[i + k * d] * sym(k, j)).sum();
+                    }
+                }
+                for j in 0..d {
+                    for i in 0..=j {
+                        sigma[i + j * d] +=
+                            (0..d).map(|k| ms[i + k * d] * m[j + k * d]).sum::<f64>();
+                    }
+                }
+            }
+            for i in 0..d {
+                out[b * d + i] = sigma[i + i * d];
+            }
+            std::mem::swap(&mut sigma, &mut next);
+        }
+    }
+
     /// Solve `L Lᵀ x = rhs` in place.
     pub(crate) fn solve_in_place(&self, x: &mut [f64]) {
         match self.d {
@@ -295,5 +377,69 @@ mod tests {
         values[last] = -values[last];
         let mut bt = BlockTridiagonal::new(d, coupled.to_vec());
         assert!(!bt.factor(&col_ptr, &values, 0.0, 0.0));
+    }
+}
+
+#[cfg(test)]
+mod inverse_tests {
+    use super::*;
+
+    #[test]
+    fn inverse_diagonal_matches_dense() {
+        for d in [2usize, 3, 6] {
+            let blocks = 5;
+            let n = d * blocks;
+            // A random SPD block-tridiagonal matrix.
+            let mut seed = 7u64;
+            let mut rnd = || {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                ((seed >> 33) as f64) / (1u64 << 31) as f64 - 0.5
+            };
+            let mut a = nalgebra::DMatrix::<f64>::zeros(n, n);
+            for b in 0..blocks {
+                for i in 0..d {
+                    for j in 0..d {
+                        let v = rnd();
+                        a[(b * d + i, b * d + j)] += v;
+                        a[(b * d + j, b * d + i)] += v;
+                        if b > 0 {
+                            let w = rnd();
+                            a[((b - 1) * d + i, b * d + j)] = w;
+                            a[(b * d + j, (b - 1) * d + i)] = w;
+                        }
+                    }
+                }
+            }
+            for i in 0..n {
+                a[(i, i)] += 4.0 * d as f64;
+            }
+            // Upper CSC of the block pattern.
+            let mut col_ptr = vec![0];
+            let mut values = Vec::new();
+            for b in 0..blocks {
+                for c in 0..d {
+                    let first = if b > 0 { (b - 1) * d } else { 0 };
+                    for r in first..=b * d + c {
+                        values.push(a[(r, b * d + c)]);
+                    }
+                    col_ptr.push(values.len());
+                }
+            }
+            let mut bt = BlockTridiagonal::new(d, (0..blocks).map(|b| b > 0).collect());
+            assert!(bt.factor(&col_ptr, &values, 0.0, 0.0));
+            let mut out = vec![0.0; n];
+            bt.inverse_diagonal(&mut out);
+            let inv = a.clone().try_inverse().unwrap();
+            for i in 0..n {
+                assert!(
+                    (out[i] - inv[(i, i)]).abs() < 1e-12 * inv[(i, i)].abs().max(1.0),
+                    "d {d} i {i}: {} vs {}",
+                    out[i],
+                    inv[(i, i)]
+                );
+            }
+        }
     }
 }

@@ -45,11 +45,12 @@ pub mod initial;
 mod lagrangian;
 pub mod linearize;
 pub mod normal;
+mod one_sided;
 pub mod problem;
 mod qp;
 mod qp_pattern;
 pub mod sqp;
 
 pub use clamp_api::GaussMarkovPrior;
-pub use gauss_newton::{Acceleration, GaussNewton, GaussNewtonParams};
+pub use gauss_newton::{Acceleration, Damping, GaussNewton, GaussNewtonParams};
 pub use sqp::{ClarabelSqp, SqpParams};

@@ -18,6 +18,12 @@ pub struct Linearization {
     /// model), and then its rows with a nonzero residual at the last evaluation.
     sparse: Vec<bool>,
     active: Vec<Vec<usize>>,
+    /// Per factor: the whitened arguments `W a(x)` of its hinge rows, kept for the
+    /// factors marked by [`Self::want_arguments`] that give them
+    /// ([`clamp_api::Factor::hinge_arguments`]); their Jacobians then hold every row's
+    /// (nonzero also where the hinge is off).
+    arguments: Vec<Option<Vec<f64>>>,
+    wanted: Vec<bool>,
 }
 
 impl Linearization {
@@ -43,7 +49,30 @@ impl Linearization {
             constant: vec![false; graph.factors.len()],
             sparse,
             active: graph.factors.iter().map(|_| Vec::new()).collect(),
+            arguments: graph.factors.iter().map(|_| None).collect(),
+            wanted: vec![false; graph.factors.len()],
         }
+    }
+
+    /// Keep the hinge arguments of factor `k` from its next evaluation with Jacobians
+    /// on (a hinge whose noise is row-wise; others are ignored). Returns whether it is
+    /// newly marked.
+    pub fn want_arguments(&mut self, k: usize) -> bool {
+        let new = self.sparse[k] && !self.wanted[k];
+        self.wanted[k] |= self.sparse[k];
+        new
+    }
+
+    /// Keep no hinge arguments any more.
+    pub fn forget_arguments(&mut self) {
+        self.wanted.iter_mut().for_each(|w| *w = false);
+        self.arguments.iter_mut().for_each(|a| *a = None);
+    }
+
+    /// The whitened hinge arguments of factor `k` at the last evaluation with
+    /// Jacobians, when kept ([`Self::want_arguments`]).
+    pub fn arguments(&self, k: usize) -> Option<&[f64]> {
+        self.arguments[k].as_deref()
     }
 
     /// The rows of factor `k` that can be nonzero at the last evaluation, when the
@@ -72,7 +101,22 @@ impl Linearization {
             if with_jacobians && !self.constant[k] {
                 self.constant[k] = f.is_linear();
                 let j = &mut self.jacobians[k];
-                f.evaluate(states, r, Some(j));
+                let argued = self.wanted[k] && {
+                    let a = self.arguments[k].get_or_insert_with(|| vec![0.0; r.len()]);
+                    let given = f.hinge_arguments(states, a, j);
+                    if given {
+                        r.iter_mut()
+                            .zip(a.iter())
+                            .for_each(|(ri, ai)| *ri = ai.max(0.0));
+                    } else {
+                        self.wanted[k] = false;
+                        self.arguments[k] = None;
+                    }
+                    given
+                };
+                if !argued {
+                    f.evaluate(states, r, Some(j));
+                }
                 if self.sparse[k] {
                     // Whiten only the rows that can be nonzero (the noise is row-wise).
                     let active = &mut self.active[k];
@@ -83,10 +127,21 @@ impl Linearization {
                         NoiseModel::Diagonal { sigmas } => 1.0 / sigmas[i],
                         NoiseModel::Gaussian { .. } => unreachable!("not row-wise"),
                     };
-                    for &i in active.iter() {
-                        let w = scale(i);
-                        for jk in j.iter_mut() {
-                            jk.row_mut(i).iter_mut().for_each(|v| *v *= w);
+                    if let Some(a) = self.arguments[k].as_mut().filter(|_| argued) {
+                        // Every row has its argument's gradient.
+                        for (i, ai) in a.iter_mut().enumerate() {
+                            let w = scale(i);
+                            *ai *= w;
+                            for jk in j.iter_mut() {
+                                jk.row_mut(i).iter_mut().for_each(|v| *v *= w);
+                            }
+                        }
+                    } else {
+                        for &i in active.iter() {
+                            let w = scale(i);
+                            for jk in j.iter_mut() {
+                                jk.row_mut(i).iter_mut().for_each(|v| *v *= w);
+                            }
                         }
                     }
                 } else {

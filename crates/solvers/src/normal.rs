@@ -53,6 +53,9 @@ pub struct NormalEquations {
     /// The undamped diagonal while [`Self::factor`] runs.
     saved_diagonal: Vec<f64>,
     cholesky: Cholesky,
+    /// The damping metric `D` of `λ D` when set ([`Self::set_damping_metric`]);
+    /// `None`: Marquardt's `max(diag JᵀJ, floor)`.
+    metric: Option<Vec<f64>>,
 }
 
 /// The factorisation: a block-tridiagonal kernel when every factor touches at most two
@@ -186,6 +189,7 @@ impl NormalEquations {
             values: vec![0.0; nnz],
             gradient: vec![0.0; n],
             saved_diagonal: vec![0.0; n],
+            metric: None,
         })
     }
 
@@ -222,16 +226,61 @@ impl NormalEquations {
     /// The model decrease `−gᵀs − ½ sᵀ JᵀJ s` of the Gauss-Newton model at the last
     /// assembly for any step `s`.
     pub fn model_decrease(&self, step: &[f64]) -> f64 {
+        -self.directional_derivative(step) - 0.5 * self.quadratic_form(step, 0.0, 0.0)
+    }
+
+    /// `vᵀ (JᵀJ + λ D) v` of the last assembly, `D` the damping metric of
+    /// [`Self::factor`].
+    pub fn quadratic_form(&self, v: &[f64], lambda: f64, floor: f64) -> f64 {
         let (col_ptr, row_idx) = (self.pattern.col_ptr(), self.pattern.row_idx());
         let mut quad = 0.0;
-        for (j, &sj) in step.iter().enumerate() {
+        for (j, &vj) in v.iter().enumerate() {
             let range = col_ptr[j]..col_ptr[j + 1];
             for (&i, &h) in row_idx[range.clone()].iter().zip(&self.values[range]) {
-                let v = h * step[i] * sj;
-                quad += if i == j { v } else { 2.0 * v };
+                let x = h * v[i] * vj;
+                quad += if i == j { x } else { 2.0 * x };
             }
         }
-        -self.directional_derivative(step) - 0.5 * quad
+        if lambda > 0.0 {
+            quad += lambda * self.damped_norm(v, floor);
+        }
+        quad
+    }
+
+    /// `vᵀ D v` with the damping metric `D` of [`Self::factor`].
+    fn damped_norm(&self, v: &[f64], floor: f64) -> f64 {
+        match &self.metric {
+            Some(metric) => metric.iter().zip(v).map(|(m, x)| m * x * x).sum(),
+            None => self
+                .diag_slots
+                .iter()
+                .zip(v)
+                .map(|(&k, x)| self.values[k].max(floor) * x * x)
+                .sum(),
+        }
+    }
+
+    /// Damp with `λ · metric` from now on instead of Marquardt's diagonal (`None`:
+    /// back to Marquardt). `metric` holds one positive entry per unknown.
+    pub(crate) fn set_damping_metric(&mut self, metric: Option<Vec<f64>>) {
+        self.metric = metric;
+    }
+
+    /// The diagonal of `(JᵀJ)⁻¹` of the affine factors alone (from the first assembly
+    /// on), when the matrix is block tridiagonal and positive definite: the marginal
+    /// variances of the unknowns under the prior and the quadratic events. The next
+    /// [`Self::factor`] replaces the factorisation it leaves.
+    pub(crate) fn affine_variances(&mut self) -> Option<Vec<f64>> {
+        let base = self.base.as_ref()?;
+        let Cholesky::Banded(bt) = &mut self.cholesky else {
+            return None;
+        };
+        if !bt.factor(self.pattern.col_ptr(), base, 0.0, 0.0) {
+            return None;
+        }
+        let mut out = vec![0.0; self.n];
+        bt.inverse_diagonal(&mut out);
+        out.iter().all(|v| v.is_finite() && *v > 0.0).then_some(out)
     }
 
     /// Slots of the diagonal entries in [`Self::hessian_values`], one per unknown.
@@ -273,6 +322,18 @@ impl NormalEquations {
     /// affine factors' blocks are taken from the first call (their Jacobians are
     /// constant); their gradients, like everything else, from `lin`.
     pub fn assemble(&mut self, graph: &FactorGraph, lin: &Linearization) {
+        self.assemble_model(graph, lin, None);
+    }
+
+    /// [`Self::assemble`] with a piece of the hinges' one-sided model: for every factor
+    /// `k` with `rows[k]` set, those rows of its arguments ([`Linearization::arguments`])
+    /// instead of its active rows.
+    pub(crate) fn assemble_model(
+        &mut self,
+        graph: &FactorGraph,
+        lin: &Linearization,
+        rows: Option<&[Option<Vec<usize>>]>,
+    ) {
         let d = self.d;
         if self.base.is_none() {
             let mut base = vec![0.0; self.values.len()];
@@ -296,6 +357,14 @@ impl NormalEquations {
             let jac = &lin.jacobians[k];
             let blocks = &self.blocks[self.block_range[k].clone()];
             let col_ptr = self.pattern.col_ptr();
+            let piece = rows.and_then(|r| r[k].as_deref()).zip(lin.arguments(k));
+            if let Some((rows, arguments)) = piece {
+                if !rows.is_empty() {
+                    Self::add_blocks(blocks, col_ptr, jac, Some(rows), d, &mut self.values);
+                }
+                Self::add_gradient(f.keys(), jac, arguments, Some(rows), d, &mut self.gradient);
+                continue;
+            }
             if let Some(rows) = lin.active_rows(k) {
                 // Only the active rows of a hinge (the others are zero).
                 if !rows.is_empty() {
@@ -368,9 +437,28 @@ impl NormalEquations {
         }
     }
 
-    /// Factor `JᵀJ + λ · diag(max(JᵀJ_ii, floor))` (Marquardt damping; `λ = 0`: plain
+    /// Factor `JᵀJ + λ D`, `D` the damping metric when one is set
+    /// ([`Self::set_damping_metric`]), else `diag(max(JᵀJ_ii, floor))`
+    /// (Marquardt damping; `λ = 0`: plain
     /// Gauss-Newton). Returns `false` when it is not numerically positive definite.
     pub fn factor(&mut self, lambda: f64, floor: f64) -> bool {
+        let metric = if lambda > 0.0 {
+            self.metric.take()
+        } else {
+            None
+        };
+        if let Some(metric) = metric {
+            // λ D on the diagonal, undone afterwards.
+            for (&k, m) in self.diag_slots.iter().zip(&metric) {
+                self.values[k] += lambda * m;
+            }
+            let ok = self.factor(0.0, floor);
+            for (&k, m) in self.diag_slots.iter().zip(&metric) {
+                self.values[k] -= lambda * m;
+            }
+            self.metric = Some(metric);
+            return ok;
+        }
         let (symbolic, l_values, mem) = match &mut self.cholesky {
             Cholesky::Banded(bt) => {
                 return bt.factor(self.pattern.col_ptr(), &self.values, lambda, floor)
@@ -413,12 +501,8 @@ impl NormalEquations {
     /// damping `λ` and diagonal floor `floor` predicts: `½ (−gᵀΔ + λ ΔᵀDΔ)`.
     pub fn predicted_decrease(&self, step: &[f64], lambda: f64, floor: f64) -> f64 {
         let g_step: f64 = self.gradient.iter().zip(step).map(|(g, s)| g * s).sum();
-        let damped: f64 = if lambda > 0.0 {
-            self.diag_slots
-                .iter()
-                .zip(step)
-                .map(|(&k, s)| self.values[k].max(floor) * s * s)
-                .sum()
+        let damped = if lambda > 0.0 {
+            self.damped_norm(step, floor)
         } else {
             0.0
         };

@@ -114,6 +114,18 @@ fn collision_hinge_at_states_and_between() {
                 }
                 check_residual(f, &x);
                 check(f, &x, &|xs, r, j| f.clearance(xs, r, j));
+                check(f, &x, &|xs, r, j| {
+                    let mut scratch = vec![DMatrix::zeros(f.dim(), xs.nrows()); f.keys().len()];
+                    assert!(f.hinge_arguments(xs, r, j.unwrap_or(&mut scratch)));
+                });
+                // The hinge is the positive part of its argument.
+                let (mut h, mut a) = (vec![0.0; f.dim()], vec![0.0; f.dim()]);
+                let mut jac = vec![DMatrix::zeros(f.dim(), 2 * d); f.keys().len()];
+                f.evaluate(&x, &mut h, None);
+                f.hinge_arguments(&x, &mut a, &mut jac);
+                for (hi, ai) in h.iter().zip(&a) {
+                    assert!((hi - ai.max(0.0)).abs() < 1e-12, "{h:?} {a:?}");
+                }
                 checked[k] += 1;
             }
         }

@@ -47,6 +47,22 @@ fn gauss_newton_from_zero_reaches_the_conditional_mean() {
 }
 
 #[test]
+fn gauss_newton_damped_by_the_prior_variances_reaches_the_conditional_mean() {
+    let g = linear_graph();
+    let reference = dense_minimiser(&g);
+    let zero = DMatrix::zeros(g.state_dim, g.num_states);
+    for word in [
+        "gauss-newton:damping=variance",
+        "gauss-newton:damping=variance,hinge_retry=true",
+    ] {
+        let s = solver(word).solve(&g, &zero).unwrap();
+        assert!(s.report.converged, "{word}: {:?}", s.report);
+        assert_close(&s.states, &reference, 1e-8, word);
+        assert!(s.report.cost.windows(2).all(|w| w[1] <= w[0]), "{word}");
+    }
+}
+
+#[test]
 fn sqp_with_soft_endpoints_reaches_the_conditional_mean() {
     let g = linear_graph();
     let reference = dense_minimiser(&g);

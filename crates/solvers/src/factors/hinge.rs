@@ -291,6 +291,19 @@ impl Factor for HingeFactor {
         true
     }
 
+    fn hinge_arguments(
+        &self,
+        states: &DMatrix<f64>,
+        values: &mut [f64],
+        jacobians: &mut [DMatrix<f64>],
+    ) -> bool {
+        // a = ε − g, ∂a/∂x = −∂g/∂x.
+        self.clearances(states, values, Some(jacobians));
+        values.iter_mut().for_each(|v| *v = self.epsilon - *v);
+        jacobians.iter_mut().for_each(|j| j.neg_mut());
+        true
+    }
+
     fn evaluate(
         &self,
         states: &DMatrix<f64>,

@@ -90,14 +90,13 @@ impl Factor for LinearFactor {
         for (r, b) in residual.iter_mut().zip(self.b.iter()) {
             *r = -b;
         }
-        for (a, &key) in self.a.iter().zip(&self.keys) {
+        let m = residual.len();
+        for (a, &key) in self.a.iter().zip(&self.keys).filter(|_| m > 0) {
             let x = states.column(key);
-            for j in 0..a.ncols() {
-                let xj = x[j];
+            // Column by column (A is column-major): one axpy per state entry.
+            for (col, &xj) in a.as_slice().chunks_exact(m).zip(x.iter()) {
                 if xj != 0.0 {
-                    for (i, r) in residual.iter_mut().enumerate() {
-                        *r += a[(i, j)] * xj;
-                    }
+                    residual.iter_mut().zip(col).for_each(|(r, v)| *r += v * xj);
                 }
             }
         }
