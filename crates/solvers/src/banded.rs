@@ -378,66 +378,22 @@ mod tests {
         let mut bt = BlockTridiagonal::new(d, coupled.to_vec());
         assert!(!bt.factor(&col_ptr, &values, 0.0, 0.0));
     }
-}
-
-#[cfg(test)]
-mod inverse_tests {
-    use super::*;
 
     #[test]
-    fn inverse_diagonal_matches_dense() {
+    fn inverse_diagonal_matches_a_dense_inverse() {
         for d in [2usize, 3, 6] {
-            let blocks = 5;
-            let n = d * blocks;
-            // A random SPD block-tridiagonal matrix.
-            let mut seed = 7u64;
-            let mut rnd = || {
-                seed = seed
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                ((seed >> 33) as f64) / (1u64 << 31) as f64 - 0.5
-            };
-            let mut a = nalgebra::DMatrix::<f64>::zeros(n, n);
-            for b in 0..blocks {
-                for i in 0..d {
-                    for j in 0..d {
-                        let v = rnd();
-                        a[(b * d + i, b * d + j)] += v;
-                        a[(b * d + j, b * d + i)] += v;
-                        if b > 0 {
-                            let w = rnd();
-                            a[((b - 1) * d + i, b * d + j)] = w;
-                            a[(b * d + j, (b - 1) * d + i)] = w;
-                        }
-                    }
-                }
-            }
-            for i in 0..n {
-                a[(i, i)] += 4.0 * d as f64;
-            }
-            // Upper CSC of the block pattern.
-            let mut col_ptr = vec![0];
-            let mut values = Vec::new();
-            for b in 0..blocks {
-                for c in 0..d {
-                    let first = if b > 0 { (b - 1) * d } else { 0 };
-                    for r in first..=b * d + c {
-                        values.push(a[(r, b * d + c)]);
-                    }
-                    col_ptr.push(values.len());
-                }
-            }
-            let mut bt = BlockTridiagonal::new(d, (0..blocks).map(|b| b > 0).collect());
+            let coupled = [false, true, false, true, true];
+            let (a, col_ptr, values) = example(d, &coupled);
+            let mut bt = BlockTridiagonal::new(d, coupled.to_vec());
             assert!(bt.factor(&col_ptr, &values, 0.0, 0.0));
-            let mut out = vec![0.0; n];
+            let mut out = vec![0.0; a.nrows()];
             bt.inverse_diagonal(&mut out);
             let inv = a.clone().try_inverse().unwrap();
-            for i in 0..n {
+            for (i, v) in out.iter().enumerate() {
+                let want = inv[(i, i)];
                 assert!(
-                    (out[i] - inv[(i, i)]).abs() < 1e-12 * inv[(i, i)].abs().max(1.0),
-                    "d {d} i {i}: {} vs {}",
-                    out[i],
-                    inv[(i, i)]
+                    (v - want).abs() <= 1e-12 * want.abs().max(1.0),
+                    "d {d}, {i}: {v} vs {want}"
                 );
             }
         }

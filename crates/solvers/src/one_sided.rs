@@ -192,6 +192,8 @@ impl OneSided {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::rngs::StdRng;
+    use rand::{Rng, SeedableRng};
 
     /// The damped one-sided model along the segment, up to a constant:
     /// `κ(½t² − t) + Σ [½ max(0, c + t e)² − on · ½ (c + t e)²]`.
@@ -208,13 +210,8 @@ mod tests {
 
     #[test]
     fn search_finds_the_minimum_along_the_segment() {
-        let mut seed = 3u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 33) as f64) / (1u64 << 31) as f64 - 0.5
-        };
+        let mut rng = StdRng::seed_from_u64(3);
+        let mut rnd = || rng.random_range(-0.5..0.5);
         for case in 0..200 {
             let rows = 1 + case % 7;
             let current: Vec<f64> = (0..rows).map(|_| 2.0 * rnd()).collect();
