@@ -250,9 +250,9 @@ struct OneSidedStep {
 }
 
 impl OneSidedStep {
-    fn new(graph: &FactorGraph, n: usize) -> Self {
+    fn new(n: usize) -> Self {
         OneSidedStep {
-            model: OneSided::new(graph),
+            model: OneSided::new(),
             gradient: vec![0.0; n],
             current: vec![0.0; n],
             direction: vec![0.0; n],
@@ -290,8 +290,8 @@ impl OneSidedStep {
             if m.advance(t) == 0 || pass == MAX_PIECES {
                 break;
             }
-            m.switch();
-            ne.assemble_model(graph, lin, Some(m.rows()));
+            // Only the rows that switch change the assembly.
+            m.switch(|k, on, off| ne.switch_rows(graph, lin, k, on, off));
             self.moved = true;
             if let Some(t) = factor_damped(ne, lambda, nu) {
                 return Err(t);
@@ -338,7 +338,7 @@ impl MapSolver for GaussNewton {
             .acceleration
             .applies_to(graph)
             .then(|| GeodesicAcceleration::new(graph));
-        let mut one_sided = p.hinge_retry.then(|| OneSidedStep::new(graph, ne.size()));
+        let mut one_sided = p.hinge_retry.then(|| OneSidedStep::new(ne.size()));
         let mut new_rows = vec![false; graph.factors.len()];
         // Whether the system holds the assembly at the iterate already, and whether its
         // factorisation and `step` still hold the last Gauss-Newton step.
@@ -378,7 +378,7 @@ impl MapSolver for GaussNewton {
             }
             assembled = false;
             if let Some(o) = one_sided.as_mut() {
-                o.model.reset(&lin);
+                o.model.reset(graph, &lin);
                 o.moved = false;
             }
             loop {
@@ -392,7 +392,7 @@ impl MapSolver for GaussNewton {
                         ne.assemble(graph, &lin);
                         o.moved = false;
                     }
-                    o.model.reset(&lin);
+                    o.model.reset(graph, &lin);
                 }
                 if !std::mem::take(&mut reuse_step) {
                     if let Some(t) = factor_damped(&mut ne, &mut lambda, &mut nu) {

@@ -288,14 +288,15 @@ impl NormalEquations {
         &self.diag_slots
     }
 
-    /// Add factor `k`'s blocks `Jₐᵀ J_b` into `values`, over all its rows or only
-    /// `rows`.
+    /// Add factor `k`'s blocks `Jₐᵀ J_b`, times `scale`, into `values`, over all its
+    /// rows or only `rows`.
     fn add_blocks(
         blocks: &[BlockSlots],
         col_ptr: &[usize],
         jac: &[nalgebra::DMatrix<f64>],
         rows: Option<&[usize]>,
         d: usize,
+        scale: f64,
         values: &mut [f64],
     ) {
         for b in blocks {
@@ -309,11 +310,46 @@ impl NormalEquations {
                 let out = &mut values[start..start + len];
                 for (rr, v) in out.iter_mut().enumerate() {
                     let ca = &ja[rr * m..(rr + 1) * m];
-                    *v += match rows {
-                        None => ca.iter().zip(cb).map(|(x, y)| x * y).sum::<f64>(),
-                        Some(rows) => rows.iter().map(|&i| ca[i] * cb[i]).sum::<f64>(),
-                    };
+                    *v += scale
+                        * match rows {
+                            None => ca.iter().zip(cb).map(|(x, y)| x * y).sum::<f64>(),
+                            Some(rows) => rows.iter().map(|&i| ca[i] * cb[i]).sum::<f64>(),
+                        };
                 }
+            }
+        }
+    }
+
+    /// Move the assembly from one piece of the hinges' one-sided model to the next for
+    /// factor `k`: add the rows `on` of its arguments ([`Linearization::arguments`]) and
+    /// take out the rows `off`.
+    pub(crate) fn switch_rows(
+        &mut self,
+        graph: &FactorGraph,
+        lin: &Linearization,
+        k: usize,
+        on: &[usize],
+        off: &[usize],
+    ) {
+        let Some(arguments) = lin.arguments(k) else {
+            return;
+        };
+        let (d, jac) = (self.d, &lin.jacobians[k]);
+        let blocks = &self.blocks[self.block_range[k].clone()];
+        let col_ptr = self.pattern.col_ptr();
+        let keys = graph.factors[k].keys();
+        for (rows, scale) in [(on, 1.0), (off, -1.0)] {
+            if !rows.is_empty() {
+                Self::add_blocks(blocks, col_ptr, jac, Some(rows), d, scale, &mut self.values);
+                Self::add_gradient(
+                    keys,
+                    jac,
+                    arguments,
+                    Some(rows),
+                    d,
+                    scale,
+                    &mut self.gradient,
+                );
             }
         }
     }
@@ -322,18 +358,6 @@ impl NormalEquations {
     /// affine factors' blocks are taken from the first call (their Jacobians are
     /// constant); their gradients, like everything else, from `lin`.
     pub fn assemble(&mut self, graph: &FactorGraph, lin: &Linearization) {
-        self.assemble_model(graph, lin, None);
-    }
-
-    /// [`Self::assemble`] with a piece of the hinges' one-sided model: for every factor
-    /// `k` with `rows[k]` set, those rows of its arguments ([`Linearization::arguments`])
-    /// instead of its active rows.
-    pub(crate) fn assemble_model(
-        &mut self,
-        graph: &FactorGraph,
-        lin: &Linearization,
-        rows: Option<&[Option<Vec<usize>>]>,
-    ) {
         let d = self.d;
         if self.base.is_none() {
             let mut base = vec![0.0; self.values.len()];
@@ -341,7 +365,7 @@ impl NormalEquations {
                 if self.mask[k] && self.linear[k] {
                     let blocks = &self.blocks[self.block_range[k].clone()];
                     let col_ptr = self.pattern.col_ptr();
-                    Self::add_blocks(blocks, col_ptr, &lin.jacobians[k], None, d, &mut base);
+                    Self::add_blocks(blocks, col_ptr, &lin.jacobians[k], None, d, 1.0, &mut base);
                 }
             }
             self.base = Some(base);
@@ -357,24 +381,16 @@ impl NormalEquations {
             let jac = &lin.jacobians[k];
             let blocks = &self.blocks[self.block_range[k].clone()];
             let col_ptr = self.pattern.col_ptr();
-            let piece = rows.and_then(|r| r[k].as_deref()).zip(lin.arguments(k));
-            if let Some((rows, arguments)) = piece {
-                if !rows.is_empty() {
-                    Self::add_blocks(blocks, col_ptr, jac, Some(rows), d, &mut self.values);
-                }
-                Self::add_gradient(f.keys(), jac, arguments, Some(rows), d, &mut self.gradient);
-                continue;
-            }
             if let Some(rows) = lin.active_rows(k) {
                 // Only the active rows of a hinge (the others are zero).
                 if !rows.is_empty() {
-                    Self::add_blocks(blocks, col_ptr, jac, Some(rows), d, &mut self.values);
+                    Self::add_blocks(blocks, col_ptr, jac, Some(rows), d, 1.0, &mut self.values);
                 }
             } else if !self.linear[k]
                 && (lin.residuals[k].iter().any(|v| *v != 0.0)
                     || jac.iter().any(|j| j.iter().any(|v| *v != 0.0)))
             {
-                Self::add_blocks(blocks, col_ptr, jac, None, d, &mut self.values);
+                Self::add_blocks(blocks, col_ptr, jac, None, d, 1.0, &mut self.values);
             }
             Self::add_gradient(
                 f.keys(),
@@ -382,6 +398,7 @@ impl NormalEquations {
                 &lin.residuals[k],
                 lin.active_rows(k),
                 d,
+                1.0,
                 &mut self.gradient,
             );
         }
@@ -395,6 +412,7 @@ impl NormalEquations {
         r: &[f64],
         rows: Option<&[usize]>,
         d: usize,
+        scale: f64,
         out: &mut [f64],
     ) {
         let nothing = match rows {
@@ -410,10 +428,11 @@ impl NormalEquations {
             let g = &mut out[key * d..(key + 1) * d];
             for (c, gc) in g.iter_mut().enumerate() {
                 let col = &j[c * m..(c + 1) * m];
-                *gc += match rows {
-                    Some(rows) => rows.iter().map(|&i| col[i] * r[i]).sum::<f64>(),
-                    None => col.iter().zip(r).map(|(a, b)| a * b).sum::<f64>(),
-                };
+                *gc += scale
+                    * match rows {
+                        Some(rows) => rows.iter().map(|&i| col[i] * r[i]).sum::<f64>(),
+                        None => col.iter().zip(r).map(|(a, b)| a * b).sum::<f64>(),
+                    };
             }
         }
     }
@@ -432,7 +451,7 @@ impl NormalEquations {
         for (k, f) in graph.factors.iter().enumerate() {
             if self.mask[k] {
                 let rows = lin.active_rows(k);
-                Self::add_gradient(f.keys(), &lin.jacobians[k], &v[k], rows, self.d, out);
+                Self::add_gradient(f.keys(), &lin.jacobians[k], &v[k], rows, self.d, 1.0, out);
             }
         }
     }

@@ -30,16 +30,13 @@ struct Entry {
 /// linearisation keeps.
 pub(crate) struct OneSided {
     entries: Vec<Entry>,
-    /// Per graph factor: the rows on in the piece in use (`None`: not modelled here).
-    rows: Vec<Option<Vec<usize>>>,
 }
 
 impl OneSided {
-    /// An empty model for `graph`.
-    pub(crate) fn new(graph: &FactorGraph) -> Self {
+    /// An empty model.
+    pub(crate) fn new() -> Self {
         OneSided {
             entries: Vec::new(),
-            rows: graph.factors.iter().map(|_| None).collect(),
         }
     }
 
@@ -48,29 +45,21 @@ impl OneSided {
         self.entries.is_empty()
     }
 
-    /// Start at the point of `lin` with `Δc = 0`, modelling every factor whose
-    /// arguments `lin` keeps; the rows on are those whose hinge is on there, so the
+    /// Start at the point of `lin` with `Δc = 0`, modelling every factor of `graph`
+    /// whose arguments `lin` keeps; the rows on are those whose hinge is on there, so the
     /// first piece is Gauss-Newton's model.
-    pub(crate) fn reset(&mut self, lin: &Linearization) {
+    pub(crate) fn reset(&mut self, graph: &FactorGraph, lin: &Linearization) {
         self.entries.clear();
-        for (k, rows) in self.rows.iter_mut().enumerate() {
-            *rows = lin.arguments(k).map(|a| {
-                let on: Vec<bool> = a.iter().map(|&v| v > 0.0).collect();
-                let rows = (0..a.len()).filter(|&i| on[i]).collect();
+        for k in 0..graph.factors.len() {
+            if let Some(a) = lin.arguments(k) {
                 self.entries.push(Entry {
                     factor: k,
-                    on,
+                    on: a.iter().map(|&v| v > 0.0).collect(),
                     current: a.to_vec(),
                     target: a.to_vec(),
                 });
-                rows
-            });
+            }
         }
-    }
-
-    /// The rows on in the piece in use, per graph factor (`None`: not modelled).
-    pub(crate) fn rows(&self) -> &[Option<Vec<usize>>] {
-        &self.rows
     }
 
     /// The moved arguments `a + JΔ̂` at the piece's minimiser `step` (`D (N+1)`,
@@ -159,16 +148,28 @@ impl OneSided {
         switched
     }
 
-    /// Switch to the piece on which `Δc` lies.
-    pub(crate) fn switch(&mut self) {
+    /// Switch to the piece on which `Δc` lies, telling `apply` for every modelled
+    /// factor the rows that switch on and off (the assembly's update).
+    pub(crate) fn switch(&mut self, mut apply: impl FnMut(usize, &[usize], &[usize])) {
+        let (mut on, mut off) = (Vec::new(), Vec::new());
         for e in &mut self.entries {
-            e.on.iter_mut()
-                .zip(&e.current)
-                .for_each(|(o, v)| *o = *v > 0.0);
-            if let Some(rows) = &mut self.rows[e.factor] {
-                rows.clear();
-                rows.extend((0..e.on.len()).filter(|&i| e.on[i]));
+            on.clear();
+            off.clear();
+            for (i, (o, v)) in e.on.iter_mut().zip(&e.current).enumerate() {
+                let now = *v > 0.0;
+                if now != *o {
+                    if now {
+                        on.push(i)
+                    } else {
+                        off.push(i)
+                    };
+                    *o = now;
+                }
             }
+            if on.is_empty() && off.is_empty() {
+                continue;
+            }
+            apply(e.factor, &on, &off);
         }
     }
 
@@ -223,7 +224,6 @@ mod tests {
                     current,
                     target,
                 }],
-                rows: vec![None],
             };
             // κ = dᵀ(JᵀJ + λD)d holds the on rows' (J d)² and more: the model is convex.
             let e = &m.entries[0];
