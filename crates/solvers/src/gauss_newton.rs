@@ -486,8 +486,8 @@ impl MapSolver for GaussNewton {
                     // shrinks the step by far more than needed.
                     iterations += 1;
                     let slope = slope(&one_sided, &ne, &step);
-                    // ΔᵀJᵀJΔ, from the model's decrease −gᵀΔ − ½ ΔᵀJᵀJΔ.
-                    let quad = 2.0 * (-slope - ne.model_decrease(&step));
+                    // ΔᵀJᵀJΔ of the assembled model.
+                    let quad = ne.quadratic_form(&step, 0.0, 0.0);
                     let curv = trial_cost - cost - slope;
                     let alpha = if trial_cost.is_finite() && curv > 0.0 {
                         (-slope / (2.0 * curv)).clamp(MIN_BACKTRACK, MAX_BACKTRACK)

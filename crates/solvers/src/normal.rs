@@ -467,13 +467,20 @@ impl NormalEquations {
             None
         };
         if let Some(metric) = metric {
-            // λ D on the diagonal, undone afterwards.
-            for (&k, m) in self.diag_slots.iter().zip(&metric) {
+            // λ D on the diagonal, restored exactly afterwards (the undamped factorisation
+            // below does not use the saved diagonal).
+            for ((saved, &k), m) in self
+                .saved_diagonal
+                .iter_mut()
+                .zip(&self.diag_slots)
+                .zip(&metric)
+            {
+                *saved = self.values[k];
                 self.values[k] += lambda * m;
             }
             let ok = self.factor(0.0, floor);
-            for (&k, m) in self.diag_slots.iter().zip(&metric) {
-                self.values[k] -= lambda * m;
+            for (saved, &k) in self.saved_diagonal.iter().zip(&self.diag_slots) {
+                self.values[k] = *saved;
             }
             self.metric = Some(metric);
             return ok;
