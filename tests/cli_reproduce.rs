@@ -129,6 +129,37 @@ fn reproduces_around_an_obstacle_and_reports() {
 }
 
 #[test]
+fn a_coarse_stage_is_reported_when_asked_for() {
+    // N = 30 is below `auto`'s threshold: no stage; stride 10 keeps 4 states.
+    for (coarse, states) in [("auto", None), ("off", None), ("10", Some(4))] {
+        let f = files();
+        let out = run(
+            &f,
+            &[
+                "--start", "0,0,0", "--goal", "1,0,0", "--event", HINGE, "--coarse", coarse,
+            ],
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{coarse}: {err}");
+        let r = report(&f.report);
+        let stage = &r["solve"]["coarse"];
+        match states {
+            None => assert!(stage.is_null(), "{coarse}: {r}"),
+            Some(n) => {
+                assert_eq!(stage["stride"], 10, "{r}");
+                assert_eq!(stage["states"], n, "{r}");
+                assert_eq!(stage["report"]["converged"], true, "{r}");
+                assert!(err.contains("coarse stage"), "{err}");
+            }
+        }
+        assert!(
+            r["clearance"]["min"].as_f64().unwrap() > 0.0,
+            "{coarse}: {r}"
+        );
+    }
+}
+
+#[test]
 fn events_from_a_toml_file() {
     let f = files();
     let ev = f.traj.with_file_name("events.toml");
@@ -188,6 +219,8 @@ fn bad_input_exits_2_naming_the_flag_and_writes_nothing() {
         (&["--solver", "newton"], "no solver named `newton`"),
         (&["--repeat", "0"], "--repeat"),
         (&["--radius", "-0.1"], "--radius"),
+        (&["--coarse", "0"], "--coarse"),
+        (&["--coarse", "fine"], "expected `off`, `auto` or a stride"),
     ];
     for (extra, needle) in cases {
         let f = files();

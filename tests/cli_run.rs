@@ -177,6 +177,17 @@ fn bad_experiments_exit_2_before_any_work() {
         &["variant[2].solvers", "accepted: name, preprocess"],
     );
     refused(
+        &SMALL.replace(
+            "solver = \"gauss-newton\"",
+            "solver = \"gauss-newton\"\ncoarse = 0",
+        ),
+        &["coarse", "expected `off`, `auto` or a stride"],
+    );
+    refused(
+        &SMALL.replace("weight = \"uniform\"", "weight = \"uniform\"\ncoarse = 2.5"),
+        &["variant[2].coarse", "expected \"auto\""],
+    );
+    refused(
         &SMALL.replace("steps = 30", "steps = 30\nalign = \"dtv\""),
         &["preprocess"],
     );
@@ -225,7 +236,12 @@ fn a_scene_that_does_not_parse_is_named() {
 #[test]
 fn the_resolved_config_reruns_to_the_same_priors() {
     let dir = tempfile::tempdir().unwrap();
-    let exp = write(dir.path(), "small.toml", SMALL);
+    // The second variant turns the coarse stage off; the resolved file says so.
+    let text = SMALL.replace(
+        "weight = \"uniform\"",
+        "weight = \"uniform\"\ncoarse = \"off\"",
+    );
+    let exp = write(dir.path(), "small.toml", &text);
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
     assert_eq!(
         clamp(&["run", &exp, "--out", a.to_str().unwrap()])
@@ -236,6 +252,10 @@ fn the_resolved_config_reruns_to_the_same_priors() {
     let resolved = std::fs::read_to_string(a.join("config.toml")).unwrap();
     assert!(
         resolved.contains("variance_floor") && resolved.contains("epsilon = 0.3"),
+        "{resolved}"
+    );
+    assert!(
+        resolved.contains("coarse = \"auto\"") && resolved.contains("coarse = \"off\""),
         "{resolved}"
     );
     let o = clamp(&[

@@ -14,7 +14,7 @@ use clamp::api::{
     Trajectory,
 };
 use clamp::solvers::clearance::obstacle_clearances;
-use clamp::solvers::initial::conditional_mean;
+use clamp::solvers::coarse::{self, Coarsening};
 use clamp::solvers::linearize::cost_by_kind;
 use clamp::solvers::problem::assemble;
 use serde_json::json;
@@ -63,9 +63,15 @@ pub struct Args {
     /// Output report JSON.
     #[arg(long)]
     report: Option<PathBuf>,
-    /// Solve this many times and report the median solve time.
+    /// Solve this many times and report the median solve time (initial guess, coarse
+    /// stage and solve).
     #[arg(long, default_value_t = 1)]
     repeat: usize,
+    /// Solve on a coarser grid first: `auto` (grids of 200 steps and more, to about 100
+    /// intervals), `off`, or a stride `S` (every `S`-th state). The coarse solution,
+    /// interpolated by the prior, starts the fine solve.
+    #[arg(long, default_value = "auto")]
+    coarse: String,
     #[command(flatten)]
     arm: arm::ArmArgs,
 }
@@ -205,14 +211,22 @@ pub fn run(args: Args) -> Result<ExitCode> {
         events.extend(events_from_file(registry, path)?);
     }
     let solver = registry.solver(&PluginSpec::parse_word(&args.solver, "--solver")?)?;
+    let coarsening = Coarsening::parse(&args.coarse, "--coarse", Location::Whole)?;
     let scene = Arc::new(scene);
     let graph = assemble(&prior, scene.clone(), body.clone(), &events)?;
-    let initial = conditional_mean(&graph)?;
 
     let mut seconds = Vec::with_capacity(args.repeat);
     let mut solution: Option<Solution> = None;
     for _ in 0..args.repeat {
-        let s = solver.solve(&graph, &initial)?;
+        let s = coarse::solve(
+            &graph,
+            &prior,
+            scene.clone(),
+            body.clone(),
+            &events,
+            solver.as_ref(),
+            coarsening,
+        )?;
         seconds.push(s.report.seconds);
         solution = Some(s);
     }
@@ -264,8 +278,23 @@ pub fn run(args: Args) -> Result<ExitCode> {
     } else {
         "NOT converged"
     };
+    let stage = r
+        .coarse
+        .as_ref()
+        .map_or(String::new(), |c| match &c.report {
+            Some(cr) => format!(
+                " (after a coarse stage on {} states: {} iterations, {:.3} ms)",
+                c.states,
+                cr.iterations,
+                1e3 * c.seconds
+            ),
+            None => format!(
+                " (coarse stage skipped: {})",
+                c.skipped.as_deref().unwrap_or("")
+            ),
+        });
     eprintln!(
-        "{}: {status} ({:?}) after {} iterations, cost {:.6}, min clearance {}, median solve {:.3} ms; wrote {}",
+        "{}: {status} ({:?}) after {} iterations{stage}, cost {:.6}, min clearance {}, median solve {:.3} ms; wrote {}",
         r.solver,
         r.termination,
         r.iterations,

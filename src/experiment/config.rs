@@ -14,6 +14,7 @@
 //! learner = "batch"
 //! weight = { name = "obstacle-hinge", epsilon = 0.3, sigma = 0.01 }
 //! solver = "gauss-newton"
+//! coarse = "auto"                  # a coarser grid first: auto | off | a stride
 //! events = ["collision-hinge:epsilon=0.05,sigma=0.05"]
 //! [[case]]
 //! name = "displaced"
@@ -29,6 +30,7 @@ use std::path::{Path, PathBuf};
 use crate::api::io::{deny_unknown, parse_toml, read_text, string, table};
 use crate::api::registry::{PluginSpec, Registry};
 use crate::api::{Error, InputKind, Location, Result};
+use crate::solvers::coarse::Coarsening;
 
 /// Keys accepted at the top of an experiment file.
 pub const TOP_KEYS: &[&str] = &[
@@ -38,6 +40,7 @@ pub const TOP_KEYS: &[&str] = &[
     "learner",
     "weight",
     "solver",
+    "coarse",
     "events",
     "body",
     "case",
@@ -51,6 +54,7 @@ pub const VARIANT_KEYS: &[&str] = &[
     "learner",
     "weight",
     "solver",
+    "coarse",
     "events",
     "body",
 ];
@@ -89,6 +93,9 @@ pub struct Choices {
     pub weight: PluginSpec,
     /// The MAP solver.
     pub solver: PluginSpec,
+    /// Whether the solver runs on a coarser grid first (`coarse = "auto"`, the default,
+    /// `"off"`, or a stride).
+    pub coarse: Coarsening,
     /// Events applied in every case (besides each case's start, goal and via-points).
     pub events: Vec<PluginSpec>,
     /// The body: `point` (task space; parameter `radius`, m) or a registered body plugin.

@@ -2,7 +2,6 @@
 //! prior after every update of an incremental learner), and reproduce every case.
 
 use std::sync::Arc;
-use std::time::Instant;
 
 use serde::Serialize;
 
@@ -17,7 +16,8 @@ use crate::api::{
     Trajectory,
 };
 use crate::prior::{preprocess, rollout, Preprocessing};
-use crate::solvers::{initial::conditional_mean, problem::assemble};
+use crate::solvers::coarse;
+use crate::solvers::problem::assemble;
 
 /// Preprocessing options from a `[preprocess]` table.
 pub fn preprocessing(t: &toml::Table, origin: &str) -> Result<Preprocessing> {
@@ -256,12 +256,17 @@ fn reproduce(
     let radius = (0..body.sphere_count())
         .map(|k| body.radius(k))
         .fold(0.0, f64::max);
-    let graph = assemble(prior, pc.scene.clone(), body, &events)?;
+    let graph = assemble(prior, pc.scene.clone(), body.clone(), &events)?;
     let solver = registry.solver(&c.solver)?;
-    let t0 = Instant::now();
-    let initial = conditional_mean(&graph)?;
-    let mut solution = solver.solve(&graph, &initial)?;
-    solution.report.seconds = t0.elapsed().as_secs_f64();
+    let solution = coarse::solve(
+        &graph,
+        prior,
+        pc.scene.clone(),
+        body,
+        &events,
+        solver.as_ref(),
+        c.coarse,
+    )?;
     let cost_by_kind = crate::solvers::linearize::cost_by_kind(&graph, &solution.states);
     let metrics = path_metrics(
         &solution.states,

@@ -6,6 +6,7 @@ use super::config::{Case, DataSource, Experiment};
 use super::pipeline::preprocessing;
 use crate::api::registry::{ParamValue, PluginKind, PluginSpec, Registry};
 use crate::api::Result;
+use crate::solvers::coarse::Coarsening;
 
 fn value(v: &ParamValue) -> toml::Value {
     match v {
@@ -128,6 +129,11 @@ pub fn resolved_toml(exp: &Experiment, registry: &Registry) -> Result<String> {
             "solver".into(),
             plugin(PluginKind::Solver, &c.solver, registry)?,
         );
+        let coarse = match c.coarse {
+            Coarsening::Stride(s) => toml::Value::Integer(s as i64),
+            other => toml::Value::String(other.to_string()),
+        };
+        t.insert("coarse".into(), coarse);
         let events = c
             .events
             .iter()

@@ -1,6 +1,8 @@
 //! Solve-time benches: task space (D = 6), three boxes, a start away from the prior's.
 //! `gauss-newton` at N = 100 and 250, `clarabel-sqp` at N = 100, growth tables for
-//! N = 50..800 (the default solver, and `damping=variance,hinge_retry=true`), and the
+//! N = 50..800 (the default solver from the conditional mean, `damping=variance,
+//! hinge_retry=true` likewise, and the default solver coarse to fine as `clamp
+//! reproduce` runs it: coarse stage, interpolation and fine solve all timed), and the
 //! parts of one Gauss-Newton iteration (factor evaluation and assembly vs numeric
 //! factorisation and solve; the symbolic analysis on its own).
 
@@ -9,8 +11,10 @@ use std::sync::Arc;
 
 use clamp_api::registry::{PluginSpec, Registry};
 use clamp_api::{
-    FactorGraph, GaussMarkovPrior, MapSolver, Obstacle, PointBody, Scene, Shape, Transition,
+    Body, FactorGraph, GaussMarkovPrior, Likelihood, MapSolver, Obstacle, PointBody, Scene, Shape,
+    SignedDistance, Transition,
 };
+use clamp_solvers::coarse::{self, Coarsening};
 use clamp_solvers::initial::conditional_mean;
 use clamp_solvers::linearize::Linearization;
 use clamp_solvers::normal::NormalEquations;
@@ -63,7 +67,18 @@ fn scene() -> Scene {
     ])
 }
 
-fn problem(n: usize) -> (FactorGraph, DMatrix<f64>) {
+/// The growth scene at N = `n`: what `clamp reproduce` assembles, and the graph with its
+/// conditional mean.
+struct Setup {
+    prior: GaussMarkovPrior,
+    sdf: Arc<dyn SignedDistance>,
+    body: Arc<dyn Body>,
+    events: Vec<Box<dyn Likelihood>>,
+    graph: FactorGraph,
+    x0: DMatrix<f64>,
+}
+
+fn setup(n: usize) -> Setup {
     let r = Registry::global().unwrap();
     let ev = |w: &str| {
         r.likelihood(&PluginSpec::parse_word(w, "bench").unwrap())
@@ -74,16 +89,25 @@ fn problem(n: usize) -> (FactorGraph, DMatrix<f64>) {
         ev("goal:position=1;0.05;0"),
         ev("collision-hinge:epsilon=0.05,sigma=0.005,checks_between=1"),
     ];
-    let p = prior(n);
-    let g = clamp_solvers::problem::assemble(
-        &p,
-        Arc::new(scene()),
-        Arc::new(PointBody::new(3, 0.0)),
-        &events,
-    )
-    .unwrap();
-    let x0 = conditional_mean(&g).unwrap();
-    (g, x0)
+    let prior = prior(n);
+    let sdf: Arc<dyn SignedDistance> = Arc::new(scene());
+    let body: Arc<dyn Body> = Arc::new(PointBody::new(3, 0.0));
+    let graph =
+        clamp_solvers::problem::assemble(&prior, sdf.clone(), body.clone(), &events).unwrap();
+    let x0 = conditional_mean(&graph).unwrap();
+    Setup {
+        prior,
+        sdf,
+        body,
+        events,
+        graph,
+        x0,
+    }
+}
+
+fn problem(n: usize) -> (FactorGraph, DMatrix<f64>) {
+    let s = setup(n);
+    (s.graph, s.x0)
 }
 
 fn solver(word: &str) -> Box<dyn MapSolver> {
@@ -142,6 +166,36 @@ fn growth(c: &mut Criterion) {
         }
         group.finish();
     }
+    let gn = solver("gauss-newton");
+    let mut group = c.benchmark_group("coarse-to-fine-growth");
+    for n in [50, 100, 200, 250, 400, 800] {
+        let s = setup(n);
+        let run = || {
+            coarse::solve(
+                &s.graph,
+                &s.prior,
+                s.sdf.clone(),
+                s.body.clone(),
+                &s.events,
+                gn.as_ref(),
+                Coarsening::Auto,
+            )
+            .unwrap()
+        };
+        let r = run().report;
+        let stage = r.coarse.as_ref().and_then(|c| c.report.as_ref());
+        eprintln!(
+            "coarse-to-fine-growth N={n}: coarse {} iterations, fine {} iterations, {:?}, cost {:.4}",
+            stage.map_or(0, |c| c.iterations),
+            r.iterations,
+            r.termination,
+            r.cost.last().unwrap()
+        );
+        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| black_box(run()))
+        });
+    }
+    group.finish();
 }
 
 fn parts(c: &mut Criterion) {

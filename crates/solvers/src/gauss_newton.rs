@@ -568,6 +568,7 @@ impl MapSolver for GaussNewton {
                 seconds: start.elapsed().as_secs_f64(),
                 termination,
                 converged,
+                coarse: None,
             },
         })
     }

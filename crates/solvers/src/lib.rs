@@ -4,8 +4,10 @@
 //! likelihood of the events of a new room. This crate holds the factors of the prior
 //! ([`factors`]), the event plugins `start`, `goal`, `via-point` and `collision-hinge`
 //! ([`events`]), problem assembly ([`problem::assemble`]), the default initial guess
-//! ([`initial::conditional_mean`]) and the two MAP solvers, `gauss-newton`
-//! ([`GaussNewton`], sparse Cholesky in faer) and `clarabel-sqp` ([`ClarabelSqp`]).
+//! ([`initial::conditional_mean`]), the two MAP solvers, `gauss-newton`
+//! ([`GaussNewton`], sparse Cholesky in faer) and `clarabel-sqp` ([`ClarabelSqp`]), and
+//! coarse-to-fine solves of either ([`coarse::solve`]: a coarser grid of the same
+//! problem first, the default for grids of 200 steps and more).
 //!
 //! ```
 //! use std::sync::Arc;
@@ -38,6 +40,7 @@ pub mod arm;
 mod banded;
 mod check;
 pub mod clearance;
+pub mod coarse;
 pub mod events;
 pub mod factors;
 pub mod gauss_newton;
@@ -52,5 +55,6 @@ mod qp_pattern;
 pub mod sqp;
 
 pub use clamp_api::GaussMarkovPrior;
+pub use coarse::{CoarseGrid, Coarsening};
 pub use gauss_newton::{Acceleration, Damping, GaussNewton, GaussNewtonParams};
 pub use sqp::{ClarabelSqp, SqpParams};

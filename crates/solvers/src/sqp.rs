@@ -643,6 +643,7 @@ impl MapSolver for ClarabelSqp {
                 seconds: start.elapsed().as_secs_f64(),
                 termination,
                 converged,
+                coarse: None,
             },
         })
     }

@@ -4,7 +4,8 @@ use super::err;
 use super::Choices;
 use crate::api::io::{deny_unknown, table};
 use crate::api::registry::{PluginKind, PluginSpec, Registry};
-use crate::api::{InputKind, Result};
+use crate::api::{InputKind, Location, Result};
+use crate::solvers::coarse::Coarsening;
 
 pub(super) fn plugin(v: &toml::Value, origin: &str, field: &str) -> Result<PluginSpec> {
     PluginSpec::from_toml(v, origin, field)
@@ -60,6 +61,7 @@ impl Choices {
             learner: named("batch", "learner"),
             weight: named("obstacle-hinge", "weight"),
             solver: named("gauss-newton", "solver"),
+            coarse: Coarsening::Auto,
             events: vec![named("collision-hinge", "events[0]")],
             body: named("point", "body"),
         }
@@ -94,6 +96,21 @@ impl Choices {
         }
         if let Some(v) = t.get("solver") {
             self.solver = override_plugin(&self.solver, v, origin, &f("solver"))?;
+        }
+        if let Some(v) = t.get("coarse") {
+            let text = match v {
+                toml::Value::String(s) => s.clone(),
+                toml::Value::Integer(i) => i.to_string(),
+                _ => {
+                    return Err(err(
+                        origin,
+                        &f("coarse"),
+                        InputKind::WrongType,
+                        "expected \"auto\", \"off\" or a stride (an integer ≥ 1)",
+                    ))
+                }
+            };
+            self.coarse = Coarsening::parse(&text, origin, Location::Field(f("coarse")))?;
         }
         if let Some(v) = t.get("events") {
             self.events = plugins(v, origin, &f("events"))?;
