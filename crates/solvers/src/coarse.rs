@@ -310,7 +310,7 @@ pub fn solve(
                 conditional_mean(graph)?,
                 Some(CoarseStage {
                     stride: s,
-                    states: 0,
+                    states: prior.steps().div_ceil(s) + 1,
                     seconds: start.elapsed().as_secs_f64(),
                     report: None,
                     skipped: Some(e.to_string()),

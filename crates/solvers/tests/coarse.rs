@@ -357,6 +357,7 @@ fn a_coarse_stage_that_cannot_be_built_falls_back_to_the_direct_solve() {
     .unwrap();
     let stage = sol.report.coarse.as_ref().unwrap();
     assert!(stage.report.is_none());
+    assert_eq!((stage.stride, stage.states), (2, 101));
     let why = stage.skipped.as_deref().unwrap();
     assert!(why.contains("fine grid"), "{why}");
     assert_eq!(sol.states, direct.states);
