@@ -69,7 +69,8 @@ pub struct Args {
     repeat: usize,
     /// Solve on a coarser grid first: `auto` (grids of 200 steps and more, to about 100
     /// intervals), `off`, or a stride `S` (every `S`-th state). The coarse solution,
-    /// interpolated by the prior, starts the fine solve.
+    /// interpolated by the prior, starts the fine solve. Task space; with `--robot` the
+    /// whole arm is solved directly.
     #[arg(long, default_value = "auto")]
     coarse: String,
     #[command(flatten)]

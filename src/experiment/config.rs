@@ -94,7 +94,8 @@ pub struct Choices {
     /// The MAP solver.
     pub solver: PluginSpec,
     /// Whether the solver runs on a coarser grid first (`coarse = "auto"`, the default,
-    /// `"off"`, or a stride).
+    /// `"off"`, or a stride). Task space; a robot body's whole-arm reproduction is
+    /// solved directly.
     pub coarse: Coarsening,
     /// Events applied in every case (besides each case's start, goal and via-points).
     pub events: Vec<PluginSpec>,
