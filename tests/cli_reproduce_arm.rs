@@ -270,6 +270,10 @@ fn bad_input_exits_2_naming_the_flag_and_writes_nothing() {
             "no solver named `newton`",
         ),
         (
+            vec!["--start-q", &home, "--goal", goal, "--coarse", "fine"],
+            "--coarse",
+        ),
+        (
             vec![
                 "--start-q",
                 &home,

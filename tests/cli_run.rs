@@ -185,7 +185,7 @@ fn bad_experiments_exit_2_before_any_work() {
     );
     refused(
         &SMALL.replace("weight = \"uniform\"", "weight = \"uniform\"\ncoarse = 2.5"),
-        &["variant[2].coarse", "expected \"auto\""],
+        &["variant[2].coarse", "found a float, expected \"auto\""],
     );
     refused(
         &SMALL.replace("steps = 30", "steps = 30\nalign = \"dtv\""),

@@ -69,8 +69,9 @@ pub struct Args {
     repeat: usize,
     /// Solve on a coarser grid first: `auto` (grids of 200 steps and more, to about 100
     /// intervals), `off`, or a stride `S` (every `S`-th state). The coarse solution,
-    /// interpolated by the prior, starts the fine solve. Task space; with `--robot` the
-    /// whole arm is solved directly.
+    /// interpolated by the prior, starts the fine solve; a stride of more than half the
+    /// steps solves directly. Task space; with `--robot` the whole arm is solved
+    /// directly.
     #[arg(long, default_value = "auto")]
     coarse: String,
     #[command(flatten)]
@@ -168,6 +169,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 /// Reproduce, write the outputs, and exit 1 when the solver did not converge.
 pub fn run(args: Args) -> Result<ExitCode> {
+    // Checked first, so a bad value is refused with `--robot` too (which solves directly).
+    let coarsening = Coarsening::parse(&args.coarse, "--coarse", Location::Whole)?;
     if let Some(robot) = args.arm.robot() {
         let robot = robot.to_string();
         return arm::run(args, &robot);
@@ -212,7 +215,6 @@ pub fn run(args: Args) -> Result<ExitCode> {
         events.extend(events_from_file(registry, path)?);
     }
     let solver = registry.solver(&PluginSpec::parse_word(&args.solver, "--solver")?)?;
-    let coarsening = Coarsening::parse(&args.coarse, "--coarse", Location::Whole)?;
     let scene = Arc::new(scene);
     let graph = assemble(&prior, scene.clone(), body.clone(), &events)?;
 

@@ -71,7 +71,7 @@ impl Coarsening {
             Coarsening::Auto => return None,
             Coarsening::Stride(s) => s,
         };
-        (s >= 2 && steps >= 2 * s).then_some(s)
+        (s >= 2 && s <= steps / 2).then_some(s)
     }
 }
 
@@ -87,9 +87,10 @@ impl std::fmt::Display for Coarsening {
 }
 
 /// The prior on every `stride`-th state of a fine prior's grid (and the last): its exact
-/// marginal, a Gauss-Markov chain again, whose transitions compose the fine ones
-/// (`Φ = Φ_b ⋯ Φ_{a+1}`, `u` and `Q = Σ Φ Q Φᵀ` likewise); and the conditional mean of
-/// the fine states between, given the coarse ones.
+/// marginal, a Gauss-Markov chain again, whose transitions compose the fine ones (from
+/// kept state `a` to `b`: `Φ = Φ_{b−1} ⋯ Φ_a`, `u` and `Q = Σ Φ Q Φᵀ` likewise, where
+/// `transitions()[j]` takes state `j` to `j + 1`); and the conditional mean of the fine
+/// states between, given the coarse ones.
 pub struct CoarseGrid<'a> {
     fine: &'a GaussMarkovPrior,
     knots: Vec<usize>,
@@ -166,7 +167,7 @@ impl<'a> CoarseGrid<'a> {
             });
         }
         let coarse = GaussMarkovPrior::new(
-            &format!("the prior on every {stride}-th state"),
+            &format!("the prior's marginal on a coarse grid of stride {stride}"),
             fine.names().to_vec(),
             knots.iter().map(|&k| fine.times()[k]).collect(),
             fine.initial_mean().clone(),
@@ -195,7 +196,8 @@ impl<'a> CoarseGrid<'a> {
     /// All fine states given the kept ones (`D × knots().len()`): the kept ones as they
     /// are, those between two kept states `a < j < b` at the prior's conditional mean
     /// `E[x_j | x_a, x_b] = m_j + P_j Φ_{b←j}ᵀ Q_{b←a}⁻¹ (x_b − m_b)`, with `m_j`, `P_j`
-    /// the mean and covariance of `x_j` given `x_a` alone.
+    /// the mean and covariance of `x_j` given `x_a` alone and
+    /// `Φ_{b←j} = Φ_{b−1} ⋯ Φ_j` (0-based: `transitions()[j]` takes `j` to `j + 1`).
     pub fn interpolate(&self, coarse_states: &DMatrix<f64>) -> Result<DMatrix<f64>> {
         let d = self.fine.state_dim();
         if coarse_states.shape() != (d, self.knots.len()) {

@@ -83,8 +83,15 @@ fn max_rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
 
 #[test]
 fn the_coarse_prior_is_the_exact_marginal() {
-    for (n, stride) in [(12, 3), (13, 4), (9, 9), (10, 1)] {
-        let fine = random_prior(2, n, n as u64);
+    for (d, n, stride) in [
+        (2, 12, 3),
+        (2, 13, 4),
+        (2, 17, 5),
+        (2, 9, 9),
+        (2, 10, 1),
+        (7, 11, 4),
+    ] {
+        let fine = random_prior(d, n, n as u64);
         let grid = CoarseGrid::new(&fine, stride).unwrap();
         let knots = grid.knots().to_vec();
         assert_eq!(knots[0], 0);
@@ -109,8 +116,9 @@ fn the_coarse_prior_is_the_exact_marginal() {
 #[test]
 fn interpolation_is_the_exact_conditional_mean() {
     let mut rng = StdRng::seed_from_u64(11);
-    for (n, stride) in [(12, 3), (13, 4), (9, 9)] {
-        let fine = random_prior(2, n, 100 + n as u64);
+    // (17, 5): a last interval of two steps, one state inside; d = 7: the arm's D = 14.
+    for (d, n, stride) in [(2, 12, 3), (2, 13, 4), (2, 17, 5), (2, 9, 9), (7, 11, 4)] {
+        let fine = random_prior(d, n, 100 + n as u64);
         let grid = CoarseGrid::new(&fine, stride).unwrap();
         let d = fine.state_dim();
         let knots = grid.knots().to_vec();
@@ -159,6 +167,11 @@ fn the_stride_rule_and_its_parser() {
     assert_eq!(Coarsening::Stride(1).stride(800), None);
     assert_eq!(Coarsening::Stride(4).stride(7), None);
     assert_eq!(Coarsening::Stride(4).stride(8), Some(4));
+    assert_eq!(Coarsening::Stride(usize::MAX).stride(800), None);
+    assert_eq!(
+        Coarsening::Stride(usize::MAX / 2 + 1).stride(usize::MAX),
+        None
+    );
     let parse = |t: &str| Coarsening::parse(t, "--coarse", Location::Whole);
     for c in [Coarsening::Off, Coarsening::Auto, Coarsening::Stride(8)] {
         assert_eq!(parse(&c.to_string()).unwrap(), c);

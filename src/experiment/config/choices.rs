@@ -101,12 +101,15 @@ impl Choices {
             let text = match v {
                 toml::Value::String(s) => s.clone(),
                 toml::Value::Integer(i) => i.to_string(),
-                _ => {
+                other => {
                     return Err(err(
                         origin,
                         &f("coarse"),
                         InputKind::WrongType,
-                        "expected \"auto\", \"off\" or a stride (an integer ≥ 1)",
+                        format!(
+                            "found a {}, expected \"auto\", \"off\" or a stride (an integer ≥ 1)",
+                            other.type_str()
+                        ),
                     ))
                 }
             };
