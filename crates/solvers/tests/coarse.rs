@@ -7,8 +7,8 @@ mod common;
 use std::sync::Arc;
 
 use clamp_api::{
-    Body, EventContext, Factor, GaussMarkovPrior, InputKind, Likelihood, Location, PointBody,
-    Result, Scene, SignedDistance, Transition,
+    Body, EventContext, Factor, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location,
+    MapSolver, PointBody, Result, Scene, SignedDistance, Solution, Transition,
 };
 use clamp_solvers::coarse::{self, CoarseGrid, Coarsening};
 use clamp_solvers::initial::conditional_mean;
@@ -193,8 +193,19 @@ fn interpolate_refuses_the_wrong_shape() {
     assert!(CoarseGrid::new(&fine, 9).is_err());
 }
 
-fn arcs(scene: Scene, d: usize) -> (Arc<dyn SignedDistance>, Arc<dyn Body>) {
-    (Arc::new(scene), Arc::new(PointBody::new(d, 0.0)))
+/// `coarse::solve` of `graph`, the problem of `prior` and `events` in `scene` for a
+/// point body.
+fn solve_c2f(
+    graph: &FactorGraph,
+    prior: &GaussMarkovPrior,
+    scene: &Scene,
+    events: &[Box<dyn Likelihood>],
+    solver: &dyn MapSolver,
+    coarsening: Coarsening,
+) -> Solution {
+    let sdf: Arc<dyn SignedDistance> = Arc::new(scene.clone());
+    let body: Arc<dyn Body> = Arc::new(PointBody::new(prior.position_dim(), 0.0));
+    coarse::solve(graph, prior, sdf, body, events, solver, coarsening).unwrap()
 }
 
 /// A problem whose hinges stay off everywhere is quadratic: the coarse-to-fine solve
@@ -207,7 +218,6 @@ fn a_problem_clear_of_obstacles_ends_at_the_closed_form() {
     let g = graph(&prior, scene.clone(), 0.0, &events);
     let linear: Vec<Box<dyn Likelihood>> = linear_and_hinge().into_iter().take(3).collect();
     let want = dense_minimiser(&graph(&prior, scene.clone(), 0.0, &linear));
-    let (sdf, body) = arcs(scene, 3);
     // Gauss-Newton's default tolerances stop within a micrometre, tight ones reach the
     // closed form; the SQP (end points soft: the dense reference's problem) reaches it.
     for (word, tol) in [
@@ -216,16 +226,14 @@ fn a_problem_clear_of_obstacles_ends_at_the_closed_form() {
         ("clarabel-sqp:endpoints=soft", 1e-8),
     ] {
         let s = solver(word);
-        let sol = coarse::solve(
+        let sol = solve_c2f(
             &g,
             &prior,
-            sdf.clone(),
-            body.clone(),
+            &scene,
             &events,
             s.as_ref(),
             Coarsening::Stride(4),
-        )
-        .unwrap();
+        );
         let stage = sol.report.coarse.as_ref().expect("a coarse stage ran");
         assert_eq!((stage.stride, stage.states), (4, 16), "{word}");
         assert!(stage.report.as_ref().unwrap().converged, "{word}");
@@ -275,17 +283,7 @@ fn coarse_to_fine_reaches_the_direct_minimum_in_fewer_fine_iterations() {
         "the prior mean must collide"
     );
     let direct = gn.solve(&g, &x0).unwrap();
-    let (sdf, body) = arcs(scene.clone(), 3);
-    let sol = coarse::solve(
-        &g,
-        &prior,
-        sdf,
-        body,
-        &events,
-        gn.as_ref(),
-        Coarsening::Auto,
-    )
-    .unwrap();
+    let sol = solve_c2f(&g, &prior, &scene, &events, gn.as_ref(), Coarsening::Auto);
     let r = &sol.report;
     assert!(r.converged, "{r:?}");
     assert!(r.cost.windows(2).all(|w| w[1] <= w[0]), "{:?}", r.cost);
@@ -314,17 +312,14 @@ fn the_sqp_solves_coarse_to_fine_with_hard_clearance() {
     let scene = three_boxes();
     let g = graph(&prior, scene.clone(), 0.0, &events);
     let sqp = solver("clarabel-sqp:epsilon=0.05");
-    let (sdf, body) = arcs(scene.clone(), 3);
-    let sol = coarse::solve(
+    let sol = solve_c2f(
         &g,
         &prior,
-        sdf,
-        body,
+        &scene,
         &events,
         sqp.as_ref(),
         Coarsening::Stride(2),
-    )
-    .unwrap();
+    );
     assert!(sol.report.converged, "{:?}", sol.report);
     assert_eq!(sol.report.coarse.as_ref().unwrap().states, 51);
     let c = min_clearance(&scene, &sol.states, 3);
@@ -357,17 +352,7 @@ fn a_coarse_stage_that_cannot_be_built_falls_back_to_the_direct_solve() {
     let g = graph(&prior, scene.clone(), 0.0, &events);
     let gn = solver("gauss-newton");
     let direct = gn.solve(&g, &conditional_mean(&g).unwrap()).unwrap();
-    let (sdf, body) = arcs(scene, 3);
-    let sol = coarse::solve(
-        &g,
-        &prior,
-        sdf,
-        body,
-        &events,
-        gn.as_ref(),
-        Coarsening::Auto,
-    )
-    .unwrap();
+    let sol = solve_c2f(&g, &prior, &scene, &events, gn.as_ref(), Coarsening::Auto);
     let stage = sol.report.coarse.as_ref().unwrap();
     assert!(stage.report.is_none());
     assert_eq!((stage.stride, stage.states), (2, 101));
@@ -379,8 +364,7 @@ fn a_coarse_stage_that_cannot_be_built_falls_back_to_the_direct_solve() {
         let p = constant_velocity(3, n, &[0.0; 3], &[1.0, 0.0, 0.0], 1.0);
         let ev = growth_events();
         let g = graph(&p, three_boxes(), 0.0, &ev);
-        let (sdf, body) = arcs(three_boxes(), 3);
-        let s = coarse::solve(&g, &p, sdf, body, &ev, gn.as_ref(), c).unwrap();
+        let s = solve_c2f(&g, &p, &three_boxes(), &ev, gn.as_ref(), c);
         assert!(s.report.coarse.is_none());
         assert!(s.report.converged);
     }
