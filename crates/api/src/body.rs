@@ -52,6 +52,16 @@ pub trait Body: Send + Sync {
         }
     }
 
+    /// An upper bound of the speed of sphere `k`'s centre, `|dc_k/dτ|`, at every position,
+    /// along any motion whose position coordinates change no faster than `rates`
+    /// (`|dp_j/dτ| ≤ rates[j]`, `position_dim()` long): in effect a Lipschitz bound of
+    /// the centre in each coordinate. The certified clearance
+    /// ([`crate::certificate`]) advances along a path by it: a bound that is too small
+    /// could let it step over a collision, a larger one only costs evaluations. A body
+    /// that cannot bound its spheres returns `f64::INFINITY`, and its paths are then
+    /// never certified collision-free.
+    fn centre_speed_bound(&self, k: usize, rates: &[f64]) -> f64;
+
     /// The map from this body's joint states to task states (the end effector), when the
     /// body is a robot whose positions are joint angles. Task-space bodies have none (the
     /// default).
@@ -88,6 +98,11 @@ impl PointBody {
 impl Body for PointBody {
     fn position_dim(&self) -> usize {
         self.dim
+    }
+
+    /// The centre is the first (up to) three coordinates: `|dc/dτ| ≤ ‖rates[..3]‖`.
+    fn centre_speed_bound(&self, _k: usize, rates: &[f64]) -> f64 {
+        rates.iter().take(3).map(|r| r * r).sum::<f64>().sqrt()
     }
 
     fn sphere_count(&self) -> usize {

@@ -25,9 +25,11 @@
 #![warn(missing_docs)]
 
 pub mod body;
+pub mod certificate;
 pub mod demonstration;
 pub mod error;
 pub mod factor;
+pub mod hermite;
 pub mod io;
 pub mod learner;
 pub mod likelihood;
@@ -47,7 +49,7 @@ pub use demonstration::Demonstration;
 pub use error::{Error, InputError, InputKind, Location, Result};
 pub use factor::{ConstraintKind, Factor};
 pub use learner::{IncrementalLearner, LearnReport, Learned, PriorLearner, Regularisation};
-pub use likelihood::{EventContext, Likelihood};
+pub use likelihood::{ClearanceChecks, EventContext, Likelihood};
 pub use noise::NoiseModel;
 pub use prior::{GaussMarkovPrior, Transition};
 pub use scene::{Obstacle, Scene, Shape};

@@ -97,6 +97,33 @@ impl Body for ArmBody {
         self.spheres[k].radius
     }
 
+    /// `Σ_j L_kj rates[j]`: a revolute joint `j` moves the centre at `|ω × (c − o_j)|
+    /// ≤ |c − o_j| q̇_j`, and `|c − o_j|` is at most the sum of the link offsets from
+    /// joint `j` to the sphere's frame plus the sphere's offset in it (prismatic joints
+    /// between add their largest extension); a prismatic joint `j` moves it at `q̇_j`.
+    fn centre_speed_bound(&self, k: usize, rates: &[f64]) -> f64 {
+        let sphere = &self.spheres[k];
+        let joints = self.robot.joints();
+        let dof = joints.len();
+        // Joints 0..moved move the sphere's frame (frame f is moved by joint f − 1).
+        let moved = sphere.frame.min(dof);
+        let mut lever = sphere.local_centre().norm();
+        if sphere.frame > dof {
+            lever += self.robot.tip_offset().translation.vector.norm();
+        }
+        let mut bound = 0.0;
+        for j in (0..moved).rev() {
+            let joint = &joints[j];
+            bound += rates[j] * if joint.kind.rotates() { lever } else { 1.0 };
+            // The offset of joint j from the previous frame, and how far it slides.
+            lever += joint.origin.translation.vector.norm();
+            if !joint.kind.rotates() {
+                lever += joint.lower.abs().max(joint.upper.abs());
+            }
+        }
+        bound
+    }
+
     fn centres(
         &self,
         p: &[f64],

@@ -37,6 +37,7 @@
 
 mod acceleration;
 pub mod arm;
+pub mod assess;
 mod banded;
 mod check;
 pub mod clearance;
@@ -52,6 +53,7 @@ mod one_sided;
 pub mod problem;
 mod qp;
 mod qp_pattern;
+pub mod refine;
 pub mod sqp;
 
 pub use clamp_api::GaussMarkovPrior;

@@ -86,6 +86,10 @@ impl Body for ToyArm {
         0.05
     }
 
+    fn centre_speed_bound(&self, _k: usize, rates: &[f64]) -> f64 {
+        (L1 + L2) * rates[0] + L2.hypot(0.3) * rates[1]
+    }
+
     fn centres(&self, q: &[f64], c: &mut [Vector3<f64>], jac: Option<&mut [DMatrix<f64>]>) {
         let (p, j) = Self::tip(q);
         c[0] = p;

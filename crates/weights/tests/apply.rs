@@ -66,6 +66,9 @@ impl Body for SevenJoints {
     fn centres(&self, _: &[f64], c: &mut [Vector3<f64>], _: Option<&mut [DMatrix<f64>]>) {
         c[0] = Vector3::zeros();
     }
+    fn centre_speed_bound(&self, _: usize, _: &[f64]) -> f64 {
+        0.0
+    }
 }
 
 #[test]

@@ -5,7 +5,7 @@
 //! radius is the body's (the task-space point body has radius 0 unless told otherwise).
 
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
-use clamp_api::{EventContext, Factor, InputKind, Likelihood, Result};
+use clamp_api::{ClearanceChecks, EventContext, Factor, InputKind, Likelihood, Result};
 
 use super::common::param_error;
 use crate::factors::HingeFactor;
@@ -64,8 +64,9 @@ inventory::submit! {
     )
 }
 
-impl Likelihood for CollisionHingeEvent {
-    fn factors(&self, ctx: &EventContext<'_>) -> Result<Vec<Box<dyn Factor>>> {
+impl CollisionHingeEvent {
+    /// The body must read the prior's position coordinates.
+    fn check_body(&self, ctx: &EventContext<'_>) -> Result<()> {
         let d = ctx.names.len();
         if ctx.body.position_dim() != d {
             return Err(param_error(
@@ -78,6 +79,63 @@ impl Likelihood for CollisionHingeEvent {
                 ),
             ));
         }
+        Ok(())
+    }
+}
+
+impl ClearanceChecks for CollisionHingeEvent {
+    fn margin(&self) -> f64 {
+        self.epsilon
+    }
+
+    /// One hinge factor per interval, over its points.
+    fn factors_at(
+        &self,
+        ctx: &EventContext<'_>,
+        points: &[(usize, f64)],
+    ) -> Result<Vec<Box<dyn Factor>>> {
+        self.check_body(ctx)?;
+        let mut by_interval: Vec<(usize, Vec<f64>)> = Vec::new();
+        for &(i, s) in points {
+            if i + 1 >= ctx.times.len() || !(s > 0.0 && s < 1.0) {
+                return Err(param_error(
+                    &self.params,
+                    "checks_between",
+                    InputKind::InvalidValue,
+                    format!(
+                        "a check at interval {i}, fraction {s}: expected an interval of the grid and 0 < s < 1"
+                    ),
+                ));
+            }
+            match by_interval.iter_mut().find(|(j, _)| *j == i) {
+                Some((_, f)) => f.push(s),
+                None => by_interval.push((i, vec![s])),
+            }
+        }
+        Ok(by_interval
+            .into_iter()
+            .map(|(i, fractions)| {
+                Box::new(HingeFactor::at_fractions(
+                    i,
+                    ctx.times[i + 1] - ctx.times[i],
+                    &fractions,
+                    self.epsilon,
+                    self.sigma,
+                    ctx.sdf.clone(),
+                    ctx.body.clone(),
+                )) as Box<dyn Factor>
+            })
+            .collect())
+    }
+}
+
+impl Likelihood for CollisionHingeEvent {
+    fn clearance_checks(&self) -> Option<&dyn ClearanceChecks> {
+        Some(self)
+    }
+
+    fn factors(&self, ctx: &EventContext<'_>) -> Result<Vec<Box<dyn Factor>>> {
+        self.check_body(ctx)?;
         let n = ctx.times.len();
         let mut out: Vec<Box<dyn Factor>> = Vec::with_capacity(2 * n);
         for i in 0..n {

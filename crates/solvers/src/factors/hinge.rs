@@ -7,7 +7,7 @@ use std::sync::Arc;
 use clamp_api::{Body, ConstraintKind, Factor, NoiseModel, SignedDistance};
 use nalgebra::{DMatrix, Vector3};
 
-use super::hermite::{hermite_position, hermite_weights};
+use clamp_api::hermite::{hermite_position, hermite_weights};
 
 /// Kind name of the collision factors.
 pub const COLLISION_KIND: &str = "collision-hinge";
@@ -57,10 +57,25 @@ impl HingeFactor {
         sdf: Arc<dyn SignedDistance>,
         body: Arc<dyn Body>,
     ) -> Self {
-        let position_dim = body.position_dim();
-        let weights = (1..=checks)
-            .map(|j| hermite_weights(j as f64 / (checks + 1) as f64, dt))
+        let fractions: Vec<f64> = (1..=checks)
+            .map(|j| j as f64 / (checks + 1) as f64)
             .collect();
+        Self::at_fractions(i, dt, &fractions, epsilon, sigma, sdf, body)
+    }
+
+    /// The hinge at the points `s ∈ fractions` of the Hermite curve from state `i` to
+    /// state `i+1`, `dt = t_{i+1} − t_i` apart.
+    pub fn at_fractions(
+        i: usize,
+        dt: f64,
+        fractions: &[f64],
+        epsilon: f64,
+        sigma: f64,
+        sdf: Arc<dyn SignedDistance>,
+        body: Arc<dyn Body>,
+    ) -> Self {
+        let position_dim = body.position_dim();
+        let weights = fractions.iter().map(|&s| hermite_weights(s, dt)).collect();
         HingeFactor {
             keys: vec![i, i + 1],
             weights,

@@ -3,15 +3,14 @@
 //! the joint-limit hinge.
 
 mod gp_prior;
-mod hermite;
 mod hinge;
 mod joint_limit;
 mod linear;
 mod mapped;
 mod prior;
 
+pub use clamp_api::hermite::{hermite_position, hermite_weights};
 pub use gp_prior::{gp_phi, gp_prior_factor, gp_q, GP_PRIOR_KIND};
-pub use hermite::{hermite_position, hermite_weights};
 pub use hinge::{HingeFactor, COLLISION_KIND};
 pub use joint_limit::{JointLimitFactor, JOINT_LIMIT_KIND};
 pub use linear::{selection, LinearFactor};
