@@ -212,3 +212,119 @@ fn bad_input_exits_2_and_writes_nothing() {
         assert!(!Path::new(&state).exists());
     }
 }
+
+/// The demos and recording room of the built-in reaching scenario, written to `dir`.
+fn reaching(dir: &Path) -> (Vec<String>, String) {
+    let o = clamp(&[
+        "synth",
+        "reaching",
+        "--demos",
+        "6",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let demos = (1..=6)
+        .map(|k| dir.join(format!("demo_{k:02}.csv")).display().to_string())
+        .collect();
+    (demos, dir.join("room.toml").display().to_string())
+}
+
+/// `clamp learn` with `extra` flags; the prior's text and the stderr.
+fn learn(demos: &[String], extra: &[&str], out: &Path) -> (String, String) {
+    let out_s = out.display().to_string();
+    let mut args = vec!["learn"];
+    args.extend(demos.iter().map(String::as_str));
+    args.extend(extra);
+    args.extend(["-o", &out_s]);
+    let o = clamp(&args);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {err}");
+    (std::fs::read_to_string(out).unwrap(), err)
+}
+
+#[test]
+fn with_a_scene_the_default_weight_is_the_obstacle_hinge() {
+    let dir = tempfile::tempdir().unwrap();
+    let (demos, room) = reaching(dir.path());
+    let p = |n: &str| dir.path().join(n);
+    let (default, err) = learn(&demos, &["--scene", &room], &p("default.json"));
+    assert!(
+        err.contains("; weight obstacle-hinge:epsilon=0.3,sigma=0.01 (default with a scene);"),
+        "{err}"
+    );
+    let (hinge, _) = learn(
+        &demos,
+        &[
+            "--scene",
+            &room,
+            "--weight",
+            "obstacle-hinge:epsilon=0.3,sigma=0.01",
+        ],
+        &p("hinge.json"),
+    );
+    let (uniform, err) = learn(
+        &demos,
+        &["--scene", &room, "--weight", "uniform"],
+        &p("uniform.json"),
+    );
+    assert!(err.contains("; weight uniform;"), "{err}");
+    assert_eq!(default, hinge);
+    assert_ne!(default, uniform, "the reaching demos come near the boxes");
+    // A scene from `--config` is a scene too.
+    let cfg = write(dir.path(), "learn.toml", "scene = \"room.toml\"\n");
+    let (from_cfg, _) = learn(&demos, &["--config", &cfg], &p("cfg.json"));
+    assert_eq!(from_cfg, hinge);
+    // The learner state records the weight for `clamp update`.
+    let state = p("state.json");
+    learn(
+        &demos,
+        &[
+            "--scene",
+            &room,
+            "--learner",
+            "incremental",
+            "--state",
+            state.to_str().unwrap(),
+        ],
+        &p("inc.json"),
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&state).unwrap()).unwrap();
+    assert_eq!(
+        v["pipeline"]["weight"], "obstacle-hinge",
+        "{}",
+        v["pipeline"]
+    );
+}
+
+#[test]
+fn without_a_scene_the_default_weight_is_uniform() {
+    let dir = tempfile::tempdir().unwrap();
+    let d: Vec<String> = (0..3)
+        .map(|k| demo(dir.path(), &format!("d{k}.csv"), 0.1 * k as f64))
+        .collect();
+    let p = |n: &str| dir.path().join(n);
+    let (default, err) = learn(&d, &[], &p("default.json"));
+    assert!(
+        err.contains("; weight uniform (default without a scene);"),
+        "{err}"
+    );
+    let (uniform, _) = learn(&d, &["--weight", "uniform"], &p("uniform.json"));
+    assert_eq!(default, uniform);
+    // `weight` in `--config` is a choice, not a default, even with a scene.
+    write(dir.path(), "room.toml", ROOM);
+    let cfg = write(
+        dir.path(),
+        "learn.toml",
+        "scene = \"room.toml\"\nweight = \"uniform\"\n",
+    );
+    let (from_cfg, err) = learn(&d, &["--config", &cfg], &p("cfg.json"));
+    assert!(err.contains("; weight uniform;"), "{err}");
+    assert_eq!(from_cfg, uniform);
+}

@@ -6,12 +6,18 @@
 //! written. With an incremental learner, `--state` also writes the learner's state, with a
 //! `pipeline` section (preprocessing, weight, reference demo on the grid) so that
 //! `clamp update` treats new demos exactly as these.
+//!
+//! The weight defaults to the paper's `obstacle-hinge` (its registry defaults, ε = 0.3 m,
+//! σ = 0.01 m) when a scene is given, and to `uniform` without one (no obstacles known).
+//! Before learning, one line on stderr says what is used, every parameter resolved:
+//! `learn: learner batch:lambda=1e-6,...; weight obstacle-hinge:epsilon=0.3,sigma=0.01
+//! (default with a scene); align none; velocity auto; steps 50`.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clamp::api::io::{self, matrix, rows};
-use clamp::api::registry::PluginSpec;
+use clamp::api::registry::{spec_word, PluginKind, PluginSpec};
 use clamp::api::{
     Demonstration, Error, InputKind, LearnReport, Location, Result, Scene, Trajectory,
     WeightFunction,
@@ -30,7 +36,8 @@ pub struct Args {
     /// Learner, `NAME:key=value,...` (default `batch`).
     #[arg(long)]
     learner: Option<String>,
-    /// Weighting function, `NAME:key=value,...` (default `uniform`).
+    /// Weighting function, `NAME:key=value,...`; default with a scene the paper's
+    /// `obstacle-hinge` (ε = 0.3 m, σ = 0.01 m), without one `uniform`.
     #[arg(long)]
     weight: Option<String>,
     /// Time alignment: none (default) or dtw.
@@ -74,16 +81,21 @@ pub struct Pipeline {
 }
 
 impl Pipeline {
-    /// The weight function it names; `origin` is the state file.
-    pub fn weight(&self, origin: &str) -> Result<Box<dyn WeightFunction>> {
-        let spec = PluginSpec {
+    /// The weight plugin it names, with its parameters as given; `origin` is the state
+    /// file.
+    pub fn weight_spec(&self, origin: &str) -> PluginSpec {
+        PluginSpec {
             name: self.weight.clone(),
             table: self.weight_params.clone(),
             origin: origin.to_string(),
             prefix: "pipeline.weight_params".into(),
             textual: self.weight_textual,
-        };
-        clamp::registry()?.weight(&spec)
+        }
+    }
+
+    /// The weight function it names; `origin` is the state file.
+    pub fn weight(&self, origin: &str) -> Result<Box<dyn WeightFunction>> {
+        clamp::registry()?.weight(&self.weight_spec(origin))
     }
 
     /// The reference trajectory on the grid of `names` and `times`.
@@ -136,6 +148,49 @@ pub fn weigh(
                 .collect())
         })
         .collect()
+}
+
+/// The default learner.
+pub const DEFAULT_LEARNER: &str = "batch";
+
+/// The default weight: the paper's obstacle hinge where a scene says where the obstacles
+/// are, `uniform` where none is known; with the words that say so on stderr.
+pub fn default_weight(with_scene: bool) -> (&'static str, &'static str) {
+    if with_scene {
+        ("obstacle-hinge", "default with a scene")
+    } else {
+        ("uniform", "default without a scene")
+    }
+}
+
+/// A plugin as used: `NAME:key=value,...` with every parameter resolved (defaults
+/// included), and ` (why)` when it was not chosen explicitly.
+pub fn used_plugin(kind: PluginKind, spec: &PluginSpec, why: Option<&str>) -> Result<String> {
+    let word = spec_word(&clamp::registry()?.check(kind, spec)?);
+    Ok(match why {
+        Some(why) => format!("{word} ({why})"),
+        None => word,
+    })
+}
+
+/// The preprocessing as used: `align none; velocity auto; steps N`, `steps` the grid's
+/// resolved number of steps and `why` where it came from when not given.
+pub fn used_preprocessing(opts: &Preprocessing, steps: usize, why: Option<&str>) -> String {
+    let align = match (opts.align, opts.band) {
+        (Align::None, _) => "none".to_string(),
+        (Align::Dtw, None) => "dtw (no band)".to_string(),
+        (Align::Dtw, Some(b)) => format!("dtw (band {b})"),
+    };
+    let velocity = match opts.velocity {
+        VelocitySource::Auto => "auto",
+        VelocitySource::Given => "given",
+        VelocitySource::Spline => "spline",
+    };
+    let steps = match why {
+        Some(why) => format!("{steps} ({why})"),
+        None => steps.to_string(),
+    };
+    format!("align {align}; velocity {velocity}; steps {steps}")
 }
 
 /// Print the short report.
@@ -281,8 +336,12 @@ pub fn run(args: Args) -> Result<ExitCode> {
         (None, Some(v)) => PluginSpec::from_toml(v, &cfg_origin, flag.trim_start_matches('-')),
         (None, None) => PluginSpec::parse_word(default, flag),
     };
-    let learner_spec = spec(&args.learner, &cfg_learner, "--learner", "batch")?;
-    let weight_spec = spec(&args.weight, &cfg_weight, "--weight", "uniform")?;
+    let learner_spec = spec(&args.learner, &cfg_learner, "--learner", DEFAULT_LEARNER)?;
+    let (weight_default, weight_why) = default_weight(args.scene.is_some());
+    let weight_spec = spec(&args.weight, &cfg_weight, "--weight", weight_default)?;
+    let defaulted = |word: &Option<String>, cfg: &Option<toml::Value>, why| {
+        (word.is_none() && cfg.is_none()).then_some(why)
+    };
     let opts = Preprocessing {
         align: args
             .align
@@ -319,6 +378,24 @@ pub fn run(args: Args) -> Result<ExitCode> {
     let demos = read_demos(&args.demos)?;
     let scene = read_scene(args.scene.as_deref())?;
     let trajectories = clamp::prior::preprocess(&demos, &opts)?;
+    eprintln!(
+        "learn: learner {}; weight {}; {}",
+        used_plugin(
+            PluginKind::Learner,
+            &learner_spec,
+            defaulted(&args.learner, &cfg_learner, "default"),
+        )?,
+        used_plugin(
+            PluginKind::Weight,
+            &weight_spec,
+            defaulted(&args.weight, &cfg_weight, weight_why),
+        )?,
+        used_preprocessing(
+            &opts,
+            trajectories[0].len() - 1,
+            opts.steps.is_none().then_some("the first demo's samples"),
+        ),
+    );
     let weights = weigh(weight.as_ref(), &trajectories, &scene)?;
     let (learned, state) = match &args.state {
         None => (learner.learn(&trajectories, &weights)?, None),

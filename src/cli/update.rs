@@ -2,15 +2,35 @@
 //! assimilate more demos into a saved incremental learner, preprocessed and weighed as the
 //! state's `pipeline` says, and write the new state (over `--state`, or to
 //! `--state-out`) and the new prior. Everything is checked before anything is written.
+//! One line on stderr says what is used, every parameter resolved: `update: learner
+//! incremental:alpha=1e10,... (from the state); weight obstacle-hinge:epsilon=0.3,sigma=0.01
+//! (from the state); align none; velocity auto; steps 50 (the state's grid)`.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clamp::api::io;
-use clamp::api::registry::PluginSpec;
+use clamp::api::registry::{PluginKind, PluginSpec};
 use clamp::api::{Error, InputKind, Location, Result};
 
-use super::learn::{print_report, read_demos, read_scene, weigh, Pipeline};
+use super::learn::{
+    print_report, read_demos, read_scene, used_plugin, used_preprocessing, weigh, Pipeline,
+};
+
+/// The learner as the state records it: its name and its `params` section, as a spec
+/// (`params` is read as written; a state without it names the learner's defaults).
+fn learner_spec(state: &serde_json::Value, name: &str, origin: &str) -> PluginSpec {
+    let mut spec = PluginSpec::named(name, origin);
+    spec.prefix = "params".into();
+    spec.textual = false;
+    if let Some(toml::Value::Table(t)) = state
+        .get("params")
+        .and_then(|p| toml::Value::try_from(p).ok())
+    {
+        spec.table = t;
+    }
+    spec
+}
 
 /// Arguments of `clamp update`.
 #[derive(clap::Args)]
@@ -79,6 +99,25 @@ pub fn run(args: Args) -> Result<ExitCode> {
     let demos = read_demos(&args.demos)?;
     let scene = read_scene(args.scene.as_deref())?;
     let trajectories = clamp::prior::preprocess_onto(&reference, &demos, &pipeline.preprocessing)?;
+    eprintln!(
+        "update: learner {}; weight {}; {}",
+        used_plugin(
+            PluginKind::Learner,
+            &learner_spec(&value, name, &origin),
+            Some("from the state"),
+        )
+        .unwrap_or_else(|_| format!("{name} (from the state)")),
+        used_plugin(
+            PluginKind::Weight,
+            &pipeline.weight_spec(&origin),
+            Some("from the state"),
+        )?,
+        used_preprocessing(
+            &pipeline.preprocessing,
+            before.prior.steps(),
+            Some("the state's grid"),
+        ),
+    );
     let weights = weigh(weight.as_ref(), &trajectories, &scene)?;
     for (t, w) in trajectories.iter().zip(&weights) {
         inc.assimilate(t, w)?;

@@ -7,15 +7,20 @@
 //! time (s), `d` the clearance (m; signed distance of the body to the nearest obstacle,
 //! negative inside; `1e6` in a room without obstacles) and `w` the weight. Only positions
 //! are read; velocity columns, if any, are ignored.
+//!
+//! One line on stderr says what is used, every parameter resolved: `weights: weight
+//! obstacle-hinge:epsilon=0.3,sigma=0.01 (default); body point (radius 0 m)`.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use clamp::api::registry::PluginSpec;
+use clamp::api::registry::{PluginKind, PluginSpec};
 use clamp::api::{io, Body, Demonstration, Error, InputKind, Location, PointBody, Result, Scene};
 use clamp::api::{Weight, WeightFunction};
 use clamp::weights::{weigh_demonstration_with, WeightSummary};
+
+use super::learn::{default_weight, used_plugin};
 
 /// Arguments of `clamp weights`.
 #[derive(clap::Args)]
@@ -28,9 +33,10 @@ pub struct Args {
     #[arg(long, required = true)]
     scene: Vec<PathBuf>,
     /// The weight function as `NAME:key=value,...`, e.g.
-    /// `obstacle-hinge:epsilon=0.3,sigma=0.01` or `uniform`.
-    #[arg(long, default_value = "obstacle-hinge")]
-    weight: String,
+    /// `obstacle-hinge:epsilon=0.3,sigma=0.01` or `uniform`; default the paper's
+    /// `obstacle-hinge` (ε = 0.3 m, σ = 0.01 m).
+    #[arg(long)]
+    weight: Option<String>,
     /// A registered robot body as `NAME:key=value,...`; default: the task-space position
     /// as one sphere of radius `--radius`.
     #[arg(long)]
@@ -105,10 +111,20 @@ pub fn run(args: Args) -> Result<ExitCode> {
             format!("found {}, expected a finite radius ≥ 0 (m)", args.radius),
         ));
     }
-    let weight: Box<dyn WeightFunction> =
-        registry.weight(&PluginSpec::parse_word(&args.weight, "--weight")?)?;
-    let body: Option<Box<dyn Body>> = match &args.body {
-        Some(word) => Some(registry.body(&PluginSpec::parse_word(word, "--body")?)?),
+    let (word, why) = match &args.weight {
+        Some(w) => (w.as_str(), None),
+        // `--scene` is required: the obstacles are known.
+        None => (default_weight(true).0, Some("default")),
+    };
+    let weight_spec = PluginSpec::parse_word(word, "--weight")?;
+    let weight: Box<dyn WeightFunction> = registry.weight(&weight_spec)?;
+    let body_spec = args
+        .body
+        .as_deref()
+        .map(|word| PluginSpec::parse_word(word, "--body"))
+        .transpose()?;
+    let body: Option<Box<dyn Body>> = match &body_spec {
+        Some(spec) => Some(registry.body(spec)?),
         None => None,
     };
     let demos: Vec<Demonstration> = args
@@ -117,6 +133,14 @@ pub fn run(args: Args) -> Result<ExitCode> {
         .map(|p| io::read_demonstration(p))
         .collect::<Result<_>>()?;
     let scenes = scenes(&args.scene, demos.len())?;
+    eprintln!(
+        "weights: weight {}; body {}",
+        used_plugin(PluginKind::Weight, &weight_spec, why)?,
+        match &body_spec {
+            Some(spec) => used_plugin(PluginKind::Body, spec, None)?,
+            None => format!("point (radius {} m)", args.radius),
+        }
+    );
 
     let mut rows = Vec::with_capacity(demos.len());
     for ((path, demo), scene) in args.demos.iter().zip(&demos).zip(&scenes) {

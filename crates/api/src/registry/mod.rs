@@ -6,6 +6,7 @@ mod listing;
 mod params;
 mod plugin;
 mod spec;
+mod word;
 
 use std::collections::BTreeMap;
 use std::sync::OnceLock;
@@ -14,6 +15,7 @@ pub use listing::{ParamListing, PluginListing};
 pub use params::{ParamValue, Params};
 pub use plugin::{Builder, ParamDefault, ParamSpec, ParamType, Plugin, PluginKind};
 pub use spec::PluginSpec;
+pub use word::spec_word;
 
 use crate::body::Body;
 use crate::error::{Error, InputKind, Location, Result};
