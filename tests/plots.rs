@@ -129,18 +129,26 @@ fn count(text: &str, needle: &str) -> usize {
 /// Both files exist and are whole: the SVG text, the PNG's signature and size. Returns
 /// the SVG text and leaves no temporary file in the folder.
 fn check(stem: &Path) -> String {
+    check_sized(stem, (1200, 800))
+}
+
+/// [`check`] of a figure of `size` pixels.
+fn check_sized(stem: &Path, size: (u32, u32)) -> String {
     let svg = std::fs::read_to_string(stem.with_extension("svg")).expect("the SVG exists");
     assert!(
         svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
         "{svg:.200}"
     );
-    assert!(svg.contains(r#"width="1200""#) && svg.contains(r#"height="800""#));
+    assert!(
+        svg.contains(&format!(r#"width="{}""#, size.0))
+            && svg.contains(&format!(r#"height="{}""#, size.1))
+    );
     let png = std::fs::read(stem.with_extension("png")).expect("the PNG exists");
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     assert_eq!(&png[12..16], b"IHDR");
     let w = u32::from_be_bytes(png[16..20].try_into().unwrap());
     let h = u32::from_be_bytes(png[20..24].try_into().unwrap());
-    assert_eq!((w, h), (1200, 800));
+    assert_eq!((w, h), size);
     let (dir, own) = (
         stem.parent().unwrap(),
         stem.file_name().unwrap().to_string_lossy(),
@@ -293,6 +301,220 @@ fn reproductions_with_and_without_markers() {
     check(&s);
 }
 
+/// Every vertex of every `<polyline` of data in the SVG (paths and outlines, 2 px wide or
+/// more; not the axes' 1 px ticks), in pixels.
+fn polyline_points(svg: &str) -> Vec<(f64, f64)> {
+    svg.split("<polyline")
+        .skip(1)
+        .filter(|e| !e.contains(r#"stroke-width="1""#))
+        .filter_map(|e| e.split("points=\"").nth(1)?.split('"').next())
+        .flat_map(|pts| {
+            pts.split_whitespace().filter_map(|xy| {
+                let (x, y) = xy.split_once(',')?;
+                Some((x.parse().ok()?, y.parse().ok()?))
+            })
+        })
+        .collect()
+}
+
+/// The numbers among the SVG's text elements (the tick labels).
+fn numbers(svg: &str) -> Vec<f64> {
+    svg.split("</text>")
+        .filter_map(|e| e.rsplit('>').next()?.trim().parse().ok())
+        .collect()
+}
+
+/// A 3-D path from `a` to `b` in `n` steps that dips to `z = depth` halfway (a
+/// triangular dive).
+fn dive(a: [f64; 3], b: [f64; 3], n: usize, depth: f64) -> Trajectory {
+    let pts: Vec<Vec<f64>> = (0..=n)
+        .map(|i| {
+            let s = i as f64 / n as f64;
+            let mut p: Vec<f64> = (0..3).map(|k| a[k] + s * (b[k] - a[k])).collect();
+            p[2] += (depth - p[2]) * (1.0 - (2.0 * s - 1.0).abs());
+            p
+        })
+        .collect();
+    traj(&pts)
+}
+
+#[test]
+fn reproductions_mark_closest_points_and_via_points() {
+    use clamp::api::certificate::{certify_clearance, ClosestPoint};
+    let dir = tempfile::tempdir().unwrap();
+    let (start, goal) = ([0.5, 0.0, 0.1], [0.0, -0.69, 0.07]);
+    let a = line(start, goal, 20, 0.0);
+    let b = line(start, goal, 20, 0.2);
+    let scene = room();
+    let body = clamp::api::PointBody::new(3, 0.0);
+    let certified = certify_clearance(&scene, &body, a.states(), a.times(), 1e-4)
+        .unwrap()
+        .expect("a room with obstacles");
+    let by_hand = ClosestPoint {
+        clearance: 0.0123,
+        interval: 10,
+        fraction: 0.5,
+        time: 1.05,
+        sphere: 0,
+        obstacle: 1,
+        obstacle_label: "sphere".into(),
+        centre: [0.25, -0.35, 0.2],
+    };
+    let via = vec![(1.0, vec![0.25, -0.345, 0.085])];
+    let marks = [
+        plot::Marks {
+            closest: Some(certified.closest.clone()),
+            via: via.clone(),
+        },
+        plot::Marks {
+            closest: Some(by_hand),
+            via,
+        },
+    ];
+    let demos = demos3();
+    let s = stem(&dir, "repro_marked");
+    plot::reproductions_with(
+        &s,
+        "Reproductions, marked",
+        &scene,
+        &[("weighted", &a), ("unweighted", &b)],
+        Some((start, goal)),
+        &plot::ReproductionOptions {
+            marks: &marks,
+            demos: &demos,
+        },
+    )
+    .unwrap();
+    let svg = check(&s);
+    let label = format!("{:.1} mm", certified.closest.clearance * 1e3);
+    // Each clearance label once per view; the shared via-point once per view.
+    assert_eq!(count(&svg, &format!(">\n{label}\n</text>")), 2, "{label}");
+    assert_eq!(count(&svg, ">\n12.3 mm\n</text>"), 2);
+    assert_eq!(count(&svg, ">\nt = 1.00 s\n</text>"), 2);
+    assert!(has_text(&svg, "closest point (clearance)") && has_text(&svg, "via-point"));
+    assert!(has_text(&svg, "demonstrations"));
+    // Circles: a ring and a dot per path and view, the start per view, two in the legend.
+    assert!(
+        count(&svg, "<circle") >= 2 * 2 * 2 + 2 + 2,
+        "{}",
+        count(&svg, "<circle")
+    );
+
+    // 2-D data with a 2-D via-point: the top view only, the marks in it.
+    let flat = traj(&[vec![0.0, 0.0], vec![0.5, 0.2], vec![1.0, 0.0]]);
+    let marks = [plot::Marks {
+        closest: None,
+        via: vec![(0.1, vec![0.5, 0.2])],
+    }];
+    let s = stem(&dir, "repro_marked_flat");
+    plot::reproductions_with(
+        &s,
+        "2-D",
+        &Scene::empty(),
+        &[("only", &flat)],
+        None,
+        &plot::ReproductionOptions {
+            marks: &marks,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let svg = check(&s);
+    assert!(!svg.contains("side view") && count(&svg, ">\nt = 0.10 s\n</text>") == 1);
+}
+
+#[test]
+fn a_reproduction_that_dives_is_clipped_to_the_axes() {
+    let dir = tempfile::tempdir().unwrap();
+    let (start, goal) = ([0.5, 0.0, 0.1], [0.0, -0.69, 0.07]);
+    let good = line(start, goal, 20, 0.05);
+    let bad = dive(start, goal, 20, -1.93);
+    let s = stem(&dir, "repro_dive");
+    plot::reproductions(
+        &s,
+        "A reproduction diving to z = -1.93 m",
+        &room(),
+        &[("good", &good), ("diving", &bad)],
+        Some((start, goal)),
+    )
+    .unwrap();
+    let svg = check(&s);
+    // The room is not squashed: the side view's ticks stop well above the dive.
+    let low = numbers(&svg).into_iter().fold(f64::INFINITY, f64::min);
+    assert!(low > -1.0, "a tick at {low}: the dive sets the bounds");
+    // Nothing drawn below the panels' x axes (margin 10 px, tick labels 44 px) or beside
+    // the figure, though the dive goes far below.
+    let pts = polyline_points(&svg);
+    assert!(pts.len() > 40);
+    for (x, y) in pts {
+        assert!((0.0..=1200.0).contains(&x) && (0.0..=800.0 - 54.0 + 1.0).contains(&y));
+    }
+    assert!(has_text(&svg, "diving runs off the panel, to z = -1.93 m"));
+    assert!(!svg.contains("good runs off"));
+    // The diving path still shows: two pieces in the side view, one whole in the top view.
+    assert!(count(&svg, "<polyline") >= 2 + 3 + 2);
+}
+
+#[test]
+fn joints_against_their_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    let home = clamp::jaco2::JACO2_HOME;
+    let n = 40;
+    let dt = 0.1;
+    let names: Vec<String> = (1..=7).map(|k| format!("q{k}")).collect();
+    // Joint 4 sweeps past its lower limit (0.52); joint 6 stays put.
+    let q = |i: usize, k: usize| {
+        let s = i as f64 * dt;
+        match k {
+            0 => home[0] + 0.3 * s,
+            3 => 1.2 - 0.2 * s,
+            5 => home[5],
+            _ => home[k] + 0.1 * (s + k as f64).sin(),
+        }
+    };
+    let states = DMatrix::from_fn(14, n + 1, |r, i| {
+        if r < 7 {
+            q(i, r)
+        } else if i < n {
+            (q(i + 1, r - 7) - q(i, r - 7)) / dt
+        } else {
+            (q(i, r - 7) - q(i - 1, r - 7)) / dt
+        }
+    });
+    let path = Trajectory::new(names, (0..=n).map(|i| i as f64 * dt).collect(), states).unwrap();
+    let limits = plot::JointLimits::of(&clamp::jaco2::jaco2());
+    assert_eq!(limits.lower.len(), 7);
+    assert!(limits.lower[0].is_infinite() && limits.lower[1].is_finite());
+    let s = stem(&dir, "joints");
+    plot::joints(&s, "JACO2 joints", &path, &limits).unwrap();
+    let svg = check_sized(&s, (1200, 2 * 28 + 44 + 120 * 7));
+    for k in 1..=7 {
+        assert!(has_text(&svg, &format!("q{k}")) && has_text(&svg, &format!("dq{k}")));
+    }
+    assert!(svg.contains("dashed: limits") && has_text(&svg, "time (s)"));
+    // Joint 2's limits and joint 6's are far from the still or slow data: named, not drawn.
+    assert!(svg.contains("↑ limit 5.46") && svg.contains("↓ limit 0.82"));
+    assert!(
+        !svg.contains("limit 0.52"),
+        "joint 4 crosses its lower limit: drawn"
+    );
+    let pts = polyline_points(&svg);
+    assert!(pts
+        .iter()
+        .all(|&(x, y)| (0.0..=1200.0).contains(&x) && (0.0..=940.0).contains(&y)));
+
+    // One joint, one state, no limits at all.
+    let one = Trajectory::new(
+        vec!["q1".into()],
+        vec![0.0],
+        DMatrix::from_element(2, 1, 0.5),
+    )
+    .unwrap();
+    let s = stem(&dir, "joints_one");
+    plot::joints(&s, "one", &one, &plot::JointLimits::default()).unwrap();
+    check(&s);
+}
+
 #[test]
 fn incremental_small_multiples() {
     let dir = tempfile::tempdir().unwrap();
@@ -367,6 +589,26 @@ fn arm_at_a_few_states() {
     assert!(lines(&svg) >= 2 * (4 + 1));
     assert!(svg.contains("arm at state 1") && svg.contains("arm at state 9 (last)"));
 
+    // With the closest point and a via-point of the hand.
+    let marks = plot::Marks {
+        closest: Some(clamp::api::certificate::ClosestPoint {
+            clearance: -0.0042,
+            interval: 3,
+            fraction: 0.25,
+            time: 0.325,
+            sphere: 12,
+            obstacle: 0,
+            obstacle_label: "box".into(),
+            centre: [0.1, -0.3, 0.3],
+        }),
+        via: vec![(0.5, vec![0.0, -0.4, 0.4])],
+    };
+    let s = stem(&dir, "arm_marked");
+    plot::arm_with(&s, "JACO2, marked", &room(), &path, 3, &marks).unwrap();
+    let svg = check(&s);
+    assert_eq!(count(&svg, ">\n-4.2 mm\n</text>"), 2);
+    assert_eq!(count(&svg, ">\nt = 0.50 s\n</text>"), 2);
+
     let s = stem(&dir, "arm_one");
     plot::arm(&s, "one", &Scene::empty(), &path[..1], 0).unwrap();
     check(&s);
@@ -396,7 +638,7 @@ fn gallery() {
     std::fs::create_dir_all(&out).unwrap();
     let registry = clamp::registry().unwrap();
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for name in ["reaching", "placing"] {
+    for name in ["reaching", "placing", "jaco2_reaching"] {
         let file = root.join("examples").join(format!("{name}.toml"));
         let exp = Experiment::read(&file, registry).unwrap();
         let data = Data::load(&exp.data).unwrap();
@@ -434,7 +676,13 @@ fn gallery() {
             let paths: Vec<(&str, &Trajectory)> = outcome
                 .variants
                 .iter()
-                .map(|v| (v.name.as_str(), &v.cases[c].trajectory))
+                .map(|v| {
+                    let oc = &v.cases[c];
+                    (
+                        v.name.as_str(),
+                        oc.end_effector.as_ref().unwrap_or(&oc.trajectory),
+                    )
+                })
                 .collect();
             let oc = &first.cases[c];
             let sg = (oc.start.len() >= 3 && oc.goal.len() >= 3).then(|| {
@@ -443,7 +691,54 @@ fn gallery() {
                     [oc.goal[0], oc.goal[1], oc.goal[2]],
                 )
             });
-            plot::reproductions(&stem(&case.name), &case.name, &scene, &paths, sg).unwrap();
+            // Each path's certified closest point (as a point body) and the case's vias.
+            let arm = clamp::jaco2::ArmBody::jaco2();
+            let marks: Vec<plot::Marks> = outcome
+                .variants
+                .iter()
+                .map(|v| {
+                    let t = &v.cases[c].trajectory;
+                    let point = clamp::api::PointBody::new(t.position_dim(), 0.0);
+                    let body: &dyn clamp::api::Body = if v.cases[c].end_effector.is_some() {
+                        &arm
+                    } else {
+                        &point
+                    };
+                    let closest = clamp::api::certificate::certify_clearance(
+                        &scene,
+                        body,
+                        t.states(),
+                        t.times(),
+                        1e-4,
+                    )
+                    .unwrap()
+                    .map(|c| c.closest);
+                    plot::Marks {
+                        closest,
+                        via: case.via.clone(),
+                    }
+                })
+                .collect();
+            let options = plot::ReproductionOptions {
+                marks: &marks,
+                demos: &first.trajectories,
+            };
+            plot::reproductions_with(&stem(&case.name), &case.name, &scene, &paths, sg, &options)
+                .unwrap();
+            // Whole-arm cases: the arm and its joints.
+            for (v, m) in outcome.variants.iter().zip(&marks) {
+                let t = &v.cases[c].trajectory;
+                if v.cases[c].end_effector.is_none() {
+                    continue;
+                }
+                let q: Vec<[f64; 7]> = (0..t.len())
+                    .map(|i| t.position(i).try_into().unwrap())
+                    .collect();
+                let what = format!("{}_{}", v.name, case.name);
+                plot::arm_with(&stem(&format!("arm_{what}")), &what, &scene, &q, 8, m).unwrap();
+                let limits = plot::JointLimits::of(&clamp::jaco2::jaco2());
+                plot::joints(&stem(&format!("joints_{what}")), &what, t, &limits).unwrap();
+            }
         }
         for v in &outcome.variants {
             if v.priors.len() > 1 {

@@ -1,16 +1,18 @@
 //! The JACO2 arm along a joint-space path: the chain of link origins (forward kinematics)
-//! at every few states, light to dark in time, over the hand's path, in two views.
+//! at every few states, light to dark in time, over the hand's path, in two views; and
+//! optionally the certified closest point to an obstacle and the via-points.
 
 use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::prelude::{Circle, DrawingArea, DrawingBackend, SeriesLabelPosition};
-use plotters::style::Color;
+use plotters::style::{Color, RGBColor};
 
-use super::axes::{captioned, legend, obstacles, path, spatial};
+use super::axes::{captioned, legend, obstacles, path, shown, spatial};
+use super::marks::{closest_points, via_points, Marks};
 use super::render::{write_figure, Drawn, Figure};
 use super::style::{fade, font, palette, DEMO_GREY, TITLE};
-use super::view::{bounds, View, P2};
+use super::view::{robust_bounds, View, P2};
 use crate::api::nalgebra::Vector3;
 use crate::api::{Error, Result, Scene};
 use crate::jaco2::{jaco2, Pose};
@@ -19,13 +21,29 @@ use crate::jaco2::{jaco2, Pose};
 /// (joint positions `q1..q7` in radians), each as the polyline of its link origins from
 /// the base to the hand, among the scene's obstacles, with the hand's path over all
 /// states; top view beside a side view, into `<stem>.svg` and `<stem>.png`. `every = 0`
-/// is taken as 1.
+/// is taken as 1. The same as [`arm_with`] without marks.
 pub fn arm(
     stem: &Path,
     title: &str,
     scene: &Scene,
     joint_path: &[[f64; 7]],
     every: usize,
+) -> Result<()> {
+    arm_with(stem, title, scene, joint_path, every, &Marks::default())
+}
+
+/// [`arm`] with `marks` on the path: the certified closest point of the arm's spheres
+/// to an obstacle (a ring at the sphere's centre, labelled with the clearance in mm)
+/// and the via-points of the hand (diamonds labelled with their time). The panels show
+/// the drawn arms, the obstacles and the marks whole; the hand's path between drawn
+/// states is clipped to them.
+pub fn arm_with(
+    stem: &Path,
+    title: &str,
+    scene: &Scene,
+    joint_path: &[[f64; 7]],
+    every: usize,
+    marks: &Marks,
 ) -> Result<()> {
     let robot = jaco2();
     if robot.dof() != 7 {
@@ -57,6 +75,7 @@ pub fn arm(
             hand,
             arms,
             states: n,
+            marks,
         },
     )
 }
@@ -69,13 +88,20 @@ struct Arm<'a> {
     /// State index and link origins (base to hand) of each arm drawn.
     arms: Vec<(usize, Vec<Vector3<f64>>)>,
     states: usize,
+    marks: &'a Marks,
 }
+
+/// Colour of the closest-point mark, apart from the arm's blues and the hand's grey.
+const CLOSEST: RGBColor = RGBColor(214, 39, 40);
 
 impl Figure for Arm<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn<DB> {
         let body = root.titled(self.title, font(TITLE))?;
+        let mut anchors: Vec<Vector3<f64>> =
+            self.arms.iter().flat_map(|a| a.1.iter().copied()).collect();
+        anchors.extend(self.marks.points());
         let mut all = self.hand.clone();
-        all.extend(self.arms.iter().flat_map(|a| a.1.iter().copied()));
+        all.extend(&anchors);
         let views = View::pair(&all, false);
         let last = self.states.saturating_sub(1).max(1) as f64;
         for (v, (area, view)) in body
@@ -86,7 +112,7 @@ impl Figure for Arm<'_> {
         {
             let project =
                 |ps: &[Vector3<f64>]| -> Vec<P2> { ps.iter().map(|p| view.project(p)).collect() };
-            let b = bounds(view, project(&all), self.scene);
+            let b = robust_bounds(view, project(&anchors), project(&self.hand), self.scene);
             let area = captioned(area, view.name)?;
             let mut chart = spatial(&area, view, b)?;
             obstacles(&mut chart, view, self.scene)?;
@@ -115,8 +141,15 @@ impl Figure for Arm<'_> {
                     colour.stroke_width(3),
                     label.as_deref(),
                 )?;
-                chart.draw_series(pts.iter().map(|p| Circle::new(*p, 3, colour.filled())))?;
+                let rect = shown(&chart);
+                chart.draw_series(
+                    pts.iter()
+                        .filter(|p| rect.contains(**p))
+                        .map(|p| Circle::new(*p, 3, colour.filled())),
+                )?;
             }
+            via_points(&mut chart, view, &[self.marks], first)?;
+            closest_points(&mut chart, view, &[(self.marks, CLOSEST)], first)?;
             if first {
                 legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
             }

@@ -1,5 +1,6 @@
 //! Panels shared by the figures: a spatial chart with equal scales for a view, a plain
-//! chart, obstacles, paths, start/goal markers, legends and the weight colour bar.
+//! chart, obstacles, paths, start/goal markers, legends and the weight colour bar. Lines
+//! and areas are clipped to the chart's rectangle, markers outside it are left out.
 
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -10,6 +11,7 @@ use plotters::prelude::{
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, RGBColor, ShapeStyle};
 
+use super::clip::{clip_polygon, clip_polyline};
 use super::render::Drawn;
 use super::style::{
     fade, font, obstacle_fill, weight_colour, CAPTION, GOAL, LABEL, OBSTACLE_EDGE, START,
@@ -41,7 +43,8 @@ pub(crate) fn captioned<DB: DrawingBackend>(
     area.titled(text, font(CAPTION))
 }
 
-fn mesh_colours() -> (RGBColor, RGBColor) {
+/// The light and bold grid colours.
+pub(crate) fn mesh_colours() -> (RGBColor, RGBColor) {
     (RGBColor(238, 238, 238), RGBColor(212, 212, 212))
 }
 
@@ -109,12 +112,23 @@ pub(crate) fn tick(v: f64, span: f64) -> String {
     s
 }
 
+/// The rectangle a chart shows, in data coordinates.
+pub(crate) fn shown<DB: DrawingBackend>(chart: &Chart<'_, DB>) -> Bounds {
+    let area = chart.plotting_area();
+    let (x, y) = (area.get_x_range(), area.get_y_range());
+    Bounds {
+        x: (x.start, x.end),
+        y: (y.start, y.end),
+    }
+}
+
 /// The outlines of the scene's obstacles, filled translucent.
 pub(crate) fn obstacles<'a, DB: DrawingBackend + 'a>(
     chart: &mut Chart<'a, DB>,
     view: &View,
     scene: &Scene,
 ) -> Drawn<DB> {
+    let rect = shown(chart);
     for o in scene.obstacles() {
         let outline = view.outline(o);
         if outline.len() < 3 {
@@ -122,23 +136,33 @@ pub(crate) fn obstacles<'a, DB: DrawingBackend + 'a>(
         }
         let mut closed = outline.clone();
         closed.push(outline[0]);
-        chart.draw_series(std::iter::once(Polygon::new(outline, obstacle_fill())))?;
-        chart.draw_series(std::iter::once(PathElement::new(
-            closed,
-            OBSTACLE_EDGE.stroke_width(2),
-        )))?;
+        let fill = clip_polygon(&outline, &rect);
+        if fill.len() >= 3 {
+            chart.draw_series(std::iter::once(Polygon::new(fill, obstacle_fill())))?;
+        }
+        chart.draw_series(
+            clip_polyline(&closed, &rect)
+                .into_iter()
+                .map(|piece| PathElement::new(piece, OBSTACLE_EDGE.stroke_width(2))),
+        )?;
     }
     Ok(())
 }
 
-/// A path as one polyline, with a legend entry when `label` is given.
+/// A path as a polyline clipped to the chart (one piece per stretch inside), with a
+/// legend entry when `label` is given.
 pub(crate) fn path<'a, DB: DrawingBackend + 'a>(
     chart: &mut Chart<'a, DB>,
     points: Vec<P2>,
     style: ShapeStyle,
     label: Option<&str>,
 ) -> Drawn<DB> {
-    let anno = chart.draw_series(std::iter::once(PathElement::new(points, style)))?;
+    let pieces = clip_polyline(&points, &shown(chart));
+    let anno = chart.draw_series(
+        pieces
+            .into_iter()
+            .map(|piece| PathElement::new(piece, style)),
+    )?;
     if let Some(label) = label {
         anno.label(label)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], style));
@@ -156,6 +180,7 @@ pub(crate) fn tube<'a, DB: DrawingBackend + 'a>(
     label: Option<&str>,
 ) -> Drawn<DB> {
     let tint = fade(colour, 0.1);
+    let rect = shown(chart);
     let pieces: Vec<Vec<P2>> = if ellipses.len() == 1 {
         vec![convex_hull(ellipses[0].clone())]
     } else {
@@ -167,6 +192,7 @@ pub(crate) fn tube<'a, DB: DrawingBackend + 'a>(
     let anno = chart.draw_series(
         pieces
             .into_iter()
+            .map(|p| clip_polygon(&p, &rect))
             .filter(|p| p.len() >= 3)
             .map(|p| Polygon::new(p, tint.filled())),
     )?;
@@ -183,7 +209,13 @@ pub(crate) fn starts<'a, DB: DrawingBackend + 'a>(
     points: &[P2],
     legend: bool,
 ) -> Drawn<DB> {
-    let anno = chart.draw_series(points.iter().map(|p| Circle::new(*p, 7, START.filled())))?;
+    let rect = shown(chart);
+    let anno = chart.draw_series(
+        points
+            .iter()
+            .filter(|p| rect.contains(**p))
+            .map(|p| Circle::new(*p, 7, START.filled())),
+    )?;
     if legend && !points.is_empty() {
         anno.label("start")
             .legend(|(x, y)| Circle::new((x + 11, y), 6, START.filled()));
@@ -197,9 +229,11 @@ pub(crate) fn goals<'a, DB: DrawingBackend + 'a>(
     points: &[P2],
     legend: bool,
 ) -> Drawn<DB> {
+    let rect = shown(chart);
     let anno = chart.draw_series(
         points
             .iter()
+            .filter(|p| rect.contains(**p))
             .map(|p| TriangleMarker::new(*p, 9, GOAL.filled())),
     )?;
     if legend && !points.is_empty() {

@@ -7,7 +7,8 @@ use plotters::coord::Shift;
 use plotters::prelude::{Circle, DrawingArea, DrawingBackend, PathElement};
 use plotters::style::Color;
 
-use super::axes::{captioned, colour_bar, obstacles, path, spatial};
+use super::axes::{captioned, colour_bar, obstacles, path, shown, spatial};
+use super::clip::clip_polyline;
 use super::render::{write_figure, Drawn, Figure};
 use super::style::{font, palette, weight_colour, DEMO_GREY, TITLE};
 use super::view::{bounds, View, P2};
@@ -77,7 +78,8 @@ impl Demos<'_> {
                     // neighbouring pieces meet flush on a straight line.
                     let mid = |a: P2, b: P2| (0.5 * (a.0 + b.0), 0.5 * (a.1 + b.1));
                     let n = pts.len();
-                    chart.draw_series((0..n).filter(|_| n > 1).map(|i| {
+                    let rect = shown(&chart);
+                    chart.draw_series((0..n).filter(|_| n > 1).flat_map(|i| {
                         let colour = w.get(i).map_or(DEMO_GREY, |&x| weight_colour(x));
                         let mut piece = Vec::with_capacity(3);
                         if i > 0 {
@@ -87,7 +89,9 @@ impl Demos<'_> {
                         if i + 1 < n {
                             piece.push(mid(pts[i], pts[i + 1]));
                         }
-                        PathElement::new(piece, colour.stroke_width(3))
+                        clip_polyline(&piece, &rect)
+                            .into_iter()
+                            .map(move |p| PathElement::new(p, colour.stroke_width(3)))
                     }))?;
                 }
             }

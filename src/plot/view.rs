@@ -153,6 +153,10 @@ impl View {
     }
 }
 
+/// How far paths may carry a panel's bounds past its anchors: this fraction of the
+/// anchors' larger span on each side. What lies further is clipped at the border.
+pub(crate) const REACH: f64 = 0.5;
+
 /// The bounds of `points` and of the outlines of the scene's obstacles in `view`,
 /// padded by 5% and at least 5 cm wide.
 pub(crate) fn bounds(
@@ -160,10 +164,36 @@ pub(crate) fn bounds(
     points: impl IntoIterator<Item = P2>,
     scene: &crate::api::Scene,
 ) -> Bounds {
+    robust_bounds(view, points, std::iter::empty(), scene)
+}
+
+/// The bounds of a panel that shows the `anchors` (markers, demonstrations, a prior)
+/// and the scene's obstacles whole, and the `paths` (reproductions) as far as they stay
+/// within [`REACH`] of the anchors' larger span beyond them: a reproduction that dives
+/// a metre away widens the panel by that much at most, and is clipped at its border
+/// instead of squashing the room. Without anchors or obstacles, the paths' whole extent.
+/// Padded by 5% and at least 5 cm wide.
+pub(crate) fn robust_bounds(
+    view: &View,
+    anchors: impl IntoIterator<Item = P2>,
+    paths: impl IntoIterator<Item = P2>,
+    scene: &crate::api::Scene,
+) -> Bounds {
     let mut b = Bounds::empty();
-    b.include_all(points);
+    b.include_all(anchors);
     for o in scene.obstacles() {
         b.include_all(view.outline(o));
+    }
+    let cap = (!b.is_empty()).then(|| {
+        let a = b.padded(0.0, 0.05);
+        let reach = REACH * (a.x.1 - a.x.0).max(a.y.1 - a.y.0);
+        Bounds {
+            x: (a.x.0 - reach, a.x.1 + reach),
+            y: (a.y.0 - reach, a.y.1 + reach),
+        }
+    });
+    for p in paths {
+        b.include(cap.map_or(p, |c| c.clamp(p)));
     }
     b.padded(0.05, 0.05)
 }
@@ -215,6 +245,21 @@ impl Bounds {
             x: (f64::INFINITY, f64::NEG_INFINITY),
             y: (f64::INFINITY, f64::NEG_INFINITY),
         }
+    }
+
+    /// Whether no point has been included.
+    pub fn is_empty(&self) -> bool {
+        self.x.0 > self.x.1 || self.y.0 > self.y.1
+    }
+
+    /// Whether `p` lies within (borders included).
+    pub fn contains(&self, p: P2) -> bool {
+        p.0 >= self.x.0 && p.0 <= self.x.1 && p.1 >= self.y.0 && p.1 <= self.y.1
+    }
+
+    /// `p` moved to the nearest point within (NaN stays NaN).
+    pub fn clamp(&self, p: P2) -> P2 {
+        (p.0.clamp(self.x.0, self.x.1), p.1.clamp(self.y.0, self.y.1))
     }
 
     /// Grow to hold `p` (non-finite points are ignored).
@@ -375,6 +420,26 @@ mod tests {
         let pts = [Vector3::new(0.0, 0.0, 0.0), Vector3::new(0.1, 1.0, 0.0)];
         assert_eq!(View::side_for(&pts).x_label, "y (m)");
         assert_eq!(View::side_for(&[]).x_label, "x (m)");
+    }
+
+    #[test]
+    fn paths_widen_robust_bounds_only_within_reach_of_the_anchors() {
+        let scene = crate::api::Scene::empty();
+        let view = View::side(false);
+        let anchors = [(0.0, 0.0), (1.0, 0.2)];
+        // A path that dives to z = −1.93: the panel stops REACH · 1 m below the anchors.
+        let dive = [(0.5, 0.1), (0.6, -1.93), (0.7, 0.1)];
+        let b = robust_bounds(&view, anchors, dive, &scene);
+        let pad = 0.05; // 5% of the larger span, x's 1 m
+        assert!((b.y.0 - (-REACH - pad)).abs() < 1e-12, "{b:?}");
+        assert!((b.x.0 - (-pad)).abs() < 1e-12 && (b.x.1 - (1.0 + pad)).abs() < 1e-12);
+        // A small excursion is shown whole.
+        let b = robust_bounds(&view, anchors, [(0.5, -0.1)], &scene);
+        assert!((b.y.0 - (-0.1 - 0.05 * 1.0)).abs() < 1e-12, "{b:?}");
+        // No anchors: the paths' whole extent.
+        let b = robust_bounds(&view, [], dive, &scene);
+        assert!(b.y.0 < -1.93 && b.contains((0.6, -1.93)));
+        assert!(b.clamp((f64::NAN, 5.0)).0.is_nan() && !Bounds::empty().contains((0.0, 0.0)));
     }
 
     #[test]
