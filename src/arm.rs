@@ -27,17 +27,16 @@ use std::sync::Arc;
 use nalgebra::{DMatrix, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::api::certificate::{Assessment, Limits};
 use crate::api::registry::{PluginSpec, Registry};
 use crate::api::{
-    Body, Error, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location, MapSolver, Result,
-    Scene, SolveReport, TaskMap, Trajectory,
+    Error, EventContext, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location, MapSolver,
+    Result, Scene, SolveReport, TaskMap, Trajectory,
 };
 use crate::jaco2::{
     mean_path_ik, straight_joint_path, ArmBody, Endpoint, Ik, IkOptions, IkTarget, JACO2_HOME,
 };
-use crate::solvers::clearance::{obstacle_clearances, ObstacleClearance};
-use crate::solvers::factors::{hermite_position, hermite_weights};
-use crate::solvers::linearize::cost_by_kind;
+use crate::reproduction::{finish, Checks};
 use crate::solvers::problem::{assemble_arm, ArmParams, Joints};
 
 /// The initial guess of a whole-arm solve.
@@ -122,6 +121,11 @@ pub struct ArmReproduction {
     pub report: SolveReport,
     /// The cost `½ Σ ‖W h(x)‖²` of the solution by factor kind, in graph order.
     pub cost_by_kind: Vec<(String, f64)>,
+    /// The checks the no-tunnelling refinement added.
+    pub refine: crate::solvers::refine::RefineReport,
+    /// Certificate and verdict: every sphere's certified clearance, the joints against
+    /// their limits, the events' residuals.
+    pub assessment: Assessment,
 }
 
 impl ArmReproduction {
@@ -138,7 +142,8 @@ pub struct ArmSetup {
     initial: DMatrix<f64>,
     body: Arc<ArmBody>,
     scene: Arc<Scene>,
-    names: Vec<String>,
+    events: Vec<Box<dyn Likelihood>>,
+    joints: Joints,
     times: Vec<f64>,
 }
 
@@ -283,7 +288,8 @@ impl ArmSetup {
             initial,
             body,
             scene,
-            names: joints.names,
+            events,
+            joints,
             times: prior.times().to_vec(),
         })
     }
@@ -314,20 +320,63 @@ impl ArmSetup {
     }
 
     fn trajectory(&self, states: DMatrix<f64>) -> Result<Trajectory> {
-        Trajectory::new(self.names.clone(), self.times.clone(), states)
+        Trajectory::new(self.joints.names.clone(), self.times.clone(), states)
             .map_err(|e| Error::Numerical(format!("the solution is not a valid trajectory: {e}")))
     }
 
-    /// Solve with `solver` from the initial guess.
-    pub fn solve(&self, solver: &dyn MapSolver) -> Result<ArmReproduction> {
+    /// The joints' position and velocity limits, as the verdict checks them.
+    pub fn limits(&self) -> Limits {
+        Limits {
+            lower: self.joints.lower.clone(),
+            upper: self.joints.upper.clone(),
+            velocity: self.joints.velocity.clone(),
+        }
+    }
+
+    /// Solve with `solver` from the initial guess, refine and assess with the default
+    /// [`Checks`].
+    pub fn solve(&mut self, solver: &dyn MapSolver) -> Result<ArmReproduction> {
+        self.solve_checked(solver, &Checks::default())
+    }
+
+    /// Solve with `solver` from the initial guess, add checks where a sphere tunnels
+    /// between the checked points and solve again, and assess the result: every sphere
+    /// certified along the joint-space curve, the joints against their limits.
+    /// The checks it adds are taken out of the graph again afterwards.
+    pub fn solve_checked(
+        &mut self,
+        solver: &dyn MapSolver,
+        checks: &Checks,
+    ) -> Result<ArmReproduction> {
         let solution = solver.solve(&self.graph, &self.initial)?;
-        let cost = cost_by_kind(&self.graph, &solution.states);
-        let end_effector = end_effector_path(self.body.robot(), &solution.states, &self.times)?;
+        let ctx = EventContext {
+            times: &self.times,
+            names: &self.joints.names,
+            state_dim: 2 * self.joints.names.len(),
+            sdf: self.scene.clone(),
+            body: self.body.clone(),
+        };
+        let limits = self.limits();
+        let done = finish(
+            &mut self.graph,
+            solution,
+            solver,
+            &self.scene,
+            &ctx,
+            &self.events,
+            Some(&limits),
+            checks,
+        )?;
+        let cost = done.cost_by_kind;
+        let end_effector =
+            end_effector_path(self.body.robot(), &done.solution.states, &self.times)?;
         Ok(ArmReproduction {
-            joints: self.trajectory(solution.states)?,
+            joints: self.trajectory(done.solution.states)?,
             end_effector,
-            report: solution.report,
+            report: done.solution.report,
             cost_by_kind: cost,
+            refine: done.refine,
+            assessment: done.assessment,
         })
     }
 }
@@ -352,46 +401,4 @@ pub fn end_effector_path(map: &dyn TaskMap, x: &DMatrix<f64>, times: &[f64]) -> 
     }
     Trajectory::new(map.task_names(), times.to_vec(), y)
         .map_err(|e| Error::Numerical(format!("the end-effector path is not finite: {e}")))
-}
-
-/// The smallest clearance of `body`'s spheres to each obstacle of `scene` along the
-/// joint-space trajectory `joints`: at every state and at `checks` points of the cubic
-/// Hermite curve between consecutive states (as the `collision-hinge` event's
-/// `checks_between`), measured with the exact scene distance. The `state` of an entry
-/// is the state where it is smallest, or the state that begins the interval.
-pub fn sphere_clearances(
-    scene: &Scene,
-    body: &dyn Body,
-    joints: &Trajectory,
-    checks: usize,
-) -> Vec<ObstacleClearance> {
-    let x = joints.states();
-    let n = body.position_dim();
-    let times = joints.times();
-    let per = checks + 1;
-    let cols = (x.ncols() - 1) * per + 1;
-    let mut dense = DMatrix::zeros(n, cols);
-    let mut q = vec![0.0; n];
-    for i in 0..x.ncols() {
-        dense
-            .column_mut(i * per)
-            .copy_from_slice(&x.column(i).as_slice()[..n]);
-        if i + 1 < x.ncols() {
-            for j in 1..per {
-                let w = hermite_weights(j as f64 / per as f64, times[i + 1] - times[i]);
-                hermite_position(
-                    x.column(i).as_slice(),
-                    x.column(i + 1).as_slice(),
-                    &w,
-                    &mut q,
-                );
-                dense.column_mut(i * per + j).copy_from_slice(&q);
-            }
-        }
-    }
-    let mut out = obstacle_clearances(scene, body, &dense);
-    for c in &mut out {
-        c.state /= per;
-    }
-    out
 }

@@ -27,6 +27,7 @@ pub use clamp_weights as weights;
 pub mod arm;
 pub mod experiment;
 pub mod plot;
+pub mod reproduction;
 pub mod scenario;
 
 /// The registry of every plugin linked into this program: clamp's own and those of any

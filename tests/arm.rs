@@ -1,7 +1,7 @@
 //! Whole-arm reproduction through `clamp::arm`: in the scene, where the straight
 //! joint-space path sweeps the elbow through a box, the gauss-newton solution is
-//! collision-free for every body sphere (exact scene distance at every state and at 4
-//! Hermite checks between states), starts at the start configuration and ends at the
+//! certified collision-free for every body sphere (along the joint-space Hermite curve),
+//! starts at the start configuration and ends at the
 //! end-effector goal; the end-effector path is the forward kinematics of the joint path;
 //! bad input is refused naming its origin.
 
@@ -13,8 +13,9 @@ use std::sync::Arc;
 use clamp::api::nalgebra::{DMatrix, DVector, Vector3};
 use clamp::api::registry::{PluginSpec, Registry};
 use clamp::api::{GaussMarkovPrior, Likelihood, Scene, TaskMap, Transition};
-use clamp::arm::{sphere_clearances, ArmProblem, ArmSetup, InitialGuess};
+use clamp::arm::{ArmProblem, ArmSetup, InitialGuess};
 use clamp::jaco2::{Endpoint, JACO2_HOME};
+use clamp::reproduction::obstacle_clearances;
 use clamp::solvers::problem::ArmParams;
 use sweep::{min_sphere_clearance, Sweep, GOAL_Q};
 
@@ -52,10 +53,16 @@ fn gauss_newton() -> Box<dyn clamp::api::MapSolver> {
 }
 
 fn min_clearance(sweep: &Sweep, joints: &clamp::api::Trajectory) -> f64 {
-    sphere_clearances(&sweep.scene, sweep.body.as_ref(), joints, CHECKS)
-        .iter()
-        .map(|c| c.clearance)
-        .fold(f64::INFINITY, f64::min)
+    obstacle_clearances(
+        &sweep.scene,
+        sweep.body.as_ref(),
+        joints.states(),
+        joints.times(),
+    )
+    .unwrap()
+    .iter()
+    .map(|c| c.clearance)
+    .fold(f64::INFINITY, f64::min)
 }
 
 /// Solve the sweep from `initial`; the straight guess runs to the goal configuration (its
@@ -66,7 +73,7 @@ fn solve_and_check(initial: InitialGuess, states: usize) {
     if initial == InitialGuess::Straight {
         p.goal = Endpoint::Configuration(GOAL_Q.to_vec());
     }
-    let setup = ArmSetup::new(&sweep.prior, sweep.scene.clone(), p).unwrap();
+    let mut setup = ArmSetup::new(&sweep.prior, sweep.scene.clone(), p).unwrap();
     let before = min_clearance(&sweep, &setup.initial_trajectory().unwrap());
     if initial == InitialGuess::Straight {
         assert!(before < -0.02, "the straight path should collide: {before}");
@@ -75,6 +82,11 @@ fn solve_and_check(initial: InitialGuess, states: usize) {
     assert!(out.report.converged, "{:?}", out.report);
     let after = min_clearance(&sweep, &out.joints);
     assert!(after >= 0.0, "{initial:?}: clearance {after}");
+    assert!(
+        out.assessment.collision_free(),
+        "{:?}",
+        out.assessment.verdict
+    );
 
     let joints = &out.joints;
     assert_eq!(joints.names()[0], "q1");
@@ -119,7 +131,7 @@ fn gauss_newton_from_the_mean_path_ik_clears_the_box_with_every_sphere() {
 }
 
 #[test]
-fn sphere_clearances_agree_with_a_brute_force_minimum() {
+fn certified_sphere_clearances_are_never_above_the_sampled_minimum() {
     let sweep = Sweep::new(7, true);
     let setup = ArmSetup::new(
         &sweep.prior,
@@ -128,26 +140,29 @@ fn sphere_clearances_agree_with_a_brute_force_minimum() {
     )
     .unwrap();
     let traj = setup.initial_trajectory().unwrap();
-    for checks in [0, 1, 4] {
-        let per = sphere_clearances(&sweep.scene, sweep.body.as_ref(), &traj, checks);
-        assert_eq!(per.len(), sweep.scene.obstacles().len());
-        let (min, at) = min_sphere_clearance(
+    let per = obstacle_clearances(
+        &sweep.scene,
+        sweep.body.as_ref(),
+        traj.states(),
+        traj.times(),
+    )
+    .unwrap();
+    assert_eq!(per.len(), sweep.scene.obstacles().len());
+    let certified = per
+        .iter()
+        .map(|c| c.clearance)
+        .fold(f64::INFINITY, f64::min);
+    for checks in [0, 1, 4, 50] {
+        let (min, _) = min_sphere_clearance(
             sweep.body.as_ref(),
             sweep.scene.as_ref(),
             traj.states(),
             traj.times(),
             checks,
         );
-        let best = per
-            .iter()
-            .min_by(|a, b| a.clearance.total_cmp(&b.clearance))
-            .unwrap();
-        assert!(
-            (best.clearance - min).abs() < 1e-12,
-            "{checks}: {best:?} vs {min}"
-        );
-        assert_eq!(best.state, at);
+        assert!(certified <= min + 1e-4, "{checks}: {certified} vs {min}");
     }
+    assert!(per.iter().all(|c| c.lower_bound <= c.clearance));
 }
 
 #[test]

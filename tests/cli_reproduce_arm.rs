@@ -119,6 +119,7 @@ fn gauss_newton_from_the_straight_line_clears_the_box_and_writes_both_paths() {
         "gauss-newton:relative_tolerance=1e-2",
         "--repeat",
         "2",
+        "--velocity-limits",
     ]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{err}");
@@ -155,7 +156,12 @@ fn gauss_newton_from_the_straight_line_clears_the_box_and_writes_both_paths() {
     ] {
         assert!(r["cost"]["by_kind"][kind].is_number(), "{kind}: {r}");
     }
-    assert_eq!(r["clearance"]["checks_between"], 4);
+    assert_eq!(r["valid"], true);
+    assert!(
+        r["clearance"]["lower_bound"].as_f64().unwrap() >= 0.0,
+        "{r}"
+    );
+    assert_eq!(r["motion"]["coordinates"].as_array().unwrap().len(), 7);
     let obstacles = r["clearance"]["obstacles"].as_array().unwrap();
     assert_eq!(obstacles.len(), 3);
     for o in obstacles {
@@ -163,6 +169,50 @@ fn gauss_newton_from_the_straight_line_clears_the_box_and_writes_both_paths() {
     }
     assert!(r["clearance"]["min"].as_f64().unwrap() >= 0.0);
     assert_eq!(r["outputs"]["end_effector"], path(&f.ee()));
+}
+
+#[test]
+fn joint_velocities_over_their_limits_are_invalid_and_exit_1() {
+    // The same solve without the velocity hinge: the joints outrun their URDF limits.
+    let f = Files::new(11);
+    let (start, goal) = (list(&JACO2_HOME), list(&GOAL_Q));
+    let args = [
+        "--start-q",
+        &start,
+        "--goal-q",
+        &goal,
+        "--initial",
+        "straight",
+        "--event",
+        HINGE,
+        "--solver",
+        "gauss-newton:relative_tolerance=1e-2",
+    ];
+    let out = f.run(&args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        f.traj.exists(),
+        "an invalid result still writes its outputs"
+    );
+    let r = report(&f.report);
+    assert_eq!(r["valid"], false);
+    let reasons = r["verdict"]["reasons"].as_array().unwrap();
+    assert!(
+        reasons.iter().all(|x| x["reason"] == "velocity-limit"),
+        "{reasons:?}"
+    );
+    assert!(err.contains("exceeds its velocity limit"), "{err}");
+    // With the velocity limits scaled up 10×, the same path is valid.
+    let mut scaled = args.to_vec();
+    scaled.extend(["--verdict", "velocity_scale=10"]);
+    let out = f.run(&scaled);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 /// Clarabel-sqp is slow in debug builds: here the table and the pillar only, which the

@@ -125,9 +125,9 @@ fn shards_merge_into_the_full_summary() {
         s.lines()
             .map(|l| {
                 let mut cells: Vec<&str> = l.split('|').collect();
-                // Rows of the reproductions table: 11 columns; the 4th is the solve time.
-                if cells.len() == 13 {
-                    cells[5] = "";
+                // Rows of the reproductions table: 12 columns; the 6th is the solve time.
+                if cells.len() == 14 {
+                    cells[6] = "";
                 }
                 cells.join("|")
             })

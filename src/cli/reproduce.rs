@@ -10,13 +10,12 @@ use std::sync::Arc;
 
 use clamp::api::registry::{PluginSpec, Registry};
 use clamp::api::{
-    io, Body, Error, InputKind, Likelihood, Location, PointBody, Result, Scene, Solution,
-    Trajectory,
+    io, Body, Error, InputKind, Likelihood, Location, PointBody, Result, Scene, Trajectory,
 };
-use clamp::solvers::clearance::obstacle_clearances;
-use clamp::solvers::coarse::{self, Coarsening};
-use clamp::solvers::linearize::cost_by_kind;
+use clamp::reproduction::{obstacle_clearances, parse_thresholds, solve_task, Checks, Reproduced};
+use clamp::solvers::coarse::Coarsening;
 use clamp::solvers::problem::assemble;
+use clamp::solvers::refine::RefineParams;
 use serde_json::json;
 
 /// Format and version of the report file.
@@ -74,6 +73,20 @@ pub struct Args {
     /// directly.
     #[arg(long, default_value = "auto")]
     coarse: String,
+    /// Leave the collision hinge out: without it the obstacles of `--scene` are only
+    /// checked (certified), not avoided. By default a scene with obstacles and no
+    /// clearance event gets `collision-hinge` with its defaults.
+    #[arg(long)]
+    no_collision: bool,
+    /// The verdict's thresholds as `key=value,...`: `min_clearance` (m, default 0),
+    /// `max_event_sigmas` (3), `velocity_scale` (1), `limit_tolerance` (1e-6),
+    /// `max_speed`, `max_acceleration` (none).
+    #[arg(long, allow_hyphen_values = true)]
+    verdict: Option<String>,
+    /// Most re-solves that add clearance checks where the continuous path comes closer
+    /// than half the collision margin between checked points (0: off).
+    #[arg(long, default_value_t = 3)]
+    refine_passes: usize,
     #[command(flatten)]
     arm: arm::ArmArgs,
 }
@@ -167,7 +180,7 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-/// Reproduce, write the outputs, and exit 1 when the solver did not converge.
+/// Reproduce, write the outputs, and exit 1 unless the verdict is valid.
 pub fn run(args: Args) -> Result<ExitCode> {
     // Checked first, so a bad value is refused with `--robot` too (which solves directly).
     let coarsening = Coarsening::parse(&args.coarse, "--coarse", Location::Whole)?;
@@ -214,59 +227,78 @@ pub fn run(args: Args) -> Result<ExitCode> {
     if let Some(path) = &args.events_file {
         events.extend(events_from_file(registry, path)?);
     }
+    let added = collision_default(registry, &scene, &args, &mut events)?;
+    let checks = checks(&args)?;
     let solver = registry.solver(&PluginSpec::parse_word(&args.solver, "--solver")?)?;
+    eprintln!(
+        "reproduce: solver {}; events {}{}",
+        args.solver,
+        event_words(&args, added),
+        if added {
+            " (collision-hinge added: the scene has obstacles; --no-collision leaves it out)"
+        } else {
+            ""
+        }
+    );
     let scene = Arc::new(scene);
-    let graph = assemble(&prior, scene.clone(), body.clone(), &events)?;
 
     let mut seconds = Vec::with_capacity(args.repeat);
-    let mut solution: Option<Solution> = None;
+    let mut done: Option<Reproduced> = None;
     for _ in 0..args.repeat {
-        let s = coarse::solve(
-            &graph,
+        let graph = assemble(&prior, scene.clone(), body.clone(), &events)?;
+        let s = solve_task(
+            graph,
             &prior,
             scene.clone(),
             body.clone(),
             &events,
             solver.as_ref(),
             coarsening,
+            &checks,
         )?;
-        seconds.push(s.report.seconds);
-        solution = Some(s);
+        seconds.push(s.solution.report.seconds);
+        done = Some(s);
     }
-    let solution = solution.expect("repeat ≥ 1");
+    let done = done.expect("repeat ≥ 1");
     let traj = Trajectory::new(
         prior.names().to_vec(),
         prior.times().to_vec(),
-        solution.states.clone(),
+        done.solution.states.clone(),
     )
     .map_err(|e| Error::Numerical(format!("the solution is not a valid trajectory: {e}")))?;
 
-    let costs = cost_by_kind(&graph, &solution.states);
-    let total: f64 = costs.iter().map(|(_, c)| c).sum();
-    let clearances = obstacle_clearances(&scene, body.as_ref(), &solution.states);
-    let min_clearance = clearances
-        .iter()
-        .map(|c| c.clearance)
-        .fold(None, |m: Option<f64>, c| Some(m.map_or(c, |m| m.min(c))));
+    let total: f64 = done.cost_by_kind.iter().map(|(_, c)| c).sum();
+    let clearances =
+        obstacle_clearances(&scene, body.as_ref(), &done.solution.states, prior.times())?;
+    let a = &done.assessment;
     let report = json!({
         "format": REPORT_FORMAT,
         "version": REPORT_VERSION,
-        "converged": solution.report.converged,
-        "solve": solution.report,
+        "valid": a.verdict.valid,
+        "converged": done.solution.report.converged,
+        "verdict": a.verdict,
+        "solve": done.solution.report,
+        "refine": done.refine,
         "repeat": args.repeat,
         "median_seconds": median(seconds.clone()),
         "seconds": seconds,
         "cost": {
             "total": total,
-            "by_kind": costs
+            "by_kind": done
+                .cost_by_kind
                 .iter()
                 .map(|(k, c)| (k.clone(), json!(c)))
                 .collect::<serde_json::Map<_, _>>(),
         },
         "clearance": {
-            "min": min_clearance,
+            "min": a.clearance.as_ref().map(|c| c.closest.clearance),
+            "lower_bound": a.clearance.as_ref().map(|c| c.lower_bound),
+            "certificate": a.clearance,
             "obstacles": clearances,
         },
+        "motion": a.motion,
+        "events": a.events,
+        "thresholds": a.thresholds,
     });
     let report_text = serde_json::to_string_pretty(&report)
         .map_err(|e| Error::Numerical(format!("report: {e}")))?;
@@ -275,7 +307,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
     if let Some(path) = &args.report {
         io::write_atomic(path, format!("{report_text}\n").as_bytes())?;
     }
-    let r = &solution.report;
+    let r = &done.solution.report;
     let status = if r.converged {
         "converged"
     } else {
@@ -296,19 +328,94 @@ pub fn run(args: Args) -> Result<ExitCode> {
                 c.skipped.as_deref().unwrap_or("")
             ),
         });
+    let refined = match done.refine.passes {
+        0 => String::new(),
+        p => format!(
+            ", {} checks added in {p} re-solves",
+            done.refine.checks.len()
+        ),
+    };
     eprintln!(
-        "{}: {status} ({:?}) after {} iterations{stage}, cost {:.6}, min clearance {}, median solve {:.3} ms; wrote {}",
+        "{}: {status} ({:?}) after {} iterations{stage}{refined}, cost {:.6}, {}, median solve {:.3} ms; wrote {}",
         r.solver,
         r.termination,
         r.iterations,
         total,
-        min_clearance.map_or("n/a (no obstacles)".into(), |c| format!("{c:.4} m")),
+        certified_line(a),
         1e3 * median(seconds),
         args.output.display()
     );
-    Ok(if r.converged {
+    eprintln!("verdict: {}", a.verdict.summary());
+    Ok(if a.verdict.valid {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
+    })
+}
+
+/// The certified clearance in words.
+pub(crate) fn certified_line(a: &clamp::api::certificate::Assessment) -> String {
+    match &a.clearance {
+        None => "no obstacles".into(),
+        Some(c) => format!(
+            "certified min clearance {:.4} m (≥ {:.4} m) at t = {:.3} s near {}",
+            c.closest.clearance, c.lower_bound, c.closest.time, c.closest.obstacle_label
+        ),
+    }
+}
+
+/// Add the `collision-hinge` event with its defaults when the scene has obstacles, no
+/// event keeps the body clear and `--no-collision` is not given; whether it did.
+pub(crate) fn collision_default(
+    registry: &Registry,
+    scene: &Scene,
+    args: &Args,
+    events: &mut Vec<Box<dyn Likelihood>>,
+) -> Result<bool> {
+    if args.no_collision
+        || scene.is_empty()
+        || events.iter().any(|e| e.clearance_checks().is_some())
+    {
+        return Ok(false);
+    }
+    events.push(registry.likelihood(&PluginSpec::named("collision-hinge", "--event"))?);
+    Ok(true)
+}
+
+/// The events as given on the command line.
+pub(crate) fn event_words(args: &Args, added: bool) -> String {
+    let mut words = Vec::new();
+    if let Some(s) = &args.start {
+        words.push(format!("start:position={}", s.replace(',', ";")));
+    }
+    if let Some(g) = &args.goal {
+        words.push(format!("goal:position={}", g.replace(',', ";")));
+    }
+    words.extend(args.events.iter().cloned());
+    if let Some(f) = &args.events_file {
+        words.push(format!("[events of {}]", f.display()));
+    }
+    if added {
+        words.push("collision-hinge:epsilon=0.05,sigma=0.01,checks_between=0".into());
+    }
+    if words.is_empty() {
+        "none".into()
+    } else {
+        words.join(", ")
+    }
+}
+
+/// The refinement and verdict settings of the command line.
+pub(crate) fn checks(args: &Args) -> Result<Checks> {
+    let thresholds = match &args.verdict {
+        Some(word) => parse_thresholds(word, "--verdict")?,
+        None => Default::default(),
+    };
+    Ok(Checks {
+        refine: RefineParams {
+            passes: args.refine_passes,
+            ..Default::default()
+        },
+        thresholds,
     })
 }

@@ -48,20 +48,20 @@ pub fn run(args: Args) -> Result<ExitCode> {
     );
     let outcome = run_experiment(&exp, &out, shard, registry)?;
     print!("{}", clamp::experiment::summary_md(&outcome.metrics));
-    let unconverged: Vec<String> = outcome
+    let invalid: Vec<String> = outcome
         .variants
         .iter()
         .flat_map(|v| {
             v.cases
                 .iter()
-                .filter(|c| !c.report.converged)
+                .filter(|c| !c.assessment.verdict.valid)
                 .map(move |c| format!("{}/{}", v.name, c.case))
         })
         .collect();
-    if !unconverged.is_empty() {
+    if !invalid.is_empty() {
         eprintln!(
-            "clamp run: warning: not converged: {} (marked in summary.md)",
-            unconverged.join(", ")
+            "clamp run: warning: not valid: {} (reasons in summary.md)",
+            invalid.join(", ")
         );
     }
     println!("\nOutputs in {}", out.display());

@@ -5,13 +5,14 @@
 use std::sync::Arc;
 
 use super::config::{err, Experiment, Variant};
-use super::metrics::{path_metrics, SEGMENT_CHECKS};
+use super::metrics::path_metrics;
 use super::pipeline::{CaseOutcome, PreparedCase};
 use crate::api::nalgebra::Vector3;
 use crate::api::registry::Registry;
-use crate::api::{GaussMarkovPrior, InputKind, Likelihood, Result, Scene};
-use crate::arm::{reproduce_arm, sphere_clearances, ArmProblem};
+use crate::api::{GaussMarkovPrior, InputKind, Likelihood, Result};
+use crate::arm::{reproduce_arm, ArmProblem};
 use crate::jaco2::Endpoint;
+use crate::reproduction::obstacle_clearances;
 
 fn endpoint(v: &[f64], origin: &str, field: &str) -> Result<Endpoint> {
     match v.len() {
@@ -77,11 +78,10 @@ pub(super) fn reproduce_with_arm(
     } else {
         tip(last)
     };
-    let mut metrics = path_metrics(ee.states(), ee.times(), &a, &b, &Scene::empty(), 0.0);
-    let spheres = sphere_clearances(&pc.scene, body.as_ref(), &r.joints, SEGMENT_CHECKS);
-    metrics.clearance = spheres.iter().map(|s| s.clearance).collect();
-    metrics.min_clearance = metrics.clearance.iter().copied().reduce(f64::min);
-    metrics.collision = metrics.min_clearance.is_some_and(|m| m < 0.0);
+    let joints = &r.joints;
+    let spheres = obstacle_clearances(&pc.scene, body.as_ref(), joints.states(), joints.times())?;
+    let collision = !r.assessment.collision_free();
+    let metrics = path_metrics(ee.states(), ee.times(), &a, &b, &spheres, collision);
     Ok(CaseOutcome {
         case: pc.case.name.clone(),
         start,
@@ -89,6 +89,9 @@ pub(super) fn reproduce_with_arm(
         report: r.report,
         metrics,
         cost_by_kind: r.cost_by_kind,
+        refine: r.refine,
+        assessment: r.assessment,
+        via: Vec::new(),
         trajectory: r.joints,
         end_effector: Some(r.end_effector),
     })

@@ -4,8 +4,8 @@
 use serde::Serialize;
 
 use crate::api::nalgebra::{DMatrix, Vector3};
-use crate::api::{PointBody, Scene};
-use crate::solvers::factors::{hermite_position, hermite_weights};
+use crate::api::PointBody;
+use crate::reproduction::ObstacleClearance;
 
 /// How a path compares with the straight line from its start to its goal.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -19,23 +19,20 @@ pub struct PathMetrics {
     /// Path length over the straight-line length.
     pub length_ratio: f64,
     /// Smallest clearance to each obstacle (signed distance minus body radius, m), in
-    /// scene order, over the states and [`SEGMENT_CHECKS`] points between each pair of
-    /// consecutive states on the cubic Hermite curve through their positions and
-    /// velocities — the trajectory clamp plans — so a path cannot slip through a thin
-    /// obstacle between two states unnoticed.
+    /// scene order: certified along the continuous path, the cubic Hermite curve through
+    /// the states' positions and velocities that clamp plans, to
+    /// [`DEFAULT_TOLERANCE`](crate::api::certificate::DEFAULT_TOLERANCE).
     pub clearance: Vec<f64>,
     /// Smallest clearance to any obstacle (m); `null` in a room without obstacles.
     pub min_clearance: Option<f64>,
-    /// Whether any state is inside an obstacle.
+    /// Whether the certificate finds the path inside an obstacle (its certified lower
+    /// bound below the verdict's `min_clearance`).
     pub collision: bool,
     /// Distance of the last state from the goal (m).
     pub goal_error: f64,
     /// Mean squared jerk `‖d³p/dt³‖²` (m²/s⁶), from second differences of the velocities.
     pub mean_squared_jerk: f64,
 }
-
-/// Points checked on the Hermite curve between consecutive states.
-pub const SEGMENT_CHECKS: usize = 4;
 
 fn point(states: &DMatrix<f64>, d: usize, i: usize) -> Vector3<f64> {
     PointBody::point(&states.column(i).as_slice()[..d])
@@ -55,14 +52,15 @@ fn to_segment(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> (f64, Vec
 }
 
 /// Metrics of the path in `states` (`2d × (N+1)`, positions first) at `times`, against the
-/// straight segment from `start` to `goal`, in `scene`, for a body sphere of `radius`.
+/// straight segment from `start` to `goal`, with the certified `clearance` to each
+/// obstacle and whether the certificate found a `collision`.
 pub fn path_metrics(
     states: &DMatrix<f64>,
     times: &[f64],
     start: &Vector3<f64>,
     goal: &Vector3<f64>,
-    scene: &Scene,
-    radius: f64,
+    clearance: &[ObstacleClearance],
+    collision: bool,
 ) -> PathMetrics {
     let d = states.nrows() / 2;
     let n = states.ncols();
@@ -78,27 +76,7 @@ pub fn path_metrics(
     }
     let length: f64 = pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
     let straight = (goal - start).norm();
-    let mut checked = pts.clone();
-    let mut between = vec![0.0; d];
-    for i in 0..n.saturating_sub(1) {
-        let (a, b) = (states.column(i), states.column(i + 1));
-        let dt = times[i + 1] - times[i];
-        for k in 1..=SEGMENT_CHECKS {
-            let w = hermite_weights(k as f64 / (SEGMENT_CHECKS + 1) as f64, dt);
-            hermite_position(a.as_slice(), b.as_slice(), &w, &mut between);
-            checked.push(PointBody::point(&between));
-        }
-    }
-    let clearance: Vec<f64> = scene
-        .obstacles()
-        .iter()
-        .map(|o| {
-            checked
-                .iter()
-                .map(|p| o.signed_distance(p) - radius)
-                .fold(f64::INFINITY, f64::min)
-        })
-        .collect();
+    let clearance: Vec<f64> = clearance.iter().map(|c| c.clearance).collect();
     let min_clearance = clearance.iter().copied().reduce(f64::min);
     let mut jerk = 0.0;
     let mut count = 0;
@@ -124,7 +102,7 @@ pub fn path_metrics(
         } else {
             1.0
         },
-        collision: min_clearance.is_some_and(|c| c < 0.0),
+        collision,
         min_clearance,
         clearance,
         goal_error: (pts[n - 1] - goal).norm(),
@@ -135,7 +113,8 @@ pub fn path_metrics(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::api::{Obstacle, Shape};
+    use crate::api::{Obstacle, Scene, Shape};
+    use crate::reproduction::obstacle_clearances;
 
     fn line(n: usize, bump: f64) -> (DMatrix<f64>, Vec<f64>) {
         let times: Vec<f64> = (0..n).map(|i| i as f64 * 0.1).collect();
@@ -149,17 +128,16 @@ mod tests {
         (s, times)
     }
 
+    fn metrics(s: &DMatrix<f64>, t: &[f64], scene: &Scene) -> PathMetrics {
+        let c = obstacle_clearances(scene, &PointBody::new(3, 0.0), s, t).unwrap();
+        let hit = c.iter().any(|c| c.lower_bound < 0.0);
+        path_metrics(s, t, &Vector3::zeros(), &Vector3::x(), &c, hit)
+    }
+
     #[test]
     fn straight_path_has_no_deviation_and_unit_ratio() {
         let (s, t) = line(11, 0.0);
-        let m = path_metrics(
-            &s,
-            &t,
-            &Vector3::zeros(),
-            &Vector3::x(),
-            &Scene::empty(),
-            0.0,
-        );
+        let m = metrics(&s, &t, &Scene::empty());
         assert!(m.deviation_max < 1e-12 && m.height_max < 1e-12);
         assert!((m.length_ratio - 1.0).abs() < 1e-12);
         assert!(m.goal_error < 1e-12);
@@ -180,19 +158,18 @@ mod tests {
             Vector3::zeros(),
         )
         .unwrap()]);
-        let m = path_metrics(&s, &t, &Vector3::zeros(), &Vector3::x(), &scene, 0.0);
+        let m = metrics(&s, &t, &scene);
         assert!((m.height_max - 0.2).abs() < 1e-9);
         assert!((m.deviation_max - 0.2).abs() < 1e-9);
         assert!(m.length_ratio > 1.05);
         assert!(m.collision && m.min_clearance.unwrap() < 0.0);
-        let m = path_metrics(&s, &t, &Vector3::zeros(), &Vector3::x(), &scene, 0.0);
         assert_eq!(m.clearance.len(), 1);
     }
 
     #[test]
     fn a_thin_wall_between_two_states_is_a_collision() {
-        // Three states 0.5 m apart along x; a 2 cm wall at x = 0.25 lies between the first
-        // two, 0.25 m from each state.
+        // Three states 0.5 m apart along x; a 2 cm wall at x = 0.3 lies between the first
+        // two, 0.2 m from the nearer state.
         let (s, t) = line(3, 0.0);
         let wall = Scene::new(vec![Obstacle::new(
             None,
@@ -203,7 +180,8 @@ mod tests {
             Vector3::zeros(),
         )
         .unwrap()]);
-        let m = path_metrics(&s, &t, &Vector3::zeros(), &Vector3::x(), &wall, 0.0);
+        let m = metrics(&s, &t, &wall);
         assert!(m.collision, "{:?}", m.clearance);
+        assert!((m.clearance[0] + 0.01).abs() < 2e-4, "{:?}", m.clearance);
     }
 }

@@ -106,17 +106,37 @@ pub fn summary_md(metrics: &Value) -> String {
         }
     }
     let _ = writeln!(s, "\n## Reproductions\n");
-    let _ = writeln!(s, "| variant | case | converged | iterations | solve (ms) | deviation max (m) | length ratio | min clearance (m) | collision | goal error (m) | mean sq. jerk |");
-    let _ = writeln!(s, "|---|---|---|---:|---:|---:|---:|---:|---|---:|---:|");
+    let _ = writeln!(s, "| variant | case | valid | converged | iterations | solve (ms) | deviation max (m) | length ratio | min clearance (m) | collision | goal error (m) | mean sq. jerk |");
+    let _ = writeln!(
+        s,
+        "|---|---|---|---|---:|---:|---:|---:|---:|---|---:|---:|"
+    );
+    let mut invalid = Vec::new();
     for v in variants {
         for c in v["cases"].as_array().unwrap_or(&empty) {
             let m = &c["metrics"];
             let r = &c["report"];
-            let _ = writeln!(
-                s,
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            let verdict = &c["assessment"]["verdict"];
+            let valid = verdict["valid"].as_bool() == Some(true);
+            let (vname, cname) = (
                 v["name"].as_str().unwrap_or(""),
                 c["case"].as_str().unwrap_or(""),
+            );
+            if !valid {
+                let why: Vec<&str> = verdict["why"]
+                    .as_array()
+                    .unwrap_or(&empty)
+                    .iter()
+                    .filter_map(|w| w.as_str())
+                    .collect();
+                invalid.push(format!("- {vname} / {cname}: {}", why.join("; ")));
+            }
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                vname,
+                cname,
+                if valid { "yes" } else { "**no**" },
                 if r["converged"].as_bool() == Some(true) {
                     "yes"
                 } else {
@@ -135,6 +155,17 @@ pub fn summary_md(metrics: &Value) -> String {
                 num(&m["goal_error"], 4),
                 num(&m["mean_squared_jerk"], 3)
             );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\nClearances are certified along the continuous path (the cubic Hermite curve \
+         between states) to 1e-4 m; `valid` is the verdict on it, the motion and the events."
+    );
+    if !invalid.is_empty() {
+        let _ = writeln!(s, "\n### Why not valid\n");
+        for line in invalid {
+            let _ = writeln!(s, "{line}");
         }
     }
     s

@@ -9,6 +9,7 @@ use super::body::build_body;
 use super::config::{err, Case, Experiment, Variant};
 use super::data::Data;
 use super::metrics::{path_metrics, PathMetrics};
+use crate::api::certificate::Assessment;
 use crate::api::nalgebra::{DMatrix, Vector3};
 use crate::api::registry::{PluginSpec, Registry};
 use crate::api::{
@@ -16,8 +17,9 @@ use crate::api::{
     Trajectory,
 };
 use crate::prior::{preprocess, rollout, Preprocessing};
-use crate::solvers::coarse;
+use crate::reproduction::{obstacle_clearances, solve_task, Checks};
 use crate::solvers::problem::assemble;
+use crate::solvers::refine::RefineReport;
 
 /// Preprocessing options from a `[preprocess]` table.
 pub fn preprocessing(t: &toml::Table, origin: &str) -> Result<Preprocessing> {
@@ -68,6 +70,12 @@ pub struct CaseOutcome {
     pub metrics: PathMetrics,
     /// Final cost by factor kind.
     pub cost_by_kind: Vec<(String, f64)>,
+    /// The checks the no-tunnelling refinement added.
+    pub refine: RefineReport,
+    /// Certificate and verdict.
+    pub assessment: Assessment,
+    /// The via-points of the case, `(t, position)`.
+    pub via: Vec<(f64, Vec<f64>)>,
     /// The reproduced trajectory (joint space for a robot body).
     #[serde(skip)]
     pub trajectory: Trajectory,
@@ -110,7 +118,7 @@ fn prior_metrics(prior: &GaussMarkovPrior, demos: usize) -> PriorMetrics {
     );
     PriorMetrics {
         demos,
-        mean_path: path_metrics(&states, prior.times(), &a, &b, &Scene::empty(), 0.0),
+        mean_path: path_metrics(&states, prior.times(), &a, &b, &[], false),
     }
 }
 
@@ -253,41 +261,43 @@ fn reproduce(
         events.push(registry.likelihood(e)?);
     }
     let body = build_body(&c.body, d, registry)?;
-    let radius = (0..body.sphere_count())
-        .map(|k| body.radius(k))
-        .fold(0.0, f64::max);
     let graph = assemble(prior, pc.scene.clone(), body.clone(), &events)?;
     let solver = registry.solver(&c.solver)?;
-    let solution = coarse::solve(
-        &graph,
+    let done = solve_task(
+        graph,
         prior,
         pc.scene.clone(),
-        body,
+        body.clone(),
         &events,
         solver.as_ref(),
         c.coarse,
+        &Checks::default(),
     )?;
-    let cost_by_kind = crate::solvers::linearize::cost_by_kind(&graph, &solution.states);
+    let states = &done.solution.states;
+    let clearances = obstacle_clearances(&pc.scene, body.as_ref(), states, prior.times())?;
     let metrics = path_metrics(
-        &solution.states,
+        states,
         prior.times(),
         &xyz(&start),
         &xyz(&goal),
-        &pc.scene,
-        radius,
+        &clearances,
+        !done.assessment.collision_free(),
     );
     let trajectory = Trajectory::new(
         prior.names().to_vec(),
         prior.times().to_vec(),
-        solution.states,
+        done.solution.states,
     )?;
     Ok(CaseOutcome {
         case: pc.case.name.clone(),
         start,
         goal,
-        report: solution.report,
+        report: done.solution.report,
         metrics,
-        cost_by_kind,
+        cost_by_kind: done.cost_by_kind,
+        refine: done.refine,
+        assessment: done.assessment,
+        via: pc.case.via.clone(),
         trajectory,
         end_effector: None,
     })

@@ -9,7 +9,9 @@
 use std::hint::black_box;
 use std::sync::Arc;
 
+use clamp_api::certificate::{certify_clearance, DEFAULT_TOLERANCE};
 use clamp_api::registry::{PluginSpec, Registry};
+use clamp_api::EventContext;
 use clamp_api::{
     Body, FactorGraph, GaussMarkovPrior, Likelihood, MapSolver, Obstacle, PointBody, Scene, Shape,
     SignedDistance, Transition,
@@ -18,6 +20,7 @@ use clamp_solvers::coarse::{self, Coarsening};
 use clamp_solvers::initial::conditional_mean;
 use clamp_solvers::linearize::Linearization;
 use clamp_solvers::normal::NormalEquations;
+use clamp_solvers::refine::{refine, RefineParams};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use nalgebra::{DMatrix, DVector, Vector3};
 
@@ -229,5 +232,85 @@ fn parts(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, solves, growth, parts);
+fn certified(c: &mut Criterion) {
+    let gn = solver("gauss-newton");
+    let s = setup(100);
+    let exact = scene();
+    let solved = gn.solve(&s.graph, &s.x0).unwrap();
+    let times = s.prior.times();
+    let cert = certify_clearance(
+        &exact,
+        s.body.as_ref(),
+        &solved.states,
+        times,
+        DEFAULT_TOLERANCE,
+    )
+    .unwrap()
+    .unwrap();
+    eprintln!(
+        "certificate N=100: min clearance {:.5} m at t = {:.4} s, {} evaluations",
+        cert.closest.clearance, cert.closest.time, cert.evaluations
+    );
+    let mut group = c.benchmark_group("certified/N=100");
+    group.bench_function("certify-clearance", |b| {
+        b.iter(|| {
+            black_box(
+                certify_clearance(
+                    &exact,
+                    s.body.as_ref(),
+                    black_box(&solved.states),
+                    times,
+                    DEFAULT_TOLERANCE,
+                )
+                .unwrap(),
+            )
+        })
+    });
+    let ctx = EventContext {
+        times,
+        names: s.prior.names(),
+        state_dim: 6,
+        sdf: s.sdf.clone(),
+        body: s.body.clone(),
+    };
+    let run = || {
+        let mut g =
+            clamp_solvers::problem::assemble(&s.prior, s.sdf.clone(), s.body.clone(), &s.events)
+                .unwrap();
+        let solved = gn.solve(&g, &s.x0).unwrap();
+        refine(
+            &mut g,
+            solved,
+            gn.as_ref(),
+            &exact,
+            &ctx,
+            &s.events,
+            &RefineParams::default(),
+        )
+        .unwrap()
+    };
+    let (r, report) = run();
+    eprintln!(
+        "gauss-newton refined N=100: {} passes, {} checks, {} iterations",
+        report.passes,
+        report.checks.len(),
+        r.report.iterations
+    );
+    group.bench_function("gauss-newton+refine", |b| b.iter(|| black_box(run())));
+    group.bench_function("gauss-newton (assembly included)", |b| {
+        b.iter(|| {
+            let g = clamp_solvers::problem::assemble(
+                &s.prior,
+                s.sdf.clone(),
+                s.body.clone(),
+                &s.events,
+            )
+            .unwrap();
+            black_box(gn.solve(&g, &s.x0).unwrap())
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, solves, growth, parts, certified);
 criterion_main!(benches);

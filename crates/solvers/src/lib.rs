@@ -40,7 +40,6 @@ pub mod arm;
 pub mod assess;
 mod banded;
 mod check;
-pub mod clearance;
 pub mod coarse;
 pub mod events;
 pub mod factors;

@@ -3,8 +3,8 @@
 //! end-effector position (`--start x,y,z`), the goal likewise (`--goal-q`, `--goal`).
 //! Writes the joint-space trajectory `t,q1..q7,dq1..dq7` to `-o`, the end-effector path
 //! `t,x,y,z,dx,dy,dz` to `--ee-out` (default `<stem>_ee.csv` beside `-o`) and the report
-//! JSON, whose clearance is every body sphere's minimum per obstacle, at the states and
-//! at `--clearance-checks` points of the Hermite curve between them.
+//! JSON, whose clearance is every body sphere's minimum per obstacle, certified along the
+//! joint-space Hermite curve, with the joints against their limits and the verdict.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -12,13 +12,17 @@ use std::sync::Arc;
 
 use clamp::api::registry::{PluginSpec, Registry};
 use clamp::api::{io, Error, InputKind, Location, Result, Scene};
-use clamp::arm::{sphere_clearances, ArmProblem, ArmReproduction, ArmSetup, InitialGuess};
+use clamp::arm::{ArmProblem, ArmReproduction, ArmSetup, InitialGuess};
 use clamp::jaco2::{robot_by_name, Endpoint};
+use clamp::reproduction::obstacle_clearances;
 use clamp::solvers::problem::ArmParams;
 use nalgebra::Vector3;
 use serde_json::json;
 
-use super::{events_from_file, median, parse_values, Args, REPORT_FORMAT, REPORT_VERSION};
+use super::{
+    certified_line, checks, collision_default, event_words, events_from_file, median, parse_values,
+    Args, REPORT_FORMAT, REPORT_VERSION,
+};
 
 /// The whole-arm options of `clamp reproduce`.
 #[derive(clap::Args)]
@@ -55,10 +59,10 @@ pub struct ArmArgs {
     /// beside `-o`.
     #[arg(long, requires = "robot")]
     ee_out: Option<PathBuf>,
-    /// Points of the joint-space Hermite curve between consecutive states at which the
-    /// report's clearance is also measured.
-    #[arg(long, default_value_t = 4, requires = "robot")]
-    clearance_checks: usize,
+    /// Hinge the joint velocities at their URDF limits in the solve too (positions are
+    /// always hinged); the verdict checks both either way.
+    #[arg(long, requires = "robot")]
+    velocity_limits: bool,
 }
 
 impl ArmArgs {
@@ -158,6 +162,7 @@ pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
     )?;
     let params = ArmParams {
         qc: arm.qc.unwrap_or(ArmParams::default().qc),
+        velocity_limits: arm.velocity_limits,
         ..ArmParams::default()
     };
     params.validate().map_err(|e| e.with_origin("--qc"))?;
@@ -175,7 +180,21 @@ pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
     if let Some(path) = &args.events_file {
         events.extend(events_from_file(registry, path)?);
     }
+    let added = collision_default(registry, &scene, &args, &mut events)?;
+    let checks = checks(&args)?;
     let solver = registry.solver(&PluginSpec::parse_word(&args.solver, "--solver")?)?;
+    eprintln!(
+        "reproduce ({robot}, whole arm): solver {}; events {}; qc {}; initial {}{}",
+        args.solver,
+        event_words(&args, added),
+        params.qc,
+        arm.initial.as_deref().unwrap_or("ik"),
+        if added {
+            " (collision-hinge added: the scene has obstacles; --no-collision leaves it out)"
+        } else {
+            ""
+        }
+    );
     let mut problem = ArmProblem::new(start, goal);
     problem.body = body;
     problem.start_origin = start_origin;
@@ -183,22 +202,19 @@ pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
     problem.events = events;
     problem.params = params.clone();
     problem.initial = initial;
-    let setup = ArmSetup::new(&prior, scene.clone(), problem)?;
+    let mut setup = ArmSetup::new(&prior, scene.clone(), problem)?;
 
     let mut seconds = Vec::with_capacity(args.repeat);
     let mut out: Option<ArmReproduction> = None;
     for _ in 0..args.repeat {
-        let s = setup.solve(solver.as_ref())?;
+        let s = setup.solve_checked(solver.as_ref(), &checks)?;
         seconds.push(s.report.seconds);
         out = Some(s);
     }
     let out = out.expect("repeat ≥ 1");
-    let checks = arm.clearance_checks;
-    let clearances = sphere_clearances(&scene, setup.body(), &out.joints, checks);
-    let min_clearance = clearances
-        .iter()
-        .map(|c| c.clearance)
-        .fold(None, |m: Option<f64>, c| Some(m.map_or(c, |m| m.min(c))));
+    let joints = &out.joints;
+    let clearances = obstacle_clearances(&scene, setup.body(), joints.states(), joints.times())?;
+    let a = &out.assessment;
     let total = out.total_cost();
     let report = json!({
         "format": REPORT_FORMAT,
@@ -206,8 +222,11 @@ pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
         "robot": robot,
         "initial": initial,
         "qc": params.qc,
+        "valid": a.verdict.valid,
         "converged": out.report.converged,
+        "verdict": a.verdict,
         "solve": out.report,
+        "refine": out.refine,
         "repeat": args.repeat,
         "median_seconds": median(seconds.clone()),
         "seconds": seconds,
@@ -220,10 +239,14 @@ pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
                 .collect::<serde_json::Map<_, _>>(),
         },
         "clearance": {
-            "min": min_clearance,
-            "checks_between": checks,
+            "min": a.clearance.as_ref().map(|c| c.closest.clearance),
+            "lower_bound": a.clearance.as_ref().map(|c| c.lower_bound),
+            "certificate": a.clearance,
             "obstacles": clearances,
         },
+        "motion": a.motion,
+        "events": a.events,
+        "thresholds": a.thresholds,
         "outputs": {
             "trajectory": args.output.display().to_string(),
             "end_effector": ee_out.display().to_string(),
@@ -244,17 +267,18 @@ pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
         "NOT converged"
     };
     eprintln!(
-        "{} ({robot}, whole arm): {status} ({:?}) after {} iterations, cost {:.6}, min sphere clearance {}, median solve {:.3} ms; wrote {} and {}",
+        "{} ({robot}, whole arm): {status} ({:?}) after {} iterations, cost {:.6}, {} (every sphere), median solve {:.3} ms; wrote {} and {}",
         r.solver,
         r.termination,
         r.iterations,
         total,
-        min_clearance.map_or("n/a (no obstacles)".into(), |c| format!("{c:.4} m")),
+        certified_line(a),
         1e3 * median(seconds),
         args.output.display(),
         ee_out.display()
     );
-    Ok(if r.converged {
+    eprintln!("verdict: {}", a.verdict.summary());
+    Ok(if a.verdict.valid {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)

@@ -38,6 +38,9 @@ pub struct CoordinateMotion {
     /// without a limit).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub velocity_excess: Option<f64>,
+    /// The (scaled) velocity limit it was checked against, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub velocity_limit: Option<f64>,
 }
 
 /// The motion of a path.
@@ -77,6 +80,7 @@ pub fn check_motion(
             max_acceleration: 0.0,
             position_excess: None,
             velocity_excess: None,
+            velocity_limit: None,
         })
         .collect();
     let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -117,6 +121,7 @@ pub fn check_motion(
             let vmax = l.velocity[k] * velocity_scale;
             if vmax.is_finite() {
                 m.velocity_excess = Some((m.max_velocity - vmax).max(0.0));
+                m.velocity_limit = Some(vmax);
             }
         }
     }

@@ -25,6 +25,10 @@ pub struct Thresholds {
     pub velocity_scale: f64,
     /// Position limits may be exceeded by at most this (rad or m, ≥ 0). Default 1e-6.
     pub limit_tolerance: f64,
+    /// Velocity limits may be exceeded by at most this fraction of the limit (≥ 0): the
+    /// solvers hinge velocities at the states, softly, and the curve between states can
+    /// overshoot a little. Default 0.01.
+    pub velocity_tolerance: f64,
     /// Largest speed `‖dp/dt‖` allowed (units/s); `None` (the default): no limit.
     pub max_speed: Option<f64>,
     /// Largest acceleration `‖d²p/dt²‖` allowed (units/s²); `None` (the default): no
@@ -39,6 +43,7 @@ impl Default for Thresholds {
             max_event_sigmas: 3.0,
             velocity_scale: 1.0,
             limit_tolerance: 1e-6,
+            velocity_tolerance: 0.01,
             max_speed: None,
             max_acceleration: None,
         }
@@ -71,6 +76,9 @@ impl Thresholds {
         }
         if !(self.limit_tolerance.is_finite() && self.limit_tolerance >= 0.0) {
             return bad("limit_tolerance", self.limit_tolerance, "≥ 0");
+        }
+        if !(self.velocity_tolerance.is_finite() && self.velocity_tolerance >= 0.0) {
+            return bad("velocity_tolerance", self.velocity_tolerance, "≥ 0");
         }
         for (field, v) in [
             ("max_speed", self.max_speed),
@@ -190,6 +198,8 @@ pub struct Verdict {
     pub valid: bool,
     /// Every reason it is not (empty when valid).
     pub reasons: Vec<Reason>,
+    /// The reasons in words, as the command line prints them.
+    pub why: Vec<String>,
 }
 
 impl Verdict {
@@ -198,8 +208,7 @@ impl Verdict {
         if self.valid {
             "valid".into()
         } else {
-            let r: Vec<String> = self.reasons.iter().map(|r| r.to_string()).collect();
-            format!("invalid: {}", r.join("; "))
+            format!("invalid: {}", self.why.join("; "))
         }
     }
 }
@@ -247,7 +256,8 @@ impl Assessment {
                     excess: e,
                 });
             }
-            if let Some(e) = m.velocity_excess.filter(|e| *e > 0.0) {
+            let allowed = thresholds.velocity_tolerance * m.velocity_limit.unwrap_or(0.0);
+            if let Some(e) = m.velocity_excess.filter(|e| *e > allowed) {
                 reasons.push(Reason::VelocityLimit {
                     coordinate: m.name.clone(),
                     excess: e,
@@ -268,7 +278,7 @@ impl Assessment {
             });
         }
         for e in &events {
-            if !(e.sigmas <= thresholds.max_event_sigmas) {
+            if e.sigmas.is_nan() || e.sigmas > thresholds.max_event_sigmas {
                 reasons.push(Reason::EventMissed { event: e.clone() });
             }
         }
@@ -284,6 +294,7 @@ impl Assessment {
             thresholds,
             verdict: Verdict {
                 valid: reasons.is_empty(),
+                why: reasons.iter().map(|r| r.to_string()).collect(),
                 reasons,
             },
         }
@@ -297,5 +308,95 @@ impl Assessment {
             .reasons
             .iter()
             .any(|r| matches!(r, Reason::Collision { .. }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::certificate::motion::{check_motion, Limits};
+    use nalgebra::DMatrix;
+
+    /// One coordinate at rest at 0.5 then moving at 1/s, against `limits`.
+    fn motion(limits: &Limits) -> MotionCheck {
+        let s = DMatrix::from_column_slice(2, 2, &[0.5, 1.0, 1.5, 1.0]);
+        check_motion(&["q1".to_string()], &s, &[0.0, 1.0], Some(limits), 1.0)
+    }
+
+    fn limits(upper: f64, velocity: f64) -> Limits {
+        Limits {
+            lower: vec![0.0],
+            upper: vec![upper],
+            velocity: vec![velocity],
+        }
+    }
+
+    #[test]
+    fn each_limit_is_its_own_reason() {
+        let ok = Assessment::new(
+            None,
+            motion(&limits(2.0, 2.0)),
+            vec![],
+            &Termination::RelativeDecrease,
+            Thresholds::default(),
+        );
+        assert!(ok.verdict.valid && ok.collision_free(), "{:?}", ok.verdict);
+        let a = Assessment::new(
+            None,
+            motion(&limits(1.0, 0.9)),
+            vec![],
+            &Termination::MaxIterations,
+            Thresholds::default(),
+        );
+        let kinds: Vec<String> = a
+            .verdict
+            .reasons
+            .iter()
+            .map(|r| {
+                serde_json::to_value(r).unwrap()["reason"]
+                    .as_str()
+                    .unwrap()
+                    .to_string()
+            })
+            .collect();
+        assert_eq!(kinds, ["position-limit", "velocity-limit", "not-converged"]);
+        assert!(a
+            .verdict
+            .summary()
+            .contains("q1 leaves its position limits by 0.5000"));
+        // Within the velocity tolerance (1 % of 0.995): not a reason.
+        let a = Assessment::new(
+            None,
+            motion(&limits(2.0, 0.995)),
+            vec![],
+            &Termination::SmallStep,
+            Thresholds::default(),
+        );
+        assert!(a.verdict.valid, "{:?}", a.verdict);
+    }
+
+    #[test]
+    fn thresholds_are_checked() {
+        assert!(Thresholds::default().validate("t").is_ok());
+        for bad in [
+            Thresholds {
+                max_event_sigmas: 0.0,
+                ..Default::default()
+            },
+            Thresholds {
+                velocity_scale: -1.0,
+                ..Default::default()
+            },
+            Thresholds {
+                min_clearance: f64::NAN,
+                ..Default::default()
+            },
+            Thresholds {
+                max_speed: Some(0.0),
+                ..Default::default()
+            },
+        ] {
+            assert!(bad.validate("t").is_err(), "{bad:?}");
+        }
     }
 }
