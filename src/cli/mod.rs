@@ -49,7 +49,7 @@ enum Command {
     Update(update::Args),
     /// Reproduce a skill: MAP trajectory of a prior under start, goal and other events in
     /// a scene; writes the trajectory CSV and a JSON report (exit 1 if not converged).
-    Reproduce(reproduce::Args),
+    Reproduce(Box<reproduce::Args>),
     /// Importance weight of every state of every demonstration in its scene (CSV
     /// `demo,i,t,d,w`), with a summary per demonstration.
     Weights(weights::Args),
@@ -68,7 +68,7 @@ pub fn main() -> ExitCode {
         Command::Synth(a) => synth::run(a),
         Command::Learn(a) => learn::run(a),
         Command::Update(a) => update::run(a),
-        Command::Reproduce(a) => reproduce::run(a),
+        Command::Reproduce(a) => reproduce::run(*a),
         Command::Weights(a) => weights::run(a),
     };
     match result {

@@ -80,8 +80,14 @@ pub(super) fn reproduce_with_arm(
     };
     let joints = &r.joints;
     let spheres = obstacle_clearances(&pc.scene, body.as_ref(), joints.states(), joints.times())?;
-    let collision = !r.assessment.collision_free();
-    let metrics = path_metrics(ee.states(), ee.times(), &a, &b, &spheres, collision);
+    let metrics = path_metrics(
+        ee.states(),
+        ee.times(),
+        &a,
+        &b,
+        &spheres,
+        Some(&r.assessment),
+    );
     Ok(CaseOutcome {
         case: pc.case.name.clone(),
         start,

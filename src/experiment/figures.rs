@@ -7,13 +7,21 @@ use std::path::Path;
 
 use super::data::Data;
 use super::outputs::slug;
-use super::pipeline::{PreparedCase, VariantOutcome};
+use super::pipeline::{CaseOutcome, PreparedCase, VariantOutcome};
 use crate::api::{Error, Result, Scene};
 use crate::plot;
 
 fn xyz(v: &[f64]) -> [f64; 3] {
     let p = crate::api::PointBody::point(v);
     [p.x, p.y, p.z]
+}
+
+/// The certified closest point and the via-points of a case, for its figures.
+fn marks(c: &CaseOutcome) -> plot::Marks {
+    plot::Marks {
+        closest: c.assessment.clearance.as_ref().map(|x| x.closest.clone()),
+        via: c.via.clone(),
+    }
 }
 
 /// Write every figure of a run into `dir/plots`.
@@ -98,13 +106,18 @@ pub fn write_figures(
                 )
             })
             .collect();
+        let marks: Vec<plot::Marks> = outcomes.iter().map(|v| marks(&v.cases[k])).collect();
         let c = &first.cases[k];
-        plot::reproductions(
+        plot::reproductions_with(
             &plots.join(format!("reproduction_{}", slug(&pc.case.name))),
             &format!("{name}: {}", pc.case.name),
             &pc.scene,
             &paths,
             Some((xyz(&c.start), xyz(&c.goal))),
+            &plot::ReproductionOptions {
+                marks: &marks,
+                demos: &first.trajectories,
+            },
         )?;
     }
     for v in outcomes {
@@ -123,7 +136,7 @@ pub fn write_figures(
                     a
                 })
                 .collect();
-            plot::arm(
+            plot::arm_with(
                 &plots.join(format!("arm_{}_{}", slug(&v.name), slug(&c.case))),
                 &format!(
                     "{name}: {} / {}, the arm along the reproduction",
@@ -132,6 +145,13 @@ pub fn write_figures(
                 scene,
                 &q,
                 (q.len() / 6).max(1),
+                &marks(c),
+            )?;
+            plot::joints(
+                &plots.join(format!("joints_{}_{}", slug(&v.name), slug(&c.case))),
+                &format!("{name}: {} / {}, joints over time", v.name, c.case),
+                &c.trajectory,
+                &plot::JointLimits::of(&crate::jaco2::jaco2()),
             )?;
         }
         if v.priors.len() > 1 {

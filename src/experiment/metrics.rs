@@ -3,6 +3,7 @@
 
 use serde::Serialize;
 
+use crate::api::certificate::Assessment;
 use crate::api::nalgebra::{DMatrix, Vector3};
 use crate::api::PointBody;
 use crate::reproduction::ObstacleClearance;
@@ -53,14 +54,15 @@ fn to_segment(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> (f64, Vec
 
 /// Metrics of the path in `states` (`2d × (N+1)`, positions first) at `times`, against the
 /// straight segment from `start` to `goal`, with the certified `clearance` to each
-/// obstacle and whether the certificate found a `collision`.
+/// obstacle; the smallest clearance and the collision flag are the `assessment`'s
+/// (none: no obstacles were checked).
 pub fn path_metrics(
     states: &DMatrix<f64>,
     times: &[f64],
     start: &Vector3<f64>,
     goal: &Vector3<f64>,
     clearance: &[ObstacleClearance],
-    collision: bool,
+    assessment: Option<&Assessment>,
 ) -> PathMetrics {
     let d = states.nrows() / 2;
     let n = states.ncols();
@@ -77,7 +79,10 @@ pub fn path_metrics(
     let length: f64 = pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
     let straight = (goal - start).norm();
     let clearance: Vec<f64> = clearance.iter().map(|c| c.clearance).collect();
-    let min_clearance = clearance.iter().copied().reduce(f64::min);
+    let min_clearance = assessment
+        .and_then(|a| a.clearance.as_ref())
+        .map(|c| c.closest.clearance);
+    let collision = assessment.is_some_and(|a| !a.collision_free());
     let mut jerk = 0.0;
     let mut count = 0;
     for i in 1..n.saturating_sub(1) {
@@ -113,6 +118,8 @@ pub fn path_metrics(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::api::certificate::{certify_clearance, check_motion};
+    use crate::api::Termination;
     use crate::api::{Obstacle, Scene, Shape};
     use crate::reproduction::obstacle_clearances;
 
@@ -129,9 +136,18 @@ mod tests {
     }
 
     fn metrics(s: &DMatrix<f64>, t: &[f64], scene: &Scene) -> PathMetrics {
-        let c = obstacle_clearances(scene, &PointBody::new(3, 0.0), s, t).unwrap();
-        let hit = c.iter().any(|c| c.lower_bound < 0.0);
-        path_metrics(s, t, &Vector3::zeros(), &Vector3::x(), &c, hit)
+        let body = PointBody::new(3, 0.0);
+        let c = obstacle_clearances(scene, &body, s, t).unwrap();
+        let cert = certify_clearance(scene, &body, s, t, 1e-4).unwrap();
+        let motion = check_motion(&["x".into(), "y".into(), "z".into()], s, t, None, 1.0);
+        let a = Assessment::new(
+            cert,
+            motion,
+            vec![],
+            &Termination::RelativeDecrease,
+            Default::default(),
+        );
+        path_metrics(s, t, &Vector3::zeros(), &Vector3::x(), &c, Some(&a))
     }
 
     #[test]

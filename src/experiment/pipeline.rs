@@ -118,7 +118,7 @@ fn prior_metrics(prior: &GaussMarkovPrior, demos: usize) -> PriorMetrics {
     );
     PriorMetrics {
         demos,
-        mean_path: path_metrics(&states, prior.times(), &a, &b, &[], false),
+        mean_path: path_metrics(&states, prior.times(), &a, &b, &[], None),
     }
 }
 
@@ -281,7 +281,7 @@ fn reproduce(
         &xyz(&start),
         &xyz(&goal),
         &clearances,
-        !done.assessment.collision_free(),
+        Some(&done.assessment),
     );
     let trajectory = Trajectory::new(
         prior.names().to_vec(),

@@ -84,7 +84,7 @@ pub struct RefineReport {
 }
 
 /// Two checks of one interval closer than this (as fractions) are one check.
-const SAME_CHECK: f64 = 0.02;
+const SAME_CHECK: f64 = 0.002;
 
 /// Refine `solution` of `graph`: add clearance checks where the continuous path comes
 /// closer than `params.below ×` margin to an obstacle of `scene` between checked points,

@@ -1,0 +1,197 @@
+//! Every reproduction's safety numbers are certificates: on the built-in reaching
+//! experiment (both solvers) and `examples/compare_solvers.toml`, every case's reported
+//! clearance agrees with a dense check of its continuous path (2 000 points per
+//! interval on the Hermite curve) to the certificate's tolerance, every case that
+//! reports "no collision" is clear on that dense check, and every case inside an
+//! obstacle is invalid with the certified penetration. The issue's three cases
+//! (`same-room-behind` of both, and the SQP from behind the boxes through the command's
+//! own path) end certified collision-free or reported invalid with the penetration.
+
+use std::sync::Arc;
+
+use clamp::api::certificate::Reason;
+use clamp::api::hermite::{hermite_position, hermite_weights};
+use clamp::api::registry::PluginSpec;
+use clamp::api::{Body, Likelihood, PointBody, Scene, Trajectory};
+use clamp::experiment::{run, CaseOutcome, Experiment, RunOutcome, BUILTIN_REACHING};
+use clamp::reproduction::{solve_task, Checks};
+use clamp::solvers::coarse::Coarsening;
+use clamp::solvers::problem::assemble;
+
+/// The dense minimum clearance of a task-space path (point body, radius 0) in `scene`.
+fn dense(t: &Trajectory, scene: &Scene) -> f64 {
+    let x = t.states();
+    let d = t.position_dim();
+    let mut p = vec![0.0; d];
+    let mut best = f64::INFINITY;
+    for i in 0..x.ncols() - 1 {
+        for j in 0..=2000 {
+            let w = hermite_weights(j as f64 / 2000.0, t.times()[i + 1] - t.times()[i]);
+            hermite_position(
+                x.column(i).as_slice(),
+                x.column(i + 1).as_slice(),
+                &w,
+                &mut p,
+            );
+            best = best.min(
+                scene
+                    .nearest(&PointBody::point(&p))
+                    .map_or(f64::INFINITY, |n| n.1),
+            );
+        }
+    }
+    best
+}
+
+fn run_text(text: &str, origin: &str) -> (Experiment, RunOutcome) {
+    let registry = clamp::registry().unwrap();
+    let base = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let exp = Experiment::parse(text, origin, &base, registry).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let out = run(&exp, dir.path(), None, registry).unwrap();
+    (exp, out)
+}
+
+/// Check every case of `out` against its dense path; the scene of case `k` from `exp`.
+fn check_all(exp: &Experiment, out: &RunOutcome) {
+    let data = clamp::experiment::Data::load(&exp.data).unwrap();
+    let base = std::path::Path::new(".");
+    for v in &out.variants {
+        for c in &v.cases {
+            let case = exp.cases.iter().find(|k| k.name == c.case).unwrap();
+            let scene = data
+                .scene(case.scene.as_deref(), base, "test", "scene")
+                .unwrap();
+            check_case(&v.name, c, &scene);
+        }
+    }
+}
+
+fn check_case(variant: &str, c: &CaseOutcome, scene: &Scene) {
+    let label = format!("{variant}/{}", c.case);
+    let a = &c.assessment;
+    let Some(cert) = &a.clearance else {
+        assert!(
+            scene.is_empty(),
+            "{label}: no certificate in a room with obstacles"
+        );
+        return;
+    };
+    let brute = dense(&c.trajectory, scene);
+    let m = c.metrics.min_clearance.unwrap();
+    assert!(
+        m <= brute + 1e-4 && m >= brute - 1e-3,
+        "{label}: reported clearance {m} against a dense {brute}"
+    );
+    assert_eq!(m, cert.closest.clearance, "{label}");
+    assert_eq!(c.metrics.collision, !a.collision_free(), "{label}");
+    if !c.metrics.collision {
+        assert!(
+            brute >= -1e-9,
+            "{label}: says no collision, dense check {brute}"
+        );
+    }
+    if brute < -1e-4 {
+        assert!(!a.verdict.valid, "{label}");
+        let pen = a.verdict.reasons.iter().find_map(|r| match r {
+            Reason::Collision { lower_bound, .. } => Some(*lower_bound),
+            _ => None,
+        });
+        let pen = pen.unwrap_or_else(|| panic!("{label}: no collision reason"));
+        assert!(
+            pen <= brute + 1e-9,
+            "{label}: certified {pen} vs dense {brute}"
+        );
+    }
+}
+
+#[test]
+fn the_built_in_experiment_reports_certified_clearances() {
+    let text = BUILTIN_REACHING.to_string()
+        + "\n[[variant]]\nname = \"weighted-sqp\"\nsolver = \"clarabel-sqp\"\n";
+    let (exp, out) = run_text(&text, "reaching.toml");
+    check_all(&exp, &out);
+    // The issue's first case: weighted, from behind the boxes in the recording room.
+    for v in ["weighted", "weighted-sqp"] {
+        let c = out
+            .variants
+            .iter()
+            .find(|x| x.name == v)
+            .unwrap()
+            .cases
+            .iter()
+            .find(|c| c.case == "same-room-behind")
+            .unwrap();
+        assert!(
+            c.assessment.collision_free() || !c.assessment.verdict.valid,
+            "{v}: {:?}",
+            c.assessment.verdict
+        );
+    }
+}
+
+#[test]
+fn compare_solvers_reports_certified_clearances() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/compare_solvers.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let (exp, out) = run_text(&text, "compare_solvers.toml");
+    check_all(&exp, &out);
+}
+
+#[test]
+fn the_sqp_from_behind_the_boxes_is_certified_or_invalid() {
+    // The command of the issue, through the path `clamp reproduce` takes: the weighted
+    // prior of the built-in experiment, the recording room, the SQP with the hinge.
+    let (exp, out) = run_text(BUILTIN_REACHING, "reaching.toml");
+    let registry = clamp::registry().unwrap();
+    let data = clamp::experiment::Data::load(&exp.data).unwrap();
+    let scene = data
+        .scene(Some("room"), std::path::Path::new("."), "test", "scene")
+        .unwrap();
+    let prior = out.variants[0].priors.last().unwrap().clone();
+    let ev = |w: &str| {
+        registry
+            .likelihood(&PluginSpec::parse_word(w, "--event").unwrap())
+            .unwrap()
+    };
+    let events: Vec<Box<dyn Likelihood>> = vec![
+        ev("start:position=0.42;-0.12;0.08"),
+        ev("goal:position=0;-0.69;0.07"),
+        ev("collision-hinge"),
+    ];
+    let body: Arc<dyn Body> = Arc::new(PointBody::new(3, 0.0));
+    let solver = registry
+        .solver(&PluginSpec::parse_word("clarabel-sqp", "--solver").unwrap())
+        .unwrap();
+    let graph = assemble(&prior, scene.clone(), body.clone(), &events).unwrap();
+    let done = solve_task(
+        graph,
+        &prior,
+        scene.clone(),
+        body,
+        &events,
+        solver.as_ref(),
+        Coarsening::Auto,
+        &Checks::default(),
+    )
+    .unwrap();
+    let t = Trajectory::new(
+        prior.names().to_vec(),
+        prior.times().to_vec(),
+        done.solution.states.clone(),
+    )
+    .unwrap();
+    let brute = dense(&t, &scene);
+    let cert = done.assessment.clearance.as_ref().unwrap();
+    assert!(
+        cert.closest.clearance <= brute + 1e-4,
+        "{cert:?} vs {brute}"
+    );
+    if done.assessment.collision_free() {
+        assert!(brute >= 0.0, "{brute}");
+    } else {
+        assert!(!done.assessment.verdict.valid);
+        assert!(cert.lower_bound <= brute);
+    }
+}
