@@ -322,3 +322,57 @@ fn a_jaco2_experiment_reproduces_with_the_whole_arm() {
     }
     assert!(out.join("plots/arm_weighted_displaced-open.png").is_file());
 }
+
+#[test]
+fn verdict_and_refine_keys_reach_every_case_and_the_resolved_config() {
+    let dir = tempfile::tempdir().unwrap();
+    // A variant that calls every event missed: every case of it is invalid, the summary
+    // says why; its refinement is off.
+    let text = SMALL.to_string()
+        + "[[variant]]\nname = \"strict\"\nverdict = { max_event_sigmas = 1e-12 }\n\
+           refine = { passes = 0 }\n";
+    let exp = write(dir.path(), "strict.toml", &text);
+    let out = dir.path().join("out");
+    let o = clamp(&["run", &exp, "--out", out.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(
+        err.contains("not valid: ") && err.contains("strict/empty"),
+        "{err}"
+    );
+    let m = json(&out.join("metrics.json"));
+    let strict = &m["variants"][2];
+    assert_eq!(strict["name"], "strict");
+    for c in strict["cases"].as_array().unwrap() {
+        assert_eq!(c["assessment"]["verdict"]["valid"], false, "{c}");
+        assert_eq!(c["assessment"]["thresholds"]["max_event_sigmas"], 1e-12);
+        assert_eq!(c["refine"]["passes"], 0);
+    }
+    let summary = std::fs::read_to_string(out.join("summary.md")).unwrap();
+    assert!(
+        summary.contains("- strict / empty: start at state 0 missed by"),
+        "{summary}"
+    );
+    let resolved = std::fs::read_to_string(out.join("config.toml")).unwrap();
+    assert!(
+        resolved.contains("max_event_sigmas = 0.000000000001"),
+        "{resolved}"
+    );
+    // Unknown or impossible keys are refused before any work, naming the field.
+    for (bad, field) in [
+        ("verdict = { max_sigma = 2 }", "verdict"),
+        ("verdict = { velocity_scale = 0 }", "velocity_scale"),
+        ("refine = { below = 2 }", "below"),
+    ] {
+        let exp = write(dir.path(), "bad.toml", &format!("{bad}\n{SMALL}"));
+        let o = clamp(&[
+            "run",
+            &exp,
+            "--out",
+            dir.path().join("bad").to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {err}");
+        assert!(err.contains(field), "{bad}: {err}");
+    }
+}

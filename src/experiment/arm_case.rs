@@ -10,7 +10,7 @@ use super::pipeline::{CaseOutcome, PreparedCase};
 use crate::api::nalgebra::Vector3;
 use crate::api::registry::Registry;
 use crate::api::{GaussMarkovPrior, InputKind, Likelihood, Result};
-use crate::arm::{reproduce_arm, ArmProblem};
+use crate::arm::{ArmProblem, ArmSetup};
 use crate::jaco2::Endpoint;
 use crate::reproduction::obstacle_clearances;
 
@@ -64,7 +64,8 @@ pub(super) fn reproduce_with_arm(
         .collect::<Result<Vec<Box<dyn Likelihood>>>>()?;
     let body = Arc::new(problem.body.clone());
     let solver = registry.solver(&c.solver)?;
-    let r = reproduce_arm(prior, pc.scene.clone(), problem, solver.as_ref())?;
+    let r = ArmSetup::new(prior, pc.scene.clone(), problem)?
+        .solve_checked(solver.as_ref(), &c.checks)?;
     let ee = &r.end_effector;
     let last = ee.len() - 1;
     let tip = |i: usize| Vector3::from_column_slice(ee.position(i));

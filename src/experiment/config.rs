@@ -15,6 +15,8 @@
 //! weight = { name = "obstacle-hinge", epsilon = 0.3, sigma = 0.01 }
 //! solver = "gauss-newton"
 //! coarse = "auto"                  # a coarser grid first: auto | off | a stride
+//! verdict = { max_event_sigmas = 3 } # thresholds of the verdict (keys of Thresholds)
+//! refine = { passes = 3 }           # checks added where the path tunnels (RefineParams)
 //! events = ["collision-hinge:epsilon=0.05,sigma=0.05"]
 //! [[case]]
 //! name = "displaced"
@@ -30,6 +32,7 @@ use std::path::{Path, PathBuf};
 use crate::api::io::{deny_unknown, parse_toml, read_text, string, table};
 use crate::api::registry::{PluginSpec, Registry};
 use crate::api::{Error, InputKind, Location, Result};
+use crate::reproduction::Checks;
 use crate::solvers::coarse::Coarsening;
 
 /// Keys accepted at the top of an experiment file.
@@ -41,6 +44,8 @@ pub const TOP_KEYS: &[&str] = &[
     "weight",
     "solver",
     "coarse",
+    "verdict",
+    "refine",
     "events",
     "body",
     "case",
@@ -55,6 +60,8 @@ pub const VARIANT_KEYS: &[&str] = &[
     "weight",
     "solver",
     "coarse",
+    "verdict",
+    "refine",
     "events",
     "body",
 ];
@@ -97,6 +104,10 @@ pub struct Choices {
     /// `"off"`, or a stride). Task space; a robot body's whole-arm reproduction is
     /// solved directly.
     pub coarse: Coarsening,
+    /// The no-tunnelling refinement and the verdict's thresholds (`refine = { passes,
+    /// below, tolerance }`, `verdict = { min_clearance, max_event_sigmas, ... }`; keys
+    /// given override the defaults).
+    pub checks: Checks,
     /// Events applied in every case (besides each case's start, goal and via-points).
     pub events: Vec<PluginSpec>,
     /// The body: `point` (task space; parameter `radius`, m) or a registered body plugin.

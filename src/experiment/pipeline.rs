@@ -17,7 +17,7 @@ use crate::api::{
     Trajectory,
 };
 use crate::prior::{preprocess, rollout, Preprocessing};
-use crate::reproduction::{obstacle_clearances, solve_task, Checks};
+use crate::reproduction::{obstacle_clearances, solve_task};
 use crate::solvers::problem::assemble;
 use crate::solvers::refine::RefineReport;
 
@@ -271,7 +271,7 @@ fn reproduce(
         &events,
         solver.as_ref(),
         c.coarse,
-        &Checks::default(),
+        &c.checks,
     )?;
     let states = &done.solution.states;
     let clearances = obstacle_clearances(&pc.scene, body.as_ref(), states, prior.times())?;

@@ -5,7 +5,7 @@
 use super::config::{Case, DataSource, Experiment};
 use super::pipeline::preprocessing;
 use crate::api::registry::{ParamValue, PluginKind, PluginSpec, Registry};
-use crate::api::Result;
+use crate::api::{Error, Result};
 use crate::solvers::coarse::Coarsening;
 
 fn value(v: &ParamValue) -> toml::Value {
@@ -134,6 +134,15 @@ pub fn resolved_toml(exp: &Experiment, registry: &Registry) -> Result<String> {
             other => toml::Value::String(other.to_string()),
         };
         t.insert("coarse".into(), coarse);
+        let table = |e: toml::ser::Error| Error::Numerical(format!("resolved config: {e}"));
+        t.insert(
+            "verdict".into(),
+            toml::Value::try_from(c.checks.thresholds).map_err(table)?,
+        );
+        t.insert(
+            "refine".into(),
+            toml::Value::try_from(c.checks.refine).map_err(table)?,
+        );
         let events = c
             .events
             .iter()

@@ -5,6 +5,7 @@ use super::Choices;
 use crate::api::io::{deny_unknown, table};
 use crate::api::registry::{PluginKind, PluginSpec, Registry};
 use crate::api::{InputKind, Location, Result};
+use crate::reproduction::Checks;
 use crate::solvers::coarse::Coarsening;
 
 pub(super) fn plugin(v: &toml::Value, origin: &str, field: &str) -> Result<PluginSpec> {
@@ -62,6 +63,7 @@ impl Choices {
             weight: named("obstacle-hinge", "weight"),
             solver: named("gauss-newton", "solver"),
             coarse: Coarsening::Auto,
+            checks: Checks::default(),
             events: vec![named("collision-hinge", "events[0]")],
             body: named("point", "body"),
         }
@@ -115,6 +117,14 @@ impl Choices {
             };
             self.coarse = Coarsening::parse(&text, origin, Location::Field(f("coarse")))?;
         }
+        if let Some(v) = t.get("verdict") {
+            self.checks.thresholds = merged(&self.checks.thresholds, v, origin, &f("verdict"))?;
+            self.checks.thresholds.validate(origin)?;
+        }
+        if let Some(v) = t.get("refine") {
+            self.checks.refine = merged(&self.checks.refine, v, origin, &f("refine"))?;
+            self.checks.refine.validate(origin)?;
+        }
         if let Some(v) = t.get("events") {
             self.events = plugins(v, origin, &f("events"))?;
         }
@@ -141,4 +151,27 @@ impl Choices {
         crate::experiment::preprocessing(&self.preprocess, &self.learner.origin)?;
         Ok(())
     }
+}
+
+/// `base` with the keys of the table `v` (at `field` of `origin`) over it.
+fn merged<T>(base: &T, v: &toml::Value, origin: &str, field: &str) -> Result<T>
+where
+    T: serde::Serialize + serde::de::DeserializeOwned,
+{
+    let over = table(v, origin, field)?;
+    let mut t = toml::Table::try_from(base)
+        .map_err(|e| err(origin, field, InputKind::InvalidValue, e.to_string()))?;
+    for (k, v) in over {
+        t.insert(k.clone(), v.clone());
+    }
+    toml::Value::Table(t)
+        .try_into()
+        .map_err(|e: toml::de::Error| {
+            err(
+                origin,
+                field,
+                InputKind::InvalidValue,
+                e.message().trim().to_string(),
+            )
+        })
 }
