@@ -187,19 +187,24 @@ fn not_converging_is_invalid_and_exits_1() {
 
 #[test]
 fn speed_and_acceleration_limits_are_reasons() {
-    let (code, err, r) = reproduce(None, &["--verdict", "max_speed=0.5,max_acceleration=1e-9"]);
+    // The straight 1 m/s path is faster than 0.5 m/s.
+    let (code, err, r) = reproduce(None, &["--verdict", "max_speed=0.5"]);
     assert_eq!(code, Some(1), "{err}");
-    let got = reasons(&r);
-    assert!(got.contains(&"speed".to_string()), "{got:?}");
+    assert_eq!(reasons(&r), ["speed"]);
     assert!(r["motion"]["max_speed"].as_f64().unwrap() > 0.9);
-    // A constant-velocity path has (almost) no acceleration, but not exactly none.
-    assert!(got.len() <= 2, "{got:?}");
+    // Bent through a via-point 0.2 m off the line, it accelerates by more than 1 m/s².
+    let bend = ["--event", "via-point:t=0.5,position=0.5;0.2;0"];
+    let (code, err, r) = reproduce(None, &bend);
+    assert_eq!(code, Some(0), "{err}");
+    let a = r["motion"]["max_acceleration"].as_f64().unwrap();
+    assert!(a > 1.0, "{a}");
+    let (code, err, r) = reproduce(None, &[bend[0], bend[1], "--verdict", "max_acceleration=1"]);
+    assert_eq!(code, Some(1), "{err}");
+    assert_eq!(reasons(&r), ["acceleration"]);
+    assert!(err.contains("acceleration"), "{err}");
+    // Thresholds that cannot be met, or are not thresholds, are bad input.
     let (code, err, _) = reproduce_bad(&["--verdict", "max_speed=0"]);
-    assert_eq!(
-        code,
-        Some(2),
-        "a threshold that cannot be met is bad input: {err}"
-    );
+    assert_eq!(code, Some(2), "a threshold that cannot be met is bad input: {err}");
     assert!(err.contains("max_speed"), "{err}");
     let (code, err, _) = reproduce_bad(&["--verdict", "max_sped=1"]);
     assert_eq!(code, Some(2), "{err}");
