@@ -10,38 +10,14 @@
 use std::sync::Arc;
 
 use clamp::api::certificate::Reason;
-use clamp::api::hermite::{hermite_position, hermite_weights};
 use clamp::api::registry::PluginSpec;
 use clamp::api::{Body, Likelihood, PointBody, Scene, Trajectory};
 use clamp::experiment::{run, CaseOutcome, Experiment, RunOutcome, BUILTIN_REACHING};
 use clamp::reproduction::{solve_task, Checks};
 use clamp::solvers::coarse::Coarsening;
 use clamp::solvers::problem::assemble;
-
-/// The dense minimum clearance of a task-space path (point body, radius 0) in `scene`.
-fn dense(t: &Trajectory, scene: &Scene) -> f64 {
-    let x = t.states();
-    let d = t.position_dim();
-    let mut p = vec![0.0; d];
-    let mut best = f64::INFINITY;
-    for i in 0..x.ncols() - 1 {
-        for j in 0..=2000 {
-            let w = hermite_weights(j as f64 / 2000.0, t.times()[i + 1] - t.times()[i]);
-            hermite_position(
-                x.column(i).as_slice(),
-                x.column(i + 1).as_slice(),
-                &w,
-                &mut p,
-            );
-            best = best.min(
-                scene
-                    .nearest(&PointBody::point(&p))
-                    .map_or(f64::INFINITY, |n| n.1),
-            );
-        }
-    }
-    best
-}
+mod common;
+use common::dense_clearance;
 
 fn run_text(text: &str, origin: &str) -> (Experiment, RunOutcome) {
     let registry = clamp::registry().unwrap();
@@ -77,7 +53,7 @@ fn check_case(variant: &str, c: &CaseOutcome, scene: &Scene) {
         );
         return;
     };
-    let brute = dense(&c.trajectory, scene);
+    let brute = dense_clearance(&c.trajectory, scene);
     let m = c.metrics.min_clearance.unwrap();
     assert!(
         m <= brute + 1e-4 && m >= brute - 1e-3,
@@ -182,7 +158,7 @@ fn the_sqp_from_behind_the_boxes_is_certified_or_invalid() {
         done.solution.states.clone(),
     )
     .unwrap();
-    let brute = dense(&t, &scene);
+    let brute = dense_clearance(&t, &scene);
     let cert = done.assessment.clearance.as_ref().unwrap();
     assert!(
         cert.closest.clearance <= brute + 1e-4,

@@ -4,42 +4,13 @@
 use std::path::Path;
 use std::process::Output;
 
-use clamp::api::nalgebra::{DMatrix, DVector};
-use clamp::api::{io, GaussMarkovPrior, Transition};
+use clamp::api::io;
 mod common;
 use common::clamp;
 
 /// A constant-velocity prior in 3-D from the origin along +x, 1 s, `n` steps.
 fn write_prior(dir: &Path, n: usize) -> String {
-    let dt = 1.0 / n as f64;
-    let mut phi = DMatrix::identity(6, 6);
-    let mut q = DMatrix::zeros(6, 6);
-    for k in 0..3 {
-        phi[(k, 3 + k)] = dt;
-        q[(k, k)] = dt.powi(3) / 3.0;
-        q[(k, 3 + k)] = dt.powi(2) / 2.0;
-        q[(3 + k, k)] = dt.powi(2) / 2.0;
-        q[(3 + k, 3 + k)] = dt;
-    }
-    let tr = Transition {
-        phi,
-        u: DVector::zeros(6),
-        q,
-    };
-    let mut mean = DVector::zeros(6);
-    mean[3] = 1.0;
-    let prior = GaussMarkovPrior::new(
-        "test",
-        vec!["x".into(), "y".into(), "z".into()],
-        (0..=n).map(|i| i as f64 * dt).collect(),
-        mean,
-        DMatrix::identity(6, 6) * 1e-4,
-        vec![tr; n],
-    )
-    .unwrap();
-    let p = dir.join("prior.json");
-    io::write_prior(&p, &prior).unwrap();
-    p.display().to_string()
+    common::write_line_prior(dir, n, 1.0)
 }
 
 fn write_scene(dir: &Path) -> String {

@@ -5,51 +5,9 @@
 
 use std::path::Path;
 
-use clamp::api::hermite::{hermite_position, hermite_weights};
-use clamp::api::nalgebra::{DMatrix, DVector, Vector3};
-use clamp::api::{io, GaussMarkovPrior, Transition};
+use clamp::api::io;
 mod common;
-use common::clamp;
-
-/// A constant-velocity prior in 3-D from the origin along +x at 1 m/s over `length` m,
-/// `n` steps.
-fn write_prior(dir: &Path, n: usize, length: f64) -> String {
-    let dt = length / n as f64;
-    let mut phi = DMatrix::identity(6, 6);
-    let mut q = DMatrix::zeros(6, 6);
-    for k in 0..3 {
-        phi[(k, 3 + k)] = dt;
-        q[(k, k)] = dt.powi(3) / 3.0;
-        q[(k, 3 + k)] = dt.powi(2) / 2.0;
-        q[(3 + k, k)] = dt.powi(2) / 2.0;
-        q[(3 + k, 3 + k)] = dt;
-    }
-    let tr = Transition {
-        phi,
-        u: DVector::zeros(6),
-        q,
-    };
-    let mut mean = DVector::zeros(6);
-    mean[3] = 1.0;
-    let prior = GaussMarkovPrior::new(
-        "test",
-        vec!["x".into(), "y".into(), "z".into()],
-        (0..=n).map(|i| i as f64 * dt).collect(),
-        mean,
-        DMatrix::identity(6, 6) * 1e-4,
-        vec![tr; n],
-    )
-    .unwrap();
-    let p = dir.join("prior.json");
-    io::write_prior(&p, &prior).unwrap();
-    p.display().to_string()
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.display().to_string()
-}
+use common::{clamp, dense_clearance, write, write_line_prior};
 
 fn report(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
@@ -62,7 +20,7 @@ const CRATE: &str = "[[obstacle]]\nname = \"crate\"\nshape = \"box\"\nsize = [0.
 /// the exit code, stderr and the report.
 fn reproduce(scene: Option<&str>, extra: &[&str]) -> (Option<i32>, String, serde_json::Value) {
     let dir = tempfile::tempdir().unwrap();
-    let prior = write_prior(dir.path(), 30, 1.0);
+    let prior = write_line_prior(dir.path(), 30, 1.0);
     let traj = dir.path().join("traj.csv");
     let rep = dir.path().join("report.json");
     let mut args = vec![
@@ -98,7 +56,7 @@ fn reproduce(scene: Option<&str>, extra: &[&str]) -> (Option<i32>, String, serde
 /// [`reproduce`] with flags that are bad input: no report is written.
 fn reproduce_bad(extra: &[&str]) -> (Option<i32>, String, ()) {
     let dir = tempfile::tempdir().unwrap();
-    let prior = write_prior(dir.path(), 30, 1.0);
+    let prior = write_line_prior(dir.path(), 30, 1.0);
     let traj = dir.path().join("traj.csv");
     let mut args = vec!["reproduce", "--prior", &prior, "-o", traj.to_str().unwrap()];
     args.extend(extra);
@@ -204,41 +162,29 @@ fn speed_and_acceleration_limits_are_reasons() {
     assert!(err.contains("acceleration"), "{err}");
     // Thresholds that cannot be met, or are not thresholds, are bad input.
     let (code, err, _) = reproduce_bad(&["--verdict", "max_speed=0"]);
-    assert_eq!(code, Some(2), "a threshold that cannot be met is bad input: {err}");
+    assert_eq!(
+        code,
+        Some(2),
+        "a threshold that cannot be met is bad input: {err}"
+    );
     assert!(err.contains("max_speed"), "{err}");
     let (code, err, _) = reproduce_bad(&["--verdict", "max_sped=1"]);
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("max_sped"), "{err}");
 }
 
-/// The brute-force minimum clearance of a trajectory CSV's Hermite path to `scene`.
-fn dense_clearance(traj: &Path, scene: &clamp::api::Scene) -> (f64, f64) {
+/// The dense minimum clearance of a trajectory CSV's Hermite path to `scene`, and
+/// where it ends along x.
+fn dense_end(traj: &Path, scene: &clamp::api::Scene) -> (f64, f64) {
     let t = io::read_trajectory(traj).unwrap();
-    let x = t.states();
-    let mut best = f64::INFINITY;
-    let mut end_x = 0.0;
-    let mut p = [0.0; 3];
-    for i in 0..x.ncols() - 1 {
-        for j in 0..=2000 {
-            let w = hermite_weights(j as f64 / 2000.0, t.times()[i + 1] - t.times()[i]);
-            hermite_position(
-                x.column(i).as_slice(),
-                x.column(i + 1).as_slice(),
-                &w,
-                &mut p,
-            );
-            best = best.min(scene.nearest(&Vector3::from(p)).unwrap().1);
-        }
-        end_x = x[(0, i + 1)];
-    }
-    (best, end_x)
+    (dense_clearance(&t, scene), t.position(t.len() - 1)[0])
 }
 
 #[test]
 fn no_solver_ends_past_a_thin_wall_while_reporting_valid() {
     let dir = tempfile::tempdir().unwrap();
     // 20 steps over 1 m: 5 cm apart; a 1 cm wall across the path at x = 0.5.
-    let prior = write_prior(dir.path(), 20, 1.0);
+    let prior = write_line_prior(dir.path(), 20, 1.0);
     for (label, wall) in [
         ("finite", "size = [0.01, 0.3, 0.3]"),
         ("endless", "size = [0.01, 20.0, 20.0]"),
@@ -270,7 +216,7 @@ fn no_solver_ends_past_a_thin_wall_while_reporting_valid() {
             ]);
             let err = String::from_utf8_lossy(&out.stderr);
             let r = report(&rep);
-            let (dense, end_x) = dense_clearance(&traj, &scene);
+            let (dense, end_x) = dense_end(&traj, &scene);
             eprintln!(
                 "{label} {solver}: exit {:?}, dense {dense:.4}, end x {end_x:.3}: {err}",
                 out.status.code()

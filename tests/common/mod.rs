@@ -18,3 +18,62 @@ pub fn write(dir: &Path, name: &str, text: &str) -> String {
     std::fs::write(&p, text).unwrap();
     p.display().to_string()
 }
+
+/// Write a constant-velocity prior in 3-D, from the origin along +x at 1 m/s for
+/// `length` m in `n` steps, to `dir/prior.json`; its path as a string.
+pub fn write_line_prior(dir: &Path, n: usize, length: f64) -> String {
+    use clamp::api::nalgebra::{DMatrix, DVector};
+    use clamp::api::{io, GaussMarkovPrior, Transition};
+    let dt = length / n as f64;
+    let mut phi = DMatrix::identity(6, 6);
+    let mut q = DMatrix::zeros(6, 6);
+    for k in 0..3 {
+        phi[(k, 3 + k)] = dt;
+        q[(k, k)] = dt.powi(3) / 3.0;
+        q[(k, 3 + k)] = dt.powi(2) / 2.0;
+        q[(3 + k, k)] = dt.powi(2) / 2.0;
+        q[(3 + k, 3 + k)] = dt;
+    }
+    let tr = Transition {
+        phi,
+        u: DVector::zeros(6),
+        q,
+    };
+    let mut mean = DVector::zeros(6);
+    mean[3] = 1.0;
+    let prior = GaussMarkovPrior::new(
+        "test",
+        vec!["x".into(), "y".into(), "z".into()],
+        (0..=n).map(|i| i as f64 * dt).collect(),
+        mean,
+        DMatrix::identity(6, 6) * 1e-4,
+        vec![tr; n],
+    )
+    .unwrap();
+    let p = dir.join("prior.json");
+    io::write_prior(&p, &prior).unwrap();
+    p.display().to_string()
+}
+
+/// The smallest signed distance to `scene` of a task-space trajectory's cubic Hermite
+/// path (its first three coordinates), checked densely: 2 000 points per interval.
+pub fn dense_clearance(t: &clamp::api::Trajectory, scene: &clamp::api::Scene) -> f64 {
+    use clamp::api::hermite::{hermite_position, hermite_weights};
+    let x = t.states();
+    let mut p = vec![0.0; t.position_dim()];
+    let mut best = f64::INFINITY;
+    for i in 0..x.ncols() - 1 {
+        for j in 0..=2000 {
+            let w = hermite_weights(j as f64 / 2000.0, t.times()[i + 1] - t.times()[i]);
+            hermite_position(
+                x.column(i).as_slice(),
+                x.column(i + 1).as_slice(),
+                &w,
+                &mut p,
+            );
+            let near = scene.nearest(&clamp::api::PointBody::point(&p));
+            best = best.min(near.map_or(f64::INFINITY, |n| n.1));
+        }
+    }
+    best
+}
