@@ -75,14 +75,7 @@ pub fn certify_clearance(
     }
     let path = Path::new(body, states, times, tolerance)?;
     let nearest = |c: &Vector3<f64>, limit: f64| scene.nearest_below(c, limit);
-    let mut run = Advance::new(&path, &nearest);
-    let best = run.global();
-    Ok(Some(ClearanceCertificate {
-        closest: path.point(best, scene),
-        lower_bound: run.lower_bound.min(best.clearance - tolerance),
-        tolerance,
-        evaluations: run.evaluations,
-    }))
+    Ok(Some(path.certify(&nearest, scene)))
 }
 
 /// [`certify_clearance`] to each obstacle of `scene` on its own, in scene order.
@@ -103,14 +96,7 @@ pub fn certify_clearance_per_obstacle(
                 let d = o.signed_distance(c);
                 (d < limit).then_some((index, d))
             };
-            let mut run = Advance::new(&path, &nearest);
-            let best = run.global();
-            ClearanceCertificate {
-                closest: path.point(best, scene),
-                lower_bound: run.lower_bound.min(best.clearance - tolerance),
-                tolerance,
-                evaluations: run.evaluations,
-            }
+            path.certify(&nearest, scene)
         })
         .collect())
 }
@@ -227,6 +213,19 @@ impl<'a> Path<'a> {
         }
         let w = hermite_weights(s, self.times[i + 1] - self.times[i]);
         hermite_position(self.state(i), self.state(i + 1), &w, out);
+    }
+
+    /// The certificate of this path to the obstacles `nearest` finds (indices into
+    /// `scene`).
+    fn certify(&self, nearest: &Nearest<'_>, scene: &Scene) -> ClearanceCertificate {
+        let mut run = Advance::new(self, nearest);
+        let best = run.global();
+        ClearanceCertificate {
+            closest: self.point(best, scene),
+            lower_bound: run.lower_bound.min(best.clearance - self.tolerance),
+            tolerance: self.tolerance,
+            evaluations: run.evaluations,
+        }
     }
 
     fn point(&self, s: Sample, scene: &Scene) -> ClosestPoint {
