@@ -93,6 +93,16 @@ fn a_scene_with_obstacles_gets_the_collision_hinge_unless_told() {
     let (code, err, r) = reproduce(Some(CRATE), &[]);
     assert_eq!(code, Some(0), "{err}");
     assert!(err.contains("collision-hinge added"), "{err}");
+    // The line names every plugin with its resolved parameters, as words the flags take.
+    assert!(
+        err.contains("solver gauss-newton:max_iterations=100,"),
+        "{err}"
+    );
+    assert!(err.contains("start:position=0;0;0,sigma=0.001"), "{err}");
+    assert!(
+        err.contains("collision-hinge:epsilon=0.05,sigma=0.01,checks_between=0"),
+        "{err}"
+    );
     assert!(r["cost"]["by_kind"]["collision-hinge"].is_number(), "{r}");
     let lower = r["clearance"]["lower_bound"].as_f64().unwrap();
     assert!(lower >= 0.0, "{lower}");

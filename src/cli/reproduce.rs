@@ -3,14 +3,17 @@
 //! With `--robot`, the whole arm reproduces the end-effector prior ([`arm`]).
 
 mod arm;
+mod events;
 
-use std::path::{Path, PathBuf};
+use events::Events;
+
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use clamp::api::registry::{PluginSpec, Registry};
+use clamp::api::registry::{spec_word, PluginKind, PluginSpec, Registry};
 use clamp::api::{
-    io, Body, Error, InputKind, Likelihood, Location, PointBody, Result, Scene, Trajectory,
+    io, Body, Error, InputKind, Location, MapSolver, PointBody, Result, Scene, Trajectory,
 };
 use clamp::reproduction::{obstacle_clearances, parse_thresholds, solve_task, Checks, Reproduced};
 use clamp::solvers::coarse::Coarsening;
@@ -123,53 +126,6 @@ fn parse_values(text: &str, flag: &str, hint: &str) -> Result<Vec<f64>> {
         .collect()
 }
 
-/// A `start` or `goal` event at `point`.
-fn endpoint(
-    registry: &Registry,
-    name: &str,
-    point: &str,
-    flag: &str,
-) -> Result<Box<dyn Likelihood>> {
-    let p = parse_point(point, flag)?;
-    let mut spec = PluginSpec::named(name, flag);
-    spec.textual = false;
-    spec.table.insert(
-        "position".into(),
-        toml::Value::Array(p.into_iter().map(toml::Value::Float).collect()),
-    );
-    registry.likelihood(&spec)
-}
-
-fn events_from_file(registry: &Registry, path: &Path) -> Result<Vec<Box<dyn Likelihood>>> {
-    let origin = path.display().to_string();
-    let table = io::parse_toml(&io::read_text(path)?, &origin)?;
-    if let Some(k) = table.keys().find(|k| k.as_str() != "event") {
-        return Err(Error::input(
-            &origin,
-            Location::Field(k.clone()),
-            InputKind::UnknownField,
-            "expected only `[[event]]` tables",
-        ));
-    }
-    let Some(list) = table.get("event") else {
-        return Ok(Vec::new());
-    };
-    let Some(list) = list.as_array() else {
-        return Err(Error::input(
-            &origin,
-            Location::Field("event".into()),
-            InputKind::WrongType,
-            "expected `[[event]]` tables",
-        ));
-    };
-    list.iter()
-        .enumerate()
-        .map(|(i, v)| {
-            registry.likelihood(&PluginSpec::from_toml(v, &origin, &format!("event[{i}]"))?)
-        })
-        .collect()
-}
-
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
     let n = v.len();
@@ -214,32 +170,23 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Some(word) => Arc::from(registry.body(&PluginSpec::parse_word(word, "--body")?)?),
         None => Arc::new(PointBody::new(prior.position_dim(), args.radius)),
     };
-    let mut events = Vec::new();
+    let mut events = Events::new(registry);
     if let Some(s) = &args.start {
-        events.push(endpoint(registry, "start", s, "--start")?);
+        events.endpoint("start", &parse_point(s, "--start")?, "--start")?;
     }
     if let Some(g) = &args.goal {
-        events.push(endpoint(registry, "goal", g, "--goal")?);
+        events.endpoint("goal", &parse_point(g, "--goal")?, "--goal")?;
     }
-    for word in &args.events {
-        events.push(registry.likelihood(&PluginSpec::parse_word(word, "--event")?)?);
-    }
-    if let Some(path) = &args.events_file {
-        events.extend(events_from_file(registry, path)?);
-    }
-    let added = collision_default(registry, &scene, &args, &mut events)?;
+    events.extend_from(&args)?;
+    let added = events.collision_default(&scene, &args)?;
     let checks = checks(&args)?;
-    let solver = registry.solver(&PluginSpec::parse_word(&args.solver, "--solver")?)?;
+    let (solver, solver_word) = solver(registry, &args.solver)?;
     eprintln!(
-        "reproduce: solver {}; events {}{}",
-        args.solver,
-        event_words(&args, added),
-        if added {
-            " (collision-hinge added: the scene has obstacles; --no-collision leaves it out)"
-        } else {
-            ""
-        }
+        "reproduce: solver {solver_word}; events {}{}",
+        events.words(),
+        if added { ADDED } else { "" }
     );
+    let events = events.list;
     let scene = Arc::new(scene);
 
     let mut seconds = Vec::with_capacity(args.repeat);
@@ -364,45 +311,15 @@ pub(crate) fn certified_line(a: &clamp::api::certificate::Assessment) -> String 
     }
 }
 
-/// Add the `collision-hinge` event with its defaults when the scene has obstacles, no
-/// event keeps the body clear and `--no-collision` is not given; whether it did.
-pub(crate) fn collision_default(
-    registry: &Registry,
-    scene: &Scene,
-    args: &Args,
-    events: &mut Vec<Box<dyn Likelihood>>,
-) -> Result<bool> {
-    if args.no_collision
-        || scene.is_empty()
-        || events.iter().any(|e| e.clearance_checks().is_some())
-    {
-        return Ok(false);
-    }
-    events.push(registry.likelihood(&PluginSpec::named("collision-hinge", "--event"))?);
-    Ok(true)
-}
+/// What the stderr line says of a collision hinge added by default.
+const ADDED: &str =
+    " (collision-hinge added: the scene has obstacles; --no-collision leaves it out)";
 
-/// The events as given on the command line.
-pub(crate) fn event_words(args: &Args, added: bool) -> String {
-    let mut words = Vec::new();
-    if let Some(s) = &args.start {
-        words.push(format!("start:position={}", s.replace(',', ";")));
-    }
-    if let Some(g) = &args.goal {
-        words.push(format!("goal:position={}", g.replace(',', ";")));
-    }
-    words.extend(args.events.iter().cloned());
-    if let Some(f) = &args.events_file {
-        words.push(format!("[events of {}]", f.display()));
-    }
-    if added {
-        words.push("collision-hinge:epsilon=0.05,sigma=0.01,checks_between=0".into());
-    }
-    if words.is_empty() {
-        "none".into()
-    } else {
-        words.join(", ")
-    }
+/// The solver of `word` (given to `--solver`) and the word of its resolved parameters.
+fn solver(registry: &Registry, word: &str) -> Result<(Box<dyn MapSolver>, String)> {
+    let spec = PluginSpec::parse_word(word, "--solver")?;
+    let used = spec_word(&registry.check(PluginKind::Solver, &spec)?);
+    Ok((registry.solver(&spec)?, used))
 }
 
 /// The refinement and verdict settings of the command line.

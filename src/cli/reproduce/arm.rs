@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use clamp::api::registry::{PluginSpec, Registry};
+use clamp::api::registry::Registry;
 use clamp::api::{io, Error, InputKind, Location, Result, Scene};
 use clamp::arm::{ArmProblem, ArmReproduction, ArmSetup, InitialGuess};
 use clamp::jaco2::{robot_by_name, Endpoint};
@@ -20,8 +20,8 @@ use nalgebra::Vector3;
 use serde_json::json;
 
 use super::{
-    certified_line, checks, collision_default, event_words, events_from_file, median, parse_values,
-    Args, REPORT_FORMAT, REPORT_VERSION,
+    certified_line, checks, median, parse_values, solver, Args, Events, ADDED, REPORT_FORMAT,
+    REPORT_VERSION,
 };
 
 /// The whole-arm options of `clamp reproduce`.
@@ -173,28 +173,19 @@ pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
         Some(p) => io::read_scene(p)?,
         None => Scene::empty(),
     });
-    let mut events = Vec::new();
-    for word in &args.events {
-        events.push(registry.likelihood(&PluginSpec::parse_word(word, "--event")?)?);
-    }
-    if let Some(path) = &args.events_file {
-        events.extend(events_from_file(registry, path)?);
-    }
-    let added = collision_default(registry, &scene, &args, &mut events)?;
+    let mut events = Events::new(registry);
+    events.extend_from(&args)?;
+    let added = events.collision_default(&scene, &args)?;
     let checks = checks(&args)?;
-    let solver = registry.solver(&PluginSpec::parse_word(&args.solver, "--solver")?)?;
+    let (solver, solver_word) = solver(registry, &args.solver)?;
     eprintln!(
-        "reproduce ({robot}, whole arm): solver {}; events {}; qc {}; initial {}{}",
-        args.solver,
-        event_words(&args, added),
+        "reproduce ({robot}, whole arm): solver {solver_word}; events {}; qc {}; initial {}{}",
+        events.words(),
         params.qc,
         arm.initial.as_deref().unwrap_or("ik"),
-        if added {
-            " (collision-hinge added: the scene has obstacles; --no-collision leaves it out)"
-        } else {
-            ""
-        }
+        if added { ADDED } else { "" }
     );
+    let events = events.list;
     let mut problem = ArmProblem::new(start, goal);
     problem.body = body;
     problem.start_origin = start_origin;
