@@ -87,23 +87,31 @@ fn the_built_in_experiment_reports_certified_clearances() {
         + "\n[[variant]]\nname = \"weighted-sqp\"\nsolver = \"clarabel-sqp\"\n";
     let (exp, out) = run_text(&text, "reaching.toml");
     check_all(&exp, &out);
-    // The issue's first case: weighted, from behind the boxes in the recording room.
-    for v in ["weighted", "weighted-sqp"] {
-        let c = out
-            .variants
+    // The issue's first case, as the README states it: weighted, from behind the boxes
+    // in the recording room, gauss-newton ends inside box 3 and says so; clarabel-sqp is
+    // certified clear.
+    let case = |v: &str| {
+        out.variants
             .iter()
             .find(|x| x.name == v)
             .unwrap()
             .cases
             .iter()
             .find(|c| c.case == "same-room-behind")
-            .unwrap();
-        assert!(
-            c.assessment.collision_free() || !c.assessment.verdict.valid,
-            "{v}: {:?}",
-            c.assessment.verdict
-        );
-    }
+            .unwrap()
+    };
+    let gn = &case("weighted").assessment;
+    assert!(
+        !gn.verdict.valid && !gn.collision_free(),
+        "{:?}",
+        gn.verdict
+    );
+    let pen = gn.clearance.as_ref().unwrap().closest.clone();
+    assert!(pen.clearance > -0.03 && pen.clearance < -0.015, "{pen:?}");
+    assert_eq!(pen.obstacle_label, "box3");
+    let sqp = &case("weighted-sqp").assessment;
+    assert!(sqp.verdict.valid, "{:?}", sqp.verdict);
+    assert!(sqp.clearance.as_ref().unwrap().lower_bound > 0.04);
 }
 
 #[test]
@@ -113,6 +121,23 @@ fn compare_solvers_reports_certified_clearances() {
     let text = std::fs::read_to_string(&path).unwrap();
     let (exp, out) = run_text(&text, "compare_solvers.toml");
     check_all(&exp, &out);
+    // From behind the boxes both solvers' first paths cut into box 3 between checked
+    // points; one refinement pass each clears them (README, compare_solvers.toml).
+    for v in &out.variants {
+        let c = v
+            .cases
+            .iter()
+            .find(|c| c.case == "same-room-behind")
+            .unwrap();
+        assert!(c.refine.passes >= 1, "{}: {:?}", v.name, c.refine);
+        assert!(
+            c.assessment.verdict.valid,
+            "{}: {:?}",
+            v.name, c.assessment.verdict
+        );
+        let lower = c.assessment.clearance.as_ref().unwrap().lower_bound;
+        assert!(lower > 0.02, "{}: {lower}", v.name);
+    }
 }
 
 #[test]
@@ -164,10 +189,15 @@ fn the_sqp_from_behind_the_boxes_is_certified_or_invalid() {
         cert.closest.clearance <= brute + 1e-4,
         "{cert:?} vs {brute}"
     );
-    if done.assessment.collision_free() {
-        assert!(brute >= 0.0, "{brute}");
-    } else {
-        assert!(!done.assessment.verdict.valid);
-        assert!(cert.lower_bound <= brute);
-    }
+    // The issue saw this path 22.5 mm inside a box with "min clearance 0.0500 m"
+    // reported; now it is certified clear, and the dense check agrees.
+    assert!(
+        done.assessment.verdict.valid,
+        "{:?}",
+        done.assessment.verdict
+    );
+    assert!(
+        cert.lower_bound > 0.0 && brute >= cert.lower_bound,
+        "{cert:?} vs {brute}"
+    );
 }

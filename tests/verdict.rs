@@ -120,8 +120,8 @@ fn a_scene_with_obstacles_gets_the_collision_hinge_unless_told() {
 
 #[test]
 fn a_missed_event_is_invalid_and_exits_1() {
-    // A goal 0.3 m off the prior's end with σ = 1 m is met loosely: a 0.1 σ threshold
-    // calls it missed.
+    // A via-point 0.3 m off the prior's path with σ = 0.5 m is met loosely: a 0.1 σ
+    // threshold calls it missed.
     let (code, err, r) = reproduce(
         None,
         &[

@@ -46,6 +46,10 @@ pub trait ClearanceChecks: Send + Sync {
     /// The clearance the event wants (m): its checks act where the clearance is below it.
     fn margin(&self) -> f64;
 
+    /// The fractions `s ∈ (0, 1)` of every interval the event checks already, besides
+    /// the states themselves (empty: only the states).
+    fn checked_fractions(&self) -> Vec<f64>;
+
     /// The factors that check the clearance of every body sphere at `points` of the
     /// path, each `(interval, fraction)`: the fraction `s ∈ (0, 1)` of the cubic Hermite
     /// curve from state `interval` to `interval + 1`.

@@ -259,3 +259,81 @@ fn an_empty_scene_has_no_certificate_and_bad_paths_are_refused() {
         .unwrap();
     assert!((c.closest.clearance - 0.9).abs() < 1e-12);
 }
+
+#[test]
+fn a_body_without_spheres_and_a_path_of_one_state_are_answered() {
+    struct NoSpheres;
+    impl Body for NoSpheres {
+        fn position_dim(&self) -> usize {
+            3
+        }
+        fn sphere_count(&self) -> usize {
+            0
+        }
+        fn radius(&self, _: usize) -> f64 {
+            0.0
+        }
+        fn centres(&self, _: &[f64], _: &mut [Vector3<f64>], _: Option<&mut [DMatrix<f64>]>) {}
+        fn centre_speed_bound(&self, _: usize, _: &[f64]) -> f64 {
+            0.0
+        }
+    }
+    let ball = Scene::new(vec![Obstacle::new(
+        None,
+        Shape::Sphere { radius: 0.1 },
+        Vector3::zeros(),
+        Vector3::zeros(),
+    )
+    .unwrap()]);
+    let s = DMatrix::zeros(6, 3);
+    let t = [0.0, 0.1, 0.2];
+    assert!(certify_clearance(&ball, &NoSpheres, &s, &t, 1e-4)
+        .unwrap()
+        .is_none());
+    assert!(clearance_below(&ball, &NoSpheres, &s, &t, 1.0, 1e-4)
+        .unwrap()
+        .is_empty());
+    assert!(
+        certify_clearance_per_obstacle(&ball, &NoSpheres, &s, &t, 1e-4)
+            .unwrap()
+            .is_empty()
+    );
+    // One state inside the ball: its clearance, at fraction 0 of interval 0.
+    let one = DMatrix::zeros(6, 1);
+    let body = PointBody::new(3, 0.0);
+    let c = certify_clearance(&ball, &body, &one, &[0.0], 1e-4)
+        .unwrap()
+        .unwrap();
+    assert_eq!((c.closest.interval, c.closest.fraction), (0, 0.0));
+    assert!((c.closest.clearance + 0.1).abs() < 1e-12);
+    let below = clearance_below(&ball, &body, &one, &[0.0], 0.0, 1e-4).unwrap();
+    assert_eq!(below.len(), 1);
+}
+
+#[test]
+fn clearance_below_finds_each_sphere_of_a_rod() {
+    // A rod along x sweeping past a ball: its tip dips below 5 cm, its base stays far.
+    let ball = Scene::new(vec![Obstacle::new(
+        Some("ball".into()),
+        Shape::Sphere { radius: 0.05 },
+        Vector3::new(0.5, 0.3, 0.0),
+        Vector3::zeros(),
+    )
+    .unwrap()]);
+    let rod = Rod { length: 0.3 };
+    let mut s = DMatrix::zeros(6, 2);
+    // Base from (0, 0) to (0.5, 0) at 1 m/s; the rod points along +y (angle π/2).
+    s[(2, 0)] = std::f64::consts::FRAC_PI_2;
+    s[(2, 1)] = std::f64::consts::FRAC_PI_2;
+    s[(0, 1)] = 0.5;
+    s[(3, 0)] = 1.0;
+    s[(3, 1)] = 1.0;
+    let t = [0.0, 0.5];
+    let below = clearance_below(&ball, &rod, &s, &t, 0.05, 1e-4).unwrap();
+    assert_eq!(below.len(), 1, "{below:?}");
+    assert_eq!(below[0].sphere, 1);
+    // The tip passes through (0.5, 0.3) at the end: 1 cm radius inside a 5 cm ball.
+    assert!((below[0].clearance + 0.06).abs() < 1e-3, "{:?}", below[0]);
+    let all = clearance_below(&ball, &rod, &s, &t, 1.0, 1e-4).unwrap();
+    assert_eq!(all.len(), 2);
+}

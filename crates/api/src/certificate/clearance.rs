@@ -62,7 +62,8 @@ pub struct ClearanceCertificate {
 
 /// The certified clearance of the path `states` (`D × (N+1)`, positions first, at
 /// `times`) of `body` in `scene`, to `tolerance` (m, > 0): every sphere's centre along
-/// the cubic Hermite curve of every interval. `None` for a scene without obstacles.
+/// the cubic Hermite curve of every interval. `None` for a scene without obstacles or a
+/// body without spheres.
 pub fn certify_clearance(
     scene: &Scene,
     body: &dyn Body,
@@ -70,15 +71,16 @@ pub fn certify_clearance(
     times: &[f64],
     tolerance: f64,
 ) -> Result<Option<ClearanceCertificate>> {
-    if scene.is_empty() {
+    let path = Path::new(body, states, times, tolerance)?;
+    if scene.is_empty() || body.sphere_count() == 0 {
         return Ok(None);
     }
-    let path = Path::new(body, states, times, tolerance)?;
     let nearest = |c: &Vector3<f64>, limit: f64| scene.nearest_below(c, limit);
     Ok(Some(path.certify(&nearest, scene)))
 }
 
-/// [`certify_clearance`] to each obstacle of `scene` on its own, in scene order.
+/// [`certify_clearance`] to each obstacle of `scene` on its own, in scene order (none
+/// for a body without spheres).
 pub fn certify_clearance_per_obstacle(
     scene: &Scene,
     body: &dyn Body,
@@ -87,6 +89,9 @@ pub fn certify_clearance_per_obstacle(
     tolerance: f64,
 ) -> Result<Vec<ClearanceCertificate>> {
     let path = Path::new(body, states, times, tolerance)?;
+    if body.sphere_count() == 0 {
+        return Ok(Vec::new());
+    }
     Ok(scene
         .obstacles()
         .iter()
@@ -113,10 +118,10 @@ pub fn clearance_below(
     level: f64,
     tolerance: f64,
 ) -> Result<Vec<ClosestPoint>> {
-    if scene.is_empty() {
+    let path = Path::new(body, states, times, tolerance)?;
+    if scene.is_empty() || body.sphere_count() == 0 {
         return Ok(Vec::new());
     }
-    let path = Path::new(body, states, times, tolerance)?;
     let nearest = |c: &Vector3<f64>, limit: f64| scene.nearest_below(c, limit);
     let mut run = Advance::new(&path, &nearest);
     Ok(run
@@ -265,11 +270,12 @@ struct Advance<'p, 'n> {
     p: Vec<f64>,
     rates: Vec<f64>,
     /// Per sphere of the interval in work: certified up to `reach` from the start and
-    /// from `back` to the end; speed bound; the last sample's fraction and clearance.
+    /// from `back` to the end; speed bound; the last sample's fraction, clearance and
+    /// obstacle.
     reach: Vec<f64>,
     back: Vec<f64>,
     speed: Vec<f64>,
-    last: Vec<(f64, f64)>,
+    last: Vec<(f64, f64, usize)>,
     /// The clearance of every sphere at every state, `(clearance, obstacle)`.
     at_states: Vec<(f64, usize)>,
     lower_bound: f64,
@@ -288,7 +294,7 @@ impl<'p, 'n> Advance<'p, 'n> {
             reach: vec![0.0; spheres],
             back: vec![1.0; spheres],
             speed: vec![0.0; spheres],
-            last: vec![(0.0, 0.0); spheres],
+            last: vec![(0.0, 0.0, 0); spheres],
             at_states: Vec::with_capacity(spheres * path.states.ncols()),
             lower_bound: f64::INFINITY,
             evaluations: 0,
@@ -314,7 +320,12 @@ impl<'p, 'n> Advance<'p, 'n> {
     fn clearance(&mut self, k: usize, limit: f64) -> Option<(f64, usize)> {
         self.evaluations += 1;
         let r = self.path.body.radius(k);
-        (self.nearest)(&self.centres[k], limit + r).map(|(o, d)| (d - r, o))
+        // A distance that is not a number certifies nothing: it counts as −∞.
+        let d = (self.nearest)(&self.centres[k], limit + r).map(|(o, d)| (d - r, o));
+        match d {
+            Some((g, o)) if g.is_nan() => Some((f64::NEG_INFINITY, o)),
+            other => other,
+        }
     }
 
     fn state_sample(&self, i: usize, k: usize) -> Sample {
@@ -413,11 +424,11 @@ impl<'p, 'n> Advance<'p, 'n> {
         let mut active = 0;
         for k in 0..spheres {
             let v = self.path.body.centre_speed_bound(k, &self.rates);
-            let g0 = self.at_states[i * spheres + k].0;
+            let (g0, o0) = self.at_states[i * spheres + k];
             let g1 = self.at_states[(i + 1) * spheres + k].0;
             let m = goal.level(k);
             self.speed[k] = v;
-            self.last[k] = (0.0, g0);
+            self.last[k] = (0.0, g0, o0);
             if !v.is_finite() {
                 // No bound on how fast the sphere moves: nothing between the states is
                 // certified.
@@ -438,7 +449,7 @@ impl<'p, 'n> Advance<'p, 'n> {
         let mut samples = 0;
         while active > 0 {
             if samples == INTERVAL_BUDGET {
-                self.bound_the_rest();
+                self.bound_the_rest(i, goal);
                 return;
             }
             samples += 1;
@@ -471,7 +482,7 @@ impl<'p, 'n> Advance<'p, 'n> {
                             sphere: k,
                             obstacle,
                         });
-                        self.last[k] = (s, g);
+                        self.last[k] = (s, g, obstacle);
                         let step = (g - goal.level(k) + tol) / v;
                         self.reach[k] = self.reach[k].max(s + step);
                     }
@@ -483,13 +494,23 @@ impl<'p, 'n> Advance<'p, 'n> {
         }
     }
 
-    /// The budget ran out: bound every sphere's uncertified rest from its last sample.
-    fn bound_the_rest(&mut self) {
+    /// The budget ran out in interval `i`: bound every sphere's uncertified rest from its
+    /// last sample (for [`Goal::Below`], a sample at that bound marks the place).
+    fn bound_the_rest(&mut self, i: usize, goal: &mut Goal) {
         for k in 0..self.centres.len() {
             if self.reach[k] < self.back[k] {
-                let (s, g) = self.last[k];
+                let (s, g, obstacle) = self.last[k];
                 let bound = g - self.speed[k] * (self.back[k] - s);
                 self.lower_bound = self.lower_bound.min(bound);
+                if let Goal::Below { .. } = goal {
+                    goal.record(Sample {
+                        clearance: bound,
+                        interval: i,
+                        s,
+                        sphere: k,
+                        obstacle,
+                    });
+                }
             }
         }
     }

@@ -88,6 +88,11 @@ impl ClearanceChecks for CollisionHingeEvent {
         self.epsilon
     }
 
+    fn checked_fractions(&self) -> Vec<f64> {
+        let n = self.checks_between;
+        (1..=n).map(|j| j as f64 / (n + 1) as f64).collect()
+    }
+
     /// One hinge factor per interval, over its points.
     fn factors_at(
         &self,
