@@ -48,7 +48,9 @@ enum Command {
     /// Assimilate more demonstrations into a saved incremental learner state.
     Update(update::Args),
     /// Reproduce a skill: MAP trajectory of a prior under start, goal and other events in
-    /// a scene; writes the trajectory CSV and a JSON report (exit 1 if not converged).
+    /// a scene, certified and judged; writes the trajectory CSV and a JSON report (exit 0
+    /// only for a valid verdict; 1 for an invalid one, outputs written and the report
+    /// marked `valid: false`, as for any other failure, which writes nothing).
     Reproduce(Box<reproduce::Args>),
     /// Importance weight of every state of every demonstration in its scene (CSV
     /// `demo,i,t,d,w`), with a summary per demonstration.

@@ -82,8 +82,8 @@ pub struct Args {
     #[arg(long)]
     no_collision: bool,
     /// The verdict's thresholds as `key=value,...`: `min_clearance` (m, default 0),
-    /// `max_event_sigmas` (3), `velocity_scale` (1), `limit_tolerance` (1e-6),
-    /// `max_speed`, `max_acceleration` (none).
+    /// `max_event_sigmas` (3), `velocity_scale` (1), `velocity_tolerance` (0.01 of the
+    /// limit), `limit_tolerance` (1e-6), `max_speed`, `max_acceleration` (none).
     #[arg(long, allow_hyphen_values = true)]
     verdict: Option<String>,
     /// Most re-solves that add clearance checks where the continuous path comes closer
@@ -218,41 +218,22 @@ pub fn run(args: Args) -> Result<ExitCode> {
     let clearances =
         obstacle_clearances(&scene, body.as_ref(), &done.solution.states, prior.times())?;
     let a = &done.assessment;
-    let report = json!({
-        "format": REPORT_FORMAT,
-        "version": REPORT_VERSION,
-        "valid": a.verdict.valid,
-        "converged": done.solution.report.converged,
-        "verdict": a.verdict,
-        "solve": done.solution.report,
-        "refine": done.refine,
-        "repeat": args.repeat,
-        "median_seconds": median(seconds.clone()),
-        "seconds": seconds,
-        "cost": {
-            "total": total,
-            "by_kind": done
-                .cost_by_kind
-                .iter()
-                .map(|(k, c)| (k.clone(), json!(c)))
-                .collect::<serde_json::Map<_, _>>(),
+    let report = report_json(
+        &Outcome {
+            report: &done.solution.report,
+            refine: &done.refine,
+            assessment: a,
+            cost_by_kind: &done.cost_by_kind,
+            clearances: &clearances,
         },
-        "clearance": {
-            "min": a.clearance.as_ref().map(|c| c.closest.clearance),
-            "lower_bound": a.clearance.as_ref().map(|c| c.lower_bound),
-            "certificate": a.clearance,
-            "obstacles": clearances,
-        },
-        "motion": a.motion,
-        "events": a.events,
-        "thresholds": a.thresholds,
-    });
-    let report_text = serde_json::to_string_pretty(&report)
-        .map_err(|e| Error::Numerical(format!("report: {e}")))?;
+        args.repeat,
+        seconds.clone(),
+        serde_json::Map::new(),
+    )?;
 
     io::write_trajectory(&args.output, &traj)?;
     if let Some(path) = &args.report {
-        io::write_atomic(path, format!("{report_text}\n").as_bytes())?;
+        io::write_atomic(path, format!("{report}\n").as_bytes())?;
     }
     let r = &done.solution.report;
     let status = if r.converged {
@@ -309,6 +290,68 @@ pub(crate) fn certified_line(a: &clamp::api::certificate::Assessment) -> String 
             c.closest.clearance, c.lower_bound, c.closest.time, c.closest.obstacle_label
         ),
     }
+}
+
+/// What a reproduction's report is made of.
+pub(crate) struct Outcome<'a> {
+    /// The solve report.
+    pub report: &'a clamp::api::SolveReport,
+    /// The refinement's report.
+    pub refine: &'a clamp::solvers::refine::RefineReport,
+    /// Certificate and verdict.
+    pub assessment: &'a clamp::api::certificate::Assessment,
+    /// The cost by factor kind.
+    pub cost_by_kind: &'a [(String, f64)],
+    /// The certified clearance to each obstacle.
+    pub clearances: &'a [clamp::reproduction::ObstacleClearance],
+}
+
+/// The report JSON of a reproduction: `extra` fields (the arm's) first, then the
+/// verdict, the solve, the refinement, the timing, the cost, the certificate, the
+/// motion, the events and the thresholds.
+pub(crate) fn report_json(
+    o: &Outcome<'_>,
+    repeat: usize,
+    seconds: Vec<f64>,
+    extra: serde_json::Map<String, serde_json::Value>,
+) -> Result<String> {
+    let a = o.assessment;
+    let total: f64 = o.cost_by_kind.iter().map(|(_, c)| c).sum();
+    let mut report = serde_json::Map::new();
+    report.insert("format".into(), json!(REPORT_FORMAT));
+    report.insert("version".into(), json!(REPORT_VERSION));
+    report.extend(extra);
+    let rest = json!({
+        "valid": a.verdict.valid,
+        "converged": o.report.converged,
+        "verdict": a.verdict,
+        "solve": o.report,
+        "refine": o.refine,
+        "repeat": repeat,
+        "median_seconds": median(seconds.clone()),
+        "seconds": seconds,
+        "cost": {
+            "total": total,
+            "by_kind": o
+                .cost_by_kind
+                .iter()
+                .map(|(k, c)| (k.clone(), json!(c)))
+                .collect::<serde_json::Map<_, _>>(),
+        },
+        "clearance": {
+            "min": a.clearance.as_ref().map(|c| c.closest.clearance),
+            "lower_bound": a.clearance.as_ref().map(|c| c.lower_bound),
+            "certificate": a.clearance,
+            "obstacles": o.clearances,
+        },
+        "motion": a.motion,
+        "events": a.events,
+        "thresholds": a.thresholds,
+    });
+    if let serde_json::Value::Object(m) = rest {
+        report.extend(m);
+    }
+    serde_json::to_string_pretty(&report).map_err(|e| Error::Numerical(format!("report: {e}")))
 }
 
 /// What the stderr line says of a collision hinge added by default.

@@ -6,7 +6,7 @@ use clamp_api::certificate::{
     certify_clearance, check_motion, Assessment, EventResidual, Limits, Thresholds,
     DEFAULT_TOLERANCE,
 };
-use clamp_api::{Body, ConstraintKind, FactorGraph, Result, Scene, Solution};
+use clamp_api::{Body, ConstraintKind, Error, FactorGraph, Result, Scene, Solution};
 use nalgebra::DMatrix;
 
 use crate::factors::{GP_PRIOR_KIND, JOINT_LIMIT_KIND, PRIOR_KIND};
@@ -33,6 +33,12 @@ pub fn assess(
 ) -> Result<Assessment> {
     thresholds.validate("verdict")?;
     let states = &solution.states;
+    if states.iter().any(|v| !v.is_finite()) {
+        return Err(Error::Numerical(format!(
+            "{}: the solution is not finite",
+            solution.report.solver
+        )));
+    }
     let clearance = certify_clearance(scene, ctx.body, states, ctx.times, DEFAULT_TOLERANCE)?;
     let motion = check_motion(
         ctx.names,

@@ -20,8 +20,7 @@ use nalgebra::Vector3;
 use serde_json::json;
 
 use super::{
-    certified_line, checks, median, parse_values, solver, Args, Events, ADDED, REPORT_FORMAT,
-    REPORT_VERSION,
+    certified_line, checks, median, parse_values, report_json, solver, Args, Events, Outcome, ADDED,
 };
 
 /// The whole-arm options of `clamp reproduce`.
@@ -207,49 +206,34 @@ pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
     let clearances = obstacle_clearances(&scene, setup.body(), joints.states(), joints.times())?;
     let a = &out.assessment;
     let total = out.total_cost();
-    let report = json!({
-        "format": REPORT_FORMAT,
-        "version": REPORT_VERSION,
-        "robot": robot,
-        "initial": initial,
-        "qc": params.qc,
-        "valid": a.verdict.valid,
-        "converged": out.report.converged,
-        "verdict": a.verdict,
-        "solve": out.report,
-        "refine": out.refine,
-        "repeat": args.repeat,
-        "median_seconds": median(seconds.clone()),
-        "seconds": seconds,
-        "cost": {
-            "total": total,
-            "by_kind": out
-                .cost_by_kind
-                .iter()
-                .map(|(k, c)| (k.clone(), json!(c)))
-                .collect::<serde_json::Map<_, _>>(),
-        },
-        "clearance": {
-            "min": a.clearance.as_ref().map(|c| c.closest.clearance),
-            "lower_bound": a.clearance.as_ref().map(|c| c.lower_bound),
-            "certificate": a.clearance,
-            "obstacles": clearances,
-        },
-        "motion": a.motion,
-        "events": a.events,
-        "thresholds": a.thresholds,
-        "outputs": {
+    let mut extra = serde_json::Map::new();
+    extra.insert("robot".into(), json!(robot));
+    extra.insert("initial".into(), json!(initial));
+    extra.insert("qc".into(), json!(params.qc));
+    extra.insert(
+        "outputs".into(),
+        json!({
             "trajectory": args.output.display().to_string(),
             "end_effector": ee_out.display().to_string(),
+        }),
+    );
+    let report = report_json(
+        &Outcome {
+            report: &out.report,
+            refine: &out.refine,
+            assessment: a,
+            cost_by_kind: &out.cost_by_kind,
+            clearances: &clearances,
         },
-    });
-    let report_text = serde_json::to_string_pretty(&report)
-        .map_err(|e| Error::Numerical(format!("report: {e}")))?;
+        args.repeat,
+        seconds.clone(),
+        extra,
+    )?;
 
     io::write_trajectory(&args.output, &out.joints)?;
     io::write_trajectory(&ee_out, &out.end_effector)?;
     if let Some(path) = &args.report {
-        io::write_atomic(path, format!("{report_text}\n").as_bytes())?;
+        io::write_atomic(path, format!("{report}\n").as_bytes())?;
     }
     let r = &out.report;
     let status = if r.converged {

@@ -239,7 +239,7 @@ impl Assessment {
     ) -> Self {
         let mut reasons = Vec::new();
         if let Some(c) = &clearance {
-            if !(c.lower_bound >= thresholds.min_clearance) {
+            if c.lower_bound.is_nan() || c.lower_bound < thresholds.min_clearance {
                 reasons.push(Reason::Collision {
                     lower_bound: c.lower_bound,
                     closest: c.closest.clone(),
