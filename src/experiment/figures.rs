@@ -16,6 +16,46 @@ fn xyz(v: &[f64]) -> [f64; 3] {
     [p.x, p.y, p.z]
 }
 
+/// The figures of a case reproduced with the whole arm (none for a task-space case): the
+/// arm along the path with its certified closest sphere, and the joints over time
+/// against their limits.
+fn arm_figures(
+    plots: &Path,
+    name: &str,
+    variant: &str,
+    c: &CaseOutcome,
+    scene: &Scene,
+) -> Result<()> {
+    if c.end_effector.is_none() || c.trajectory.position_dim() != 7 {
+        return Ok(());
+    }
+    let q: Vec<[f64; 7]> = (0..c.trajectory.len())
+        .map(|i| {
+            let mut a = [0.0; 7];
+            a.copy_from_slice(c.trajectory.position(i));
+            a
+        })
+        .collect();
+    let stem = format!("{}_{}", slug(variant), slug(&c.case));
+    plot::arm_with(
+        &plots.join(format!("arm_{stem}")),
+        &format!(
+            "{name}: {variant} / {}, the arm along the reproduction",
+            c.case
+        ),
+        scene,
+        &q,
+        (q.len() / 6).max(1),
+        &marks(c),
+    )?;
+    plot::joints(
+        &plots.join(format!("joints_{stem}")),
+        &format!("{name}: {variant} / {}, joints over time", c.case),
+        &c.trajectory,
+        &plot::JointLimits::of(&crate::jaco2::jaco2()),
+    )
+}
+
 /// The certified closest point and the via-points of a case, for its figures.
 fn marks(c: &CaseOutcome) -> plot::Marks {
     plot::Marks {
@@ -122,37 +162,11 @@ pub fn write_figures(
     }
     for v in outcomes {
         for c in &v.cases {
-            if c.end_effector.is_none() || c.trajectory.position_dim() != 7 {
-                continue;
-            }
             let scene = cases
                 .iter()
                 .find(|pc| pc.case.name == c.case)
                 .map_or(&empty, |pc| pc.scene.as_ref());
-            let q: Vec<[f64; 7]> = (0..c.trajectory.len())
-                .map(|i| {
-                    let mut a = [0.0; 7];
-                    a.copy_from_slice(c.trajectory.position(i));
-                    a
-                })
-                .collect();
-            plot::arm_with(
-                &plots.join(format!("arm_{}_{}", slug(&v.name), slug(&c.case))),
-                &format!(
-                    "{name}: {} / {}, the arm along the reproduction",
-                    v.name, c.case
-                ),
-                scene,
-                &q,
-                (q.len() / 6).max(1),
-                &marks(c),
-            )?;
-            plot::joints(
-                &plots.join(format!("joints_{}_{}", slug(&v.name), slug(&c.case))),
-                &format!("{name}: {} / {}, joints over time", v.name, c.case),
-                &c.trajectory,
-                &plot::JointLimits::of(&crate::jaco2::jaco2()),
-            )?;
+            arm_figures(&plots, name, &v.name, c, scene)?;
         }
         if v.priors.len() > 1 {
             let scenes: Vec<&Scene> = data
