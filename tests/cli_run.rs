@@ -44,11 +44,13 @@ fn run_writes_every_output() {
     let exp = write(dir.path(), "small.toml", SMALL);
     let out = dir.path().join("out");
     let o = clamp(&["run", &exp, "--out", out.to_str().unwrap()]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    // Each variant's plugins with every parameter resolved, as words the flags take.
+    assert!(
+        err.contains("clamp run: plain: learner batch:lambda=1e-6,")
+            && err.contains("weight uniform; solver gauss-newton:max_iterations=100,"),
+        "{err}"
     );
     for f in [
         "metrics.json",

@@ -3,9 +3,10 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use clamp::api::registry::{spec_word, PluginKind, PluginSpec, Registry};
 use clamp::api::Result;
 use clamp::experiment::{
-    run as run_experiment, slug, Experiment, Shard, BUILTIN_NAME, BUILTIN_REACHING,
+    run as run_experiment, slug, Choices, Experiment, Shard, BUILTIN_NAME, BUILTIN_REACHING,
 };
 
 /// Arguments of `clamp run`.
@@ -21,6 +22,34 @@ pub struct Args {
     /// task each; join the shards with `clamp merge`.
     #[arg(long)]
     shard: Option<String>,
+}
+
+/// The plugins of a variant with their resolved parameters, as words the flags take
+/// (`config.toml` in the output folder holds the same, as TOML).
+fn used(registry: &Registry, c: &Choices) -> String {
+    let word = |kind: PluginKind, spec: &PluginSpec| {
+        registry
+            .check(kind, spec)
+            .map_or_else(|_| spec.name.clone(), |p| spec_word(&p))
+    };
+    let events: Vec<String> = c
+        .events
+        .iter()
+        .map(|e| word(PluginKind::Likelihood, e))
+        .collect();
+    format!(
+        "learner {}; weight {}; solver {}; events {}; body {}; coarse {}",
+        word(PluginKind::Learner, &c.learner),
+        word(PluginKind::Weight, &c.weight),
+        word(PluginKind::Solver, &c.solver),
+        if events.is_empty() {
+            "none".into()
+        } else {
+            events.join(", ")
+        },
+        word(PluginKind::Body, &c.body),
+        c.coarse
+    )
 }
 
 /// Run the experiment, write its outputs and print the summary.
@@ -46,6 +75,9 @@ pub fn run(args: Args) -> Result<ExitCode> {
         exp.cases.len(),
         out.display()
     );
+    for v in &exp.variants {
+        eprintln!("clamp run: {}: {}", v.name, used(registry, &v.choices));
+    }
     let outcome = run_experiment(&exp, &out, shard, registry)?;
     print!("{}", clamp::experiment::summary_md(&outcome.metrics));
     let invalid: Vec<String> = outcome
