@@ -6,21 +6,12 @@ use std::path::Path;
 mod common;
 use common::{clamp, write};
 
-/// A demo along x at height y = offset, 12 samples over 1.1 s.
+/// A demo along x at height y = offset (see [`common::write_demo`]).
 fn demo(dir: &Path, name: &str, offset: f64) -> String {
-    let mut s = String::from("t,x,y\n");
-    for i in 0..12 {
-        let t = i as f64 * 0.1;
-        s.push_str(&format!(
-            "{t},{},{}\n",
-            t * t * (3.0 - 2.0 * t),
-            offset + 0.01 * (t * 3.0).sin()
-        ));
-    }
-    write(dir, name, &s)
+    common::write_demo(dir, name, offset)
 }
 
-const ROOM: &str = "[[obstacle]]\nshape = \"sphere\"\nradius = 0.1\nposition = [0.5, 0.0, 0.0]\n";
+const ROOM: &str = common::SPHERE_ROOM;
 
 const BATCH: &str = "batch:lambda=1e-6,structure=per-axis,ridge_on_bias=true,\
                      ridge_relative=true,variance_floor=1e-8,variance_floor_abs=0,min_weight=1e-6";

@@ -77,3 +77,22 @@ pub fn dense_clearance(t: &clamp::api::Trajectory, scene: &clamp::api::Scene) ->
     }
     best
 }
+
+/// A 2-D demo along x at height y = offset, 12 samples over 1.1 s, written to `dir/name`;
+/// its path as a string.
+pub fn write_demo(dir: &Path, name: &str, offset: f64) -> String {
+    let mut s = String::from("t,x,y\n");
+    for i in 0..12 {
+        let t = i as f64 * 0.1;
+        s.push_str(&format!(
+            "{t},{},{}\n",
+            t * t * (3.0 - 2.0 * t),
+            offset + 0.01 * (t * 3.0).sin()
+        ));
+    }
+    write(dir, name, &s)
+}
+
+/// A scene of one 10 cm sphere at (0.5, 0, 0), in the demos' way.
+pub const SPHERE_ROOM: &str =
+    "[[obstacle]]\nshape = \"sphere\"\nradius = 0.1\nposition = [0.5, 0.0, 0.0]\n";
