@@ -23,6 +23,10 @@ use clap::{Parser, Subcommand};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Memory budget in GiB: any input that would need more (columns, states, steps,
+    /// clearance checks) is refused before allocating [default: 4, or CLAMP_MEMORY_GB].
+    #[arg(long, global = true, value_name = "GIB")]
+    memory_gb: Option<String>,
 }
 
 #[derive(Subcommand)]
@@ -57,10 +61,18 @@ enum Command {
     Weights(weights::Args),
 }
 
+/// Set the memory budget from `--memory-gb` (else the environment's, else the default).
+fn set_budget(gib: Option<&str>) -> clamp_api::Result<()> {
+    if let Some(text) = gib {
+        clamp_api::budget::set_limit_bytes(clamp_api::budget::parse_gib(text, "--memory-gb")?);
+    }
+    Ok(())
+}
+
 /// Run the command line; exit code 0 on success, 2 on bad input, 1 otherwise.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result = match cli.command {
+    let result = set_budget(cli.memory_gb.as_deref()).and_then(|()| match cli.command {
         Command::Run(a) => run::run(a),
         Command::Merge(a) => merge::run(a),
         Command::Plugins(a) => plugins::run(a),
@@ -72,7 +84,7 @@ pub fn main() -> ExitCode {
         Command::Update(a) => update::run(a),
         Command::Reproduce(a) => reproduce::run(*a),
         Command::Weights(a) => weights::run(a),
-    };
+    });
     match result {
         Ok(code) => code,
         Err(e) => {

@@ -25,6 +25,7 @@
 #![warn(missing_docs)]
 
 pub mod body;
+pub mod budget;
 pub mod certificate;
 pub mod demonstration;
 pub mod error;
