@@ -1,34 +1,243 @@
-//! Whole-or-nothing file writes: a temporary file beside the target, then a rename.
+//! Whole-or-nothing file writes: every output of a command is first written to a
+//! temporary file beside its target, and only when all of them are written are they
+//! renamed over their targets ([`Transaction`]). A command that fails before the commit
+//! changes no file; its temporary files are removed on error, on drop, and on SIGINT /
+//! SIGTERM ([`remove_temporaries`], called by the binary's signal handler).
+//!
+//! Targets are resolved first: a symlink is written through to the file it names (the
+//! link stays), a FIFO, device or socket is written directly (it cannot be replaced by a
+//! rename), and `-` is standard output.
 
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
 
 use crate::error::{Error, Result};
 
-fn temporary_path(path: &Path) -> PathBuf {
-    let name = path
+/// Temporary files written and not yet renamed or removed, for [`remove_temporaries`].
+static IN_FLIGHT: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Counter that makes temporary names unique within the process.
+static COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// Longest part of the target's name kept in a temporary file's name, so that the
+/// temporary name stays within the file system's 255-byte limit for any legal target.
+const NAME_KEPT: usize = 96;
+
+/// How deep a chain of symlinks is followed before the target is refused.
+const MAX_LINKS: usize = 40;
+
+/// Remove every temporary file this process has written and not yet committed. Safe to
+/// call from a signal-handling thread; the binary calls it on SIGINT, SIGTERM and SIGHUP.
+pub fn remove_temporaries() {
+    let list = match IN_FLIGHT.lock() {
+        Ok(mut l) => std::mem::take(&mut *l),
+        Err(poisoned) => std::mem::take(&mut *poisoned.into_inner()),
+    };
+    for p in list {
+        let _ = fs::remove_file(p);
+    }
+}
+
+fn track(tmp: &Path) {
+    if let Ok(mut l) = IN_FLIGHT.lock() {
+        l.push(tmp.to_path_buf());
+    }
+}
+
+fn untrack(tmp: &Path) {
+    if let Ok(mut l) = IN_FLIGHT.lock() {
+        l.retain(|p| p != tmp);
+    }
+}
+
+/// Where a write to `path` lands once symlinks are followed: the last link's target
+/// (relative targets resolved against the link's folder), or `path` itself.
+pub fn resolve_target(path: &Path) -> Result<PathBuf> {
+    let mut p = path.to_path_buf();
+    for _ in 0..MAX_LINKS {
+        match fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let link = fs::read_link(&p).map_err(|e| Error::io(path, &e))?;
+                p = match p.parent() {
+                    Some(dir) if link.is_relative() => dir.join(link),
+                    _ => link,
+                };
+            }
+            _ => return Ok(p),
+        }
+    }
+    Err(Error::io(
+        path,
+        &std::io::Error::other(format!("more than {MAX_LINKS} symlinks to follow")),
+    ))
+}
+
+/// How one output is written.
+#[derive(Debug)]
+enum Staged {
+    /// A regular file: written to `tmp`, renamed over `target` at the commit.
+    Rename {
+        given: PathBuf,
+        target: PathBuf,
+        tmp: PathBuf,
+    },
+    /// A FIFO, device or socket: written directly at the commit.
+    Direct { given: PathBuf, bytes: Vec<u8> },
+    /// Standard output (`-`), written at the commit.
+    Stdout { bytes: Vec<u8> },
+}
+
+/// Is `path` an existing file that a rename must not replace (FIFO, device, socket)?
+fn is_special(path: &Path) -> bool {
+    fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
+}
+
+fn temporary_path(target: &Path) -> PathBuf {
+    let name = target
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
-    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+    let kept: String = name.chars().take(NAME_KEPT).collect();
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    target.with_file_name(format!(".{kept}.{}.{n}.tmp", std::process::id()))
 }
 
-/// Write `bytes` to `path` whole or not at all: to a temporary file in the same folder,
-/// flushed to disk, then renamed over `path`. On failure `path` is untouched and the
-/// temporary file removed.
+/// Write `bytes` to a new temporary file beside `target`; never opens an existing file
+/// (a stale temporary of a dead process with the same name is skipped).
+fn write_temporary(target: &Path, bytes: &[u8]) -> std::io::Result<PathBuf> {
+    loop {
+        let tmp = temporary_path(target);
+        let mut f = match fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+        {
+            Ok(f) => f,
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            Err(e) => return Err(e),
+        };
+        track(&tmp);
+        let written = f.write_all(bytes).and_then(|()| f.sync_all());
+        if let Err(e) = written {
+            drop(f);
+            let _ = fs::remove_file(&tmp);
+            untrack(&tmp);
+            return Err(e);
+        }
+        return Ok(tmp);
+    }
+}
+
+/// The outputs of one command, written whole and together: [`stage`](Self::stage) each
+/// (written to a temporary file), then [`commit`](Self::commit) (all renamed). Dropped
+/// without a commit, it removes its temporary files and changes nothing.
+#[derive(Debug, Default)]
+pub struct Transaction {
+    staged: Vec<Staged>,
+}
+
+impl Transaction {
+    /// An empty transaction.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Stage `bytes` for `path` (see the module doc for symlinks, special files and `-`).
+    /// On failure nothing of this output is left behind.
+    pub fn stage(&mut self, path: &Path, bytes: &[u8]) -> Result<()> {
+        if path.as_os_str() == "-" {
+            self.staged.push(Staged::Stdout {
+                bytes: bytes.to_vec(),
+            });
+            return Ok(());
+        }
+        let target = resolve_target(path)?;
+        if fs::metadata(&target).is_ok_and(|m| m.is_dir()) {
+            return Err(Error::io(
+                path,
+                &std::io::Error::other("is a folder; expected a file path"),
+            ));
+        }
+        if is_special(&target) {
+            self.staged.push(Staged::Direct {
+                given: path.to_path_buf(),
+                bytes: bytes.to_vec(),
+            });
+            return Ok(());
+        }
+        let tmp = write_temporary(&target, bytes).map_err(|e| Error::io(path, &e))?;
+        self.staged.push(Staged::Rename {
+            given: path.to_path_buf(),
+            target,
+            tmp,
+        });
+        Ok(())
+    }
+
+    /// Rename every staged file over its target and write the direct ones. The renames
+    /// come first: they are the ones that could fail on a full or read-only folder.
+    pub fn commit(mut self) -> Result<()> {
+        let staged = std::mem::take(&mut self.staged);
+        let (renames, direct): (Vec<_>, Vec<_>) = staged
+            .into_iter()
+            .partition(|s| matches!(s, Staged::Rename { .. }));
+        let mut result = Ok(());
+        for s in renames {
+            let Staged::Rename { given, target, tmp } = s else {
+                unreachable!("partitioned")
+            };
+            let renamed = result.is_ok() && {
+                let r = fs::rename(&tmp, &target);
+                if let Err(e) = &r {
+                    result = Err(Error::io(&given, e));
+                }
+                r.is_ok()
+            };
+            if !renamed {
+                let _ = fs::remove_file(&tmp);
+            }
+            untrack(&tmp);
+        }
+        result?;
+        for s in direct {
+            match s {
+                Staged::Direct { given, bytes } => fs::OpenOptions::new()
+                    .write(true)
+                    .open(&given)
+                    .and_then(|mut f| f.write_all(&bytes))
+                    .map_err(|e| Error::io(&given, &e))?,
+                Staged::Stdout { bytes } => {
+                    let mut out = std::io::stdout().lock();
+                    out.write_all(&bytes)
+                        .and_then(|()| out.flush())
+                        .map_err(|e| Error::io(Path::new("-"), &e))?;
+                }
+                Staged::Rename { .. } => unreachable!("partitioned"),
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Transaction {
+    fn drop(&mut self) {
+        for s in &self.staged {
+            if let Staged::Rename { tmp, .. } = s {
+                let _ = fs::remove_file(tmp);
+                untrack(tmp);
+            }
+        }
+    }
+}
+
+/// Write `bytes` to `path` whole or not at all (a [`Transaction`] of one output).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp = temporary_path(path);
-    let result = (|| -> std::io::Result<()> {
-        let mut f = fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
-    result.map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        Error::io(path, &e)
-    })
+    let mut t = Transaction::new();
+    t.stage(path, bytes)?;
+    t.commit()
 }
 
 /// Read a whole text file; a missing or unreadable file is a bad-input error naming it.
@@ -40,6 +249,15 @@ pub fn read_text(path: &Path) -> Result<String> {
 mod tests {
     use super::*;
 
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
     #[test]
     fn replaces_whole_and_leaves_no_temporary() {
         let dir = tempfile::tempdir().unwrap();
@@ -47,7 +265,7 @@ mod tests {
         write_atomic(&p, b"one").unwrap();
         write_atomic(&p, b"two").unwrap();
         assert_eq!(fs::read_to_string(&p).unwrap(), "two");
-        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
+        assert_eq!(names(dir.path()), ["a.txt"]);
     }
 
     #[test]
@@ -57,5 +275,61 @@ mod tests {
         let e = write_atomic(&p, b"x").unwrap_err();
         assert!(matches!(e, Error::Io { .. }));
         assert!(!p.exists());
+    }
+
+    #[test]
+    fn a_failed_stage_leaves_earlier_outputs_untouched() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.txt");
+        fs::write(&a, "old").unwrap();
+        let mut t = Transaction::new();
+        t.stage(&a, b"new").unwrap();
+        assert!(t.stage(&dir.path().join("no/b.txt"), b"x").is_err());
+        drop(t);
+        assert_eq!(fs::read_to_string(&a).unwrap(), "old");
+        assert_eq!(names(dir.path()), ["a.txt"]);
+    }
+
+    #[test]
+    fn writes_through_a_symlink_and_keeps_the_link() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("real.txt");
+        fs::write(&target, "old").unwrap();
+        let link = dir.path().join("link.txt");
+        std::os::unix::fs::symlink("real.txt", &link).unwrap();
+        write_atomic(&link, b"new").unwrap();
+        assert!(fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert_eq!(fs::read_to_string(&target).unwrap(), "new");
+        // A dangling link creates its target.
+        let dangling = dir.path().join("d.txt");
+        std::os::unix::fs::symlink("made.txt", &dangling).unwrap();
+        write_atomic(&dangling, b"x").unwrap();
+        assert_eq!(
+            fs::read_to_string(dir.path().join("made.txt")).unwrap(),
+            "x"
+        );
+    }
+
+    #[test]
+    fn writes_a_device_directly() {
+        write_atomic(Path::new("/dev/null"), b"x").unwrap();
+        let m = fs::metadata("/dev/null").unwrap();
+        assert!(!m.is_file(), "/dev/null must stay a device");
+    }
+
+    #[test]
+    fn long_legal_names_fit_their_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("n".repeat(250));
+        write_atomic(&p, b"x").unwrap();
+        assert_eq!(fs::read_to_string(&p).unwrap(), "x");
+    }
+
+    #[test]
+    fn stdout_is_written_directly() {
+        write_atomic(Path::new("-"), b"").unwrap();
     }
 }

@@ -4,6 +4,7 @@
 
 mod atomic;
 mod demo_csv;
+mod files;
 mod json_text;
 mod prior_json;
 mod scene_toml;
@@ -11,10 +12,11 @@ mod table;
 mod toml_text;
 mod trajectory_csv;
 
-pub use atomic::{read_text, write_atomic};
+pub use atomic::{read_text, remove_temporaries, resolve_target, write_atomic, Transaction};
 pub use demo_csv::{
     format_demonstration, parse_demonstration, read_demonstration, write_demonstration,
 };
+pub use files::FilePlan;
 pub use json_text::{check_format, from_value, matrix, parse_json, rows};
 pub use prior_json::{
     format_prior, parse_prior, prior_from_json, prior_to_json, read_prior, write_prior,
