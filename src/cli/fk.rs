@@ -27,6 +27,10 @@ pub struct Args {
 /// Map every row through forward kinematics and write the task-space CSV.
 pub fn run(args: Args) -> Result<ExitCode> {
     let body = robot_by_name(&args.robot, "--robot")?;
+    io::FilePlan::new()
+        .input("the input", &args.input)
+        .output("-o", &args.output)
+        .check()?;
     let demo = io::read_demonstration(&args.input)?;
     let frames = if args.frames == "all" {
         FrameSet::All

@@ -29,18 +29,30 @@ pub fn run(args: Args) -> Result<ExitCode> {
     let body = robot_by_name(&args.robot, "--robot")?;
     let robot = body.robot();
     let initial = args.initial.unwrap_or_else(|| JACO2_HOME.to_vec());
-    if initial.len() != robot.dof() || initial.iter().any(|v| !v.is_finite()) {
+    if initial.len() != robot.dof() {
         return Err(Error::input(
             "--initial",
             Location::Whole,
             InputKind::DimensionMismatch,
             format!(
-                "found {} values, expected {} finite joint angles",
+                "found {} values, expected {} joint angles",
                 initial.len(),
                 robot.dof()
             ),
         ));
     }
+    if let Some((j, v)) = initial.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(Error::input(
+            "--initial",
+            Location::Field(format!("q{}", j + 1)),
+            InputKind::NonFinite,
+            format!("found `{v}`, expected a finite joint angle (rad)"),
+        ));
+    }
+    io::FilePlan::new()
+        .input("the input", &args.input)
+        .output("-o", &args.output)
+        .check()?;
     let demo = io::read_demonstration(&args.input)?;
     let out = to_joint_space(robot, &demo, &initial, IkOptions::default())?;
     io::write_atomic(&args.output, io::format_demonstration(&out).as_bytes())?;

@@ -321,6 +321,31 @@ fn resolve(args: Args) -> Result<(Args, Option<toml::Value>, Option<toml::Value>
     Ok((merged, learner, weight))
 }
 
+/// The files `clamp learn` reads (demos, scene, config) and writes (the prior, the
+/// state), to be checked distinct before any work.
+fn files(args: &Args, output: &Path) -> io::FilePlan {
+    let mut plan = io::FilePlan::new();
+    plan.inputs("demo", &args.demos);
+    if let Some(s) = &args.scene {
+        plan.input("--scene", s);
+    }
+    if let Some(c) = &args.config {
+        plan.input("--config", c);
+    }
+    plan.output("-o", output);
+    if let Some(s) = &args.state {
+        plan.output("--state", s);
+    }
+    plan
+}
+
+/// A learner state as its file holds it: one line of JSON.
+pub fn state_text(state: &serde_json::Value) -> String {
+    let mut text = serde_json::to_string(state).expect("state serialises");
+    text.push('\n');
+    text
+}
+
 /// Learn and write.
 pub fn run(args: Args) -> Result<ExitCode> {
     let (args, cfg_learner, cfg_weight) = resolve(args)?;
@@ -364,14 +389,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
             "expected -o PRIOR.json",
         ));
     };
-    if args.state.as_ref() == Some(&output) {
-        return Err(Error::input(
-            "--state",
-            Location::Whole,
-            InputKind::InvalidValue,
-            "the state and the prior must be different files",
-        ));
-    }
+    files(&args, &output).check()?;
     let registry = clamp::registry()?;
     let learner = registry.learner(&learner_spec)?;
     let weight = registry.weight(&weight_spec)?;
@@ -425,13 +443,13 @@ pub fn run(args: Args) -> Result<ExitCode> {
     };
     let prior = &learned.prior;
     let mut written = vec![output.as_path()];
+    let mut outputs = io::Transaction::new();
+    outputs.stage(&output, io::format_prior(prior).as_bytes())?;
     if let (Some(path), Some(state)) = (&args.state, &state) {
-        let mut text = serde_json::to_string(state).expect("state serialises");
-        text.push('\n');
-        io::write_atomic(path, text.as_bytes())?;
+        outputs.stage(path, state_text(state).as_bytes())?;
         written.push(path.as_path());
     }
-    io::write_prior(&output, prior)?;
+    outputs.commit()?;
     print_report(&learned.report, prior.steps(), prior.state_dim(), &written);
     Ok(ExitCode::SUCCESS)
 }

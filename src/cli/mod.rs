@@ -61,6 +61,23 @@ enum Command {
     Weights(weights::Args),
 }
 
+/// On SIGINT, SIGTERM or SIGHUP remove the temporary files of the writes in flight, then
+/// die of the signal as without a handler (the targets are never touched before the
+/// commit, so an interrupted command leaves every file as it was).
+fn clean_up_on_signal() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else {
+        return;
+    };
+    std::thread::spawn(move || {
+        if let Some(sig) = signals.forever().next() {
+            clamp_api::io::remove_temporaries();
+            let _ = signal_hook::low_level::emulate_default_handler(sig);
+            std::process::exit(128 + sig);
+        }
+    });
+}
+
 /// Set the memory budget from `--memory-gb` (else the environment's, else the default).
 fn set_budget(gib: Option<&str>) -> clamp_api::Result<()> {
     if let Some(text) = gib {
@@ -72,6 +89,7 @@ fn set_budget(gib: Option<&str>) -> clamp_api::Result<()> {
 /// Run the command line; exit code 0 on success, 2 on bad input, 1 otherwise.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    clean_up_on_signal();
     let result = set_budget(cli.memory_gb.as_deref()).and_then(|()| match cli.command {
         Command::Run(a) => run::run(a),
         Command::Merge(a) => merge::run(a),

@@ -25,6 +25,43 @@ use serde_json::json;
 const REPORT_FORMAT: &str = "clamp-reproduce-report";
 const REPORT_VERSION: u32 = 1;
 
+/// The files `clamp reproduce` reads (prior, scene, events) and writes (trajectory,
+/// report; with the arm `ee_out` too), to be checked distinct before any work.
+pub fn files(args: &Args, ee_out: Option<&std::path::Path>) -> io::FilePlan {
+    let mut plan = io::FilePlan::new();
+    plan.input("--prior", &args.prior);
+    if let Some(s) = &args.scene {
+        plan.input("--scene", s);
+    }
+    if let Some(e) = &args.events_file {
+        plan.input("--events", e);
+    }
+    plan.output("-o", &args.output);
+    if let Some(e) = ee_out {
+        plan.output("--ee-out", e);
+    }
+    if let Some(r) = &args.report {
+        plan.output("--report", r);
+    }
+    plan
+}
+
+/// Write the trajectories and the report (when asked for) together, or none of them.
+pub fn write_outputs(
+    args: &Args,
+    trajectories: &[(&std::path::Path, &Trajectory)],
+    report: &str,
+) -> Result<()> {
+    let mut outputs = io::Transaction::new();
+    for (path, t) in trajectories {
+        outputs.stage(path, io::format_trajectory(t).as_bytes())?;
+    }
+    if let Some(path) = &args.report {
+        outputs.stage(path, format!("{report}\n").as_bytes())?;
+    }
+    outputs.commit()
+}
+
 /// Arguments of `clamp reproduce`.
 #[derive(clap::Args)]
 pub struct Args {
@@ -140,6 +177,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 pub fn run(args: Args) -> Result<ExitCode> {
     // Checked first, so a bad value is refused with `--robot` too (which solves directly).
     let coarsening = Coarsening::parse(&args.coarse, "--coarse", Location::Whole)?;
+    files(&args, None).check()?;
     if let Some(robot) = args.arm.robot() {
         let robot = robot.to_string();
         return arm::run(args, &robot);
@@ -231,10 +269,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         serde_json::Map::new(),
     )?;
 
-    io::write_trajectory(&args.output, &traj)?;
-    if let Some(path) = &args.report {
-        io::write_atomic(path, format!("{report}\n").as_bytes())?;
-    }
+    write_outputs(&args, &[(&args.output, &traj)], &report)?;
     let r = &done.solution.report;
     let status = if r.converged {
         "converged"

@@ -14,7 +14,8 @@ use clamp::api::registry::{PluginKind, PluginSpec};
 use clamp::api::{Error, InputKind, Location, Result};
 
 use super::learn::{
-    print_report, read_demos, read_scene, used_plugin, used_preprocessing, weigh, Pipeline,
+    print_report, read_demos, read_scene, state_text, used_plugin, used_preprocessing, weigh,
+    Pipeline,
 };
 
 /// The learner as the state records it: its name and its `params` section, as a spec
@@ -56,14 +57,25 @@ pub struct Args {
 pub fn run(args: Args) -> Result<ExitCode> {
     let origin = args.state.display().to_string();
     let state_out = args.state_out.clone().unwrap_or_else(|| args.state.clone());
-    if state_out == args.output {
-        return Err(Error::input(
-            "-o",
-            Location::Whole,
-            InputKind::InvalidValue,
-            "the state and the prior must be different files",
-        ));
+    let mut plan = io::FilePlan::new();
+    plan.inputs("demo", &args.demos);
+    if let Some(scene) = &args.scene {
+        plan.input("--scene", scene);
     }
+    plan.output("-o", &args.output);
+    if args.state_out.is_some() {
+        // Written elsewhere: the state read must survive, so it is an input.
+        plan.input("--state", &args.state);
+    }
+    plan.output(
+        if args.state_out.is_some() {
+            "--state-out"
+        } else {
+            "--state"
+        },
+        &state_out,
+    );
+    plan.check()?;
     let value = io::parse_json(&io::read_text(&args.state)?, &origin)?;
     io::check_format(
         &value,
@@ -125,10 +137,11 @@ pub fn run(args: Args) -> Result<ExitCode> {
     let learned = inc.prior()?;
     let mut state = inc.state();
     state["pipeline"] = serde_json::to_value(&pipeline).expect("pipeline serialises");
-    let mut text = serde_json::to_string(&state).expect("state serialises");
-    text.push('\n');
-    io::write_atomic(&state_out, text.as_bytes())?;
-    io::write_prior(&args.output, &learned.prior)?;
+    // Both or neither: a failed write of the prior must not advance the state.
+    let mut outputs = io::Transaction::new();
+    outputs.stage(&args.output, io::format_prior(&learned.prior).as_bytes())?;
+    outputs.stage(&state_out, state_text(&state).as_bytes())?;
+    outputs.commit()?;
     print_report(
         &learned.report,
         learned.prior.steps(),

@@ -103,6 +103,11 @@ fn label(p: &Path) -> String {
 /// summary line per demonstration.
 pub fn run(args: Args) -> Result<ExitCode> {
     let registry = clamp::registry()?;
+    io::FilePlan::new()
+        .inputs("demo", &args.demos)
+        .inputs("--scene", &args.scene)
+        .output("-o", &args.output)
+        .check()?;
     if !(args.radius.is_finite() && args.radius >= 0.0) {
         return Err(Error::input(
             "--radius",

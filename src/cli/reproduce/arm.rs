@@ -134,21 +134,7 @@ pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
         .ee_out
         .clone()
         .unwrap_or_else(|| default_ee_path(&args.output));
-    let mut outputs = vec![("-o", &args.output), ("--ee-out", &ee_out)];
-    if let Some(r) = &args.report {
-        outputs.push(("--report", r));
-    }
-    for (i, (flag, path)) in outputs.iter().enumerate() {
-        if let Some((other, _)) = outputs[..i].iter().find(|(_, p)| p == path) {
-            return Err(bad(
-                flag,
-                format!(
-                    "`{}` is also given to {other}; expected distinct output files",
-                    path.display()
-                ),
-            ));
-        }
-    }
+    super::files(&args, Some(&ee_out)).check()?;
     let (start, start_origin) = endpoint(
         args.start.as_deref(),
         arm.start_q.as_deref(),
@@ -230,11 +216,11 @@ pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
         extra,
     )?;
 
-    io::write_trajectory(&args.output, &out.joints)?;
-    io::write_trajectory(&ee_out, &out.end_effector)?;
-    if let Some(path) = &args.report {
-        io::write_atomic(path, format!("{report}\n").as_bytes())?;
-    }
+    super::write_outputs(
+        &args,
+        &[(&args.output, &out.joints), (&ee_out, &out.end_effector)],
+        &report,
+    )?;
     let r = &out.report;
     let status = if r.converged {
         "converged"

@@ -1,0 +1,293 @@
+//! Outputs never clobber inputs, special paths are written as what they are, and a
+//! failed or interrupted command changes no file (issue 14, items 2 and 3).
+
+mod common;
+
+use std::fs;
+use std::path::Path;
+
+use common::{clamp, write, write_demo, write_line_prior, SPHERE_ROOM};
+
+/// Assert `args` exits 2 naming `flag`, and that every file of `kept` is unchanged.
+fn refused(args: &[&str], flag: &str, kept: &[&str]) {
+    let before: Vec<Vec<u8>> = kept.iter().map(|p| fs::read(p).unwrap()).collect();
+    let out = clamp(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(
+        err.contains(flag) && err.contains("same file"),
+        "{args:?}: {err}"
+    );
+    for (p, b) in kept.iter().zip(before) {
+        assert_eq!(fs::read(p).unwrap(), b, "{p} changed by {args:?}");
+    }
+}
+
+/// A joint-space CSV of the JACO2 (three rows at home), its path.
+fn joints(dir: &Path) -> String {
+    let mut s = String::from("t,q1,q2,q3,q4,q5,q6,q7\n");
+    for i in 0..3 {
+        s.push_str(&format!("{i},4.7,2.8,0,0.75,4.6,4.5,0\n"));
+    }
+    write(dir, "q.csv", &s)
+}
+
+#[test]
+fn no_command_writes_over_its_inputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let demo = write_demo(d, "d.csv", 0.0);
+    let demo2 = write_demo(d, "e.csv", 0.1);
+    let scene = write(d, "room.toml", SPHERE_ROOM);
+    let sub = d.join("sub");
+    fs::create_dir(&sub).unwrap();
+    let dotted = format!("{}/../d.csv", sub.display());
+    refused(&["learn", &demo, "-o", &demo], "-o", &[&demo]);
+    refused(&["learn", &demo, "-o", &dotted], "-o", &[&demo]);
+    refused(
+        &["learn", &demo, "--scene", &scene, "-o", &scene],
+        "-o",
+        &[&scene],
+    );
+    let prior = d.join("p.json").display().to_string();
+    refused(
+        &[
+            "learn",
+            &demo,
+            "--learner",
+            "incremental",
+            "--state",
+            &demo,
+            "-o",
+            &prior,
+        ],
+        "--state",
+        &[&demo],
+    );
+    let cfg = write(
+        d,
+        "learn.toml",
+        "demos = [\"d.csv\"]\noutput = \"learn.toml\"\n",
+    );
+    refused(&["learn", "--config", &cfg], "-o", &[&cfg, &demo]);
+
+    let state = d.join("s.json").display().to_string();
+    let out = clamp(&[
+        "learn",
+        &demo,
+        "--learner",
+        "incremental",
+        "--state",
+        &state,
+        "-o",
+        &prior,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    refused(
+        &["update", "--state", &state, &demo2, "-o", &demo2],
+        "-o",
+        &[&demo2, &state],
+    );
+    refused(
+        &["update", "--state", &state, &demo2, "-o", &state],
+        "--state",
+        &[&state],
+    );
+
+    let line = write_line_prior(d, 20, 1.0);
+    let task = ["--start", "0,0,0", "--goal", "1,0,0"];
+    let reproduce = |extra: &[&str]| {
+        let mut a = vec!["reproduce", "--prior", line.as_str()];
+        a.extend_from_slice(&task);
+        a.extend_from_slice(extra);
+        a.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+    };
+    let x = d.join("x.csv").display().to_string();
+    for (extra, flag) in [
+        (vec!["-o", line.as_str()], "-o"),
+        (
+            vec!["-o", x.as_str(), "--report", line.as_str()],
+            "--report",
+        ),
+        (vec!["--scene", scene.as_str(), "-o", scene.as_str()], "-o"),
+        (vec!["-o", x.as_str(), "--report", x.as_str()], "--report"),
+    ] {
+        let a = reproduce(&extra);
+        let a: Vec<&str> = a.iter().map(String::as_str).collect();
+        refused(&a, flag, &[&line, &scene]);
+    }
+    assert!(
+        !Path::new(&x).exists(),
+        "nothing written for a refused command"
+    );
+
+    refused(
+        &["weights", &demo, "--scene", &scene, "-o", &demo],
+        "-o",
+        &[&demo],
+    );
+    let q = joints(d);
+    refused(&["fk", &q, "-o", &q], "-o", &[&q]);
+    let ee = write(d, "ee.csv", "t,x,y,z\n0,0.2,-0.3,0.4\n1,0.2,-0.3,0.45\n");
+    refused(&["ik", &ee, "-o", &ee], "-o", &[&ee]);
+}
+
+#[test]
+fn a_failed_update_leaves_the_state_as_it_was() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let demo = write_demo(d, "d.csv", 0.0);
+    let demo2 = write_demo(d, "e.csv", 0.1);
+    let state = d.join("s.json").display().to_string();
+    let prior = d.join("p.json").display().to_string();
+    let out = clamp(&[
+        "learn",
+        &demo,
+        "--learner",
+        "incremental",
+        "--state",
+        &state,
+        "-o",
+        &prior,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let before = fs::read(&state).unwrap();
+    let missing = d.join("nodir/u.json").display().to_string();
+    let out = clamp(&["update", "--state", &state, &demo2, "-o", &missing]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(fs::read(&state).unwrap(), before, "the state advanced");
+    let names: Vec<_> = fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 4, "no temporary left: {names:?}");
+}
+
+#[test]
+fn symlinks_fifos_devices_and_stdout_are_written_as_what_they_are() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let demo = write_demo(d, "d.csv", 0.0);
+    // A symlink: written through, the link kept.
+    let link = d.join("link.json");
+    std::os::unix::fs::symlink("real.json", &link).unwrap();
+    let out = clamp(&["learn", &demo, "-o", link.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert!(fs::read_to_string(d.join("real.json"))
+        .unwrap()
+        .contains("clamp-prior"));
+    // A FIFO: written into, not replaced.
+    let fifo = d.join("fifo.json");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || fs::read_to_string(fifo).unwrap())
+    };
+    let out = clamp(&["learn", &demo, "-o", fifo.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(reader.join().unwrap().contains("clamp-prior"));
+    {
+        use std::os::unix::fs::FileTypeExt;
+        assert!(fs::metadata(&fifo).unwrap().file_type().is_fifo());
+    }
+    // A device: /dev/null stays a device, even given twice.
+    let line = write_line_prior(d, 10, 1.0);
+    let task = ["--start", "0,0,0", "--goal", "1,0,0"];
+    let mut a = vec![
+        "reproduce",
+        "--prior",
+        &line,
+        "-o",
+        "/dev/null",
+        "--report",
+        "/dev/null",
+    ];
+    a.extend_from_slice(&task);
+    let out = clamp(&a);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!fs::metadata("/dev/null").unwrap().is_file());
+    // `-`: standard output.
+    let mut a = vec!["reproduce", "--prior", &line, "-o", "-"];
+    a.extend_from_slice(&task);
+    let out = clamp(&a);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("t,x,y,z,dx,dy,dz\n"));
+    assert!(!Path::new("-").exists());
+}
+
+#[test]
+fn a_legal_long_output_name_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let demo = write_demo(dir.path(), "d.csv", 0.0);
+    let long = dir.path().join(format!("{}.json", "p".repeat(245)));
+    let out = clamp(&["learn", &demo, "-o", long.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(long.exists());
+}
+
+#[test]
+fn sigterm_leaves_no_temporary_file() {
+    use std::os::unix::process::ExitStatusExt;
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("run");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_clamp"))
+        .args(["run", "--out", out_dir.to_str().unwrap()])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let pid = child.id().to_string();
+    let killed = std::process::Command::new("kill")
+        .args(["-TERM", &pid])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    assert!(
+        status.signal() == Some(15) || status.success(),
+        "dies of the signal, as without a handler (or had finished): {status:?}"
+    );
+    let mut stack = vec![dir.path().to_path_buf()];
+    while let Some(p) = stack.pop() {
+        for e in fs::read_dir(&p).into_iter().flatten().flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            assert!(!name.ends_with(".tmp"), "temporary left: {name}");
+            if e.path().is_dir() {
+                stack.push(e.path());
+            }
+        }
+    }
+}
