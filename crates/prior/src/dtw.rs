@@ -8,6 +8,11 @@
 //! widened to `⌈(m−1)/(n−1)⌉` when smaller, so that a path always exists. Memory is one
 //! direction byte per visited cell plus two rows of costs.
 //!
+//! Only cells that exist compete as predecessors (never a cell left of column 0, above
+//! row 0 or outside the band), so the path is a warping path even when distances
+//! overflow to infinity and every cost ties; such a cost is `+∞`, which the caller
+//! refuses ([`crate::preprocess`] does).
+//!
 //! The local cost stays the Euclidean distance, not its square: measured on 1000 × 1000
 //! 3-D samples, dropping the square root does not make this loop faster (the recurrence
 //! along the row bounds it), and a squared cost would change which path is optimal.
@@ -57,21 +62,25 @@ pub fn dtw(a: &[f64], b: &[f64], dim: usize, band: Option<usize>) -> Warp {
         let ai = &a[i * dim..(i + 1) * dim];
         let row = &mut dir[offset[i]..offset[i + 1]];
         let (l, h) = (lo[i], hi[i]);
+        // The columns of the previous row: `up` reads them, `diag` reads one to the left.
+        let (pl, ph) = if i > 0 {
+            (lo[i - 1], hi[i - 1])
+        } else {
+            (1, 0)
+        };
         let bs = &b[l * dim..(h + 1) * dim];
         let mut left = f64::INFINITY;
         for (jj, bj) in bs.chunks_exact(dim).enumerate() {
             let j = l + jj;
             let c = distance(ai, bj);
-            let up = prev[j];
-            let diag = if j > 0 { prev[j - 1] } else { f64::INFINITY };
             let (best, d) = if i == 0 && j == 0 {
                 (0.0, DIAG)
-            } else if diag <= up && diag <= left {
-                (diag, DIAG)
-            } else if up <= left {
-                (up, UP)
             } else {
-                (left, LEFT)
+                best_predecessor(
+                    (j > pl && j <= ph + 1).then(|| prev[j - 1]),
+                    (j >= pl && j <= ph).then(|| prev[j]),
+                    (jj > 0).then_some(left),
+                )
             };
             let v = best + c;
             cur[j] = v;
@@ -103,6 +112,26 @@ pub fn dtw(a: &[f64], b: &[f64], dim: usize, band: Option<usize>) -> Warp {
     }
     path.reverse();
     Warp { cost, path }
+}
+
+/// The cheapest of the predecessors that exist (`None`: outside the grid or the band),
+/// ties preferring the diagonal, then a step in `a`. Only cells that exist compete, so
+/// the backtrack never leaves the band even when every cost is infinite (an overflowing
+/// distance). Every cell but `(0, 0)` has one (the band is wide enough for a path).
+#[inline]
+fn best_predecessor(diag: Option<f64>, up: Option<f64>, left: Option<f64>) -> (f64, u8) {
+    let mut best = (f64::INFINITY, LEFT);
+    let mut found = false;
+    for (cost, dir) in [(diag, DIAG), (up, UP), (left, LEFT)] {
+        if let Some(c) = cost {
+            if !found || c < best.0 {
+                best = (c, dir);
+                found = true;
+            }
+        }
+    }
+    debug_assert!(found, "a DTW cell without a predecessor");
+    best
 }
 
 /// Visited columns `lo[i]..=hi[i]` of every row.
@@ -206,28 +235,35 @@ mod tests {
     fn plain(a: &[f64], b: &[f64], dim: usize, band: Option<usize>) -> Warp {
         let (n, m) = (a.len() / dim, b.len() / dim);
         let (lo, hi) = band_limits(n, m, band);
-        let mut d = vec![vec![f64::INFINITY; m]; n];
+        // `None`: a cell outside the band, which no path may use.
+        let mut d: Vec<Vec<Option<f64>>> = vec![vec![None; m]; n];
         let mut from = vec![vec![DIAG; m]; n];
         for i in 0..n {
             for j in lo[i]..=hi[i] {
                 let c = distance(&a[i * dim..(i + 1) * dim], &b[j * dim..(j + 1) * dim]);
                 let get = |i: Option<usize>, j: Option<usize>| match (i, j) {
                     (Some(i), Some(j)) => d[i][j],
-                    _ => f64::INFINITY,
+                    _ => None,
                 };
-                let diag = get(i.checked_sub(1), j.checked_sub(1));
-                let up = get(i.checked_sub(1), Some(j));
-                let left = get(Some(i), j.checked_sub(1));
+                let candidates = [
+                    (get(i.checked_sub(1), j.checked_sub(1)), DIAG),
+                    (get(i.checked_sub(1), Some(j)), UP),
+                    (get(Some(i), j.checked_sub(1)), LEFT),
+                ];
                 let (best, f) = if i == 0 && j == 0 {
                     (0.0, DIAG)
-                } else if diag <= up && diag <= left {
-                    (diag, DIAG)
-                } else if up <= left {
-                    (up, UP)
                 } else {
-                    (left, LEFT)
+                    let mut best: Option<(f64, u8)> = None;
+                    for (c, f) in candidates {
+                        if let Some(c) = c {
+                            if best.is_none_or(|(b, _)| c < b) {
+                                best = Some((c, f));
+                            }
+                        }
+                    }
+                    best.expect("every cell but the first has a predecessor")
                 };
-                d[i][j] = best + c;
+                d[i][j] = Some(best + c);
                 from[i][j] = f;
             }
         }
@@ -243,7 +279,7 @@ mod tests {
         }
         path.reverse();
         Warp {
-            cost: d[n - 1][m - 1],
+            cost: d[n - 1][m - 1].expect("the last cell is in the band"),
             path,
         }
     }
@@ -282,6 +318,27 @@ mod tests {
         let narrow = dtw(&a, &b, 1, Some(0));
         assert!(narrow.cost >= full.cost);
         assert_eq!(*narrow.path.last().unwrap(), (29, 39));
+    }
+
+    /// Distances that overflow to infinity make every cost infinite; the path must still
+    /// be a warping path inside the grid (it used to step left of column 0 and panic).
+    #[test]
+    fn overflowing_distances_give_a_path_inside_the_grid() {
+        let a = [0.0, 1.0, 2.0, 3.0];
+        let b = [1e200, 2e200, 3e200, 4e200, 5e200];
+        for band in [None, Some(0), Some(1)] {
+            let w = dtw(&a, &b, 1, band);
+            assert_eq!(w.cost, f64::INFINITY);
+            assert_eq!(w.path[0], (0, 0));
+            assert_eq!(*w.path.last().unwrap(), (3, 4));
+            for s in w.path.windows(2) {
+                let (di, dj) = (s[1].0 - s[0].0, s[1].1 - s[0].1);
+                assert!(di <= 1 && dj <= 1 && di + dj >= 1, "{band:?}: {:?}", w.path);
+            }
+            assert_eq!(w, plain(&a, &b, 1, band), "{band:?}");
+        }
+        let w = dtw(&[f64::MAX, -f64::MAX], &[-f64::MAX, f64::MAX, 0.0], 1, None);
+        assert_eq!(*w.path.last().unwrap(), (1, 2));
     }
 
     #[test]

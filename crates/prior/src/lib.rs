@@ -38,6 +38,7 @@ pub mod dtw;
 pub mod eigen;
 pub mod floor;
 pub mod incremental;
+pub mod magnitude;
 pub mod mniw;
 pub mod moments;
 pub mod options;

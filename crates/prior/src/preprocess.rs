@@ -1,6 +1,11 @@
 //! Preprocessing: recorded [`Demonstration`]s in, time-aligned [`Trajectory`]s on one
 //! common time grid out (DESIGN.md, "The pipeline").
 //!
+//! 0. **Ranges** ([`crate::magnitude`]): a demo whose time steps square to zero or
+//!    infinity, or whose values (positions, given velocities) square and sum to more
+//!    than the learners can hold, is refused naming the demo and the column; after the
+//!    steps below, the preprocessed states are checked the same way, per demo and summed
+//!    over all demos (a spline velocity that overflows names `d<name>`).
 //! 1. **Velocities** (`velocity`): `given` takes the file's `d<name>` columns (an error if
 //!    a demo has none), `spline` the slopes of the not-a-knot cubic spline through each
 //!    demo's own positions at its own samples, `auto` (default) `given` when a demo has
@@ -25,6 +30,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::dtw::{dtw, matched_times};
+use crate::magnitude::{check_square_sums, check_time_steps};
 use crate::resample::state_at;
 use crate::spline::SplineSlopes;
 use clamp_api::nalgebra::DMatrix;
@@ -155,6 +161,7 @@ pub fn with_velocities(demo: &Demonstration, source: VelocitySource) -> Result<T
 pub fn preprocess(demos: &[Demonstration], opts: &Preprocessing) -> Result<Vec<Trajectory>> {
     Demonstration::check_consistent(demos)?;
     check_steps(opts)?;
+    demos.iter().try_for_each(check_ranges)?;
     let own = demos
         .iter()
         .map(|d| with_velocities(d, opts.velocity))
@@ -177,14 +184,17 @@ pub fn preprocess(demos: &[Demonstration], opts: &Preprocessing) -> Result<Vec<T
         align: Align::None,
         ..*opts
     };
-    own.iter()
+    let out = own
+        .iter()
         .zip(demos)
         .enumerate()
         .map(|(k, (traj, demo))| {
             let o = if k == 0 { &itself } else { opts };
             align_one(reference, &grid, traj, o).map_err(|e| e.with_origin(demo.source()))
         })
-        .collect()
+        .collect::<Result<Vec<_>>>()?;
+    check_preprocessed(demos, &out)?;
+    Ok(out)
 }
 
 /// Preprocess more demos onto the grid of an already preprocessed `reference` (its times
@@ -209,14 +219,59 @@ pub fn preprocess_onto(
             ),
         ));
     }
-    demos
+    demos.iter().try_for_each(check_ranges)?;
+    let out = demos
         .iter()
         .map(|d| {
             let traj = with_velocities(d, opts.velocity)?;
             align_one(reference, reference.times(), &traj, opts)
                 .map_err(|e| e.with_origin(d.source()))
         })
-        .collect()
+        .collect::<Result<Vec<_>>>()?;
+    check_preprocessed(demos, &out)?;
+    Ok(out)
+}
+
+/// Refuse a demo whose time steps or values the preprocessing and the learners cannot
+/// square ([`crate::magnitude`]), naming the demo and the column.
+fn check_ranges(demo: &Demonstration) -> Result<()> {
+    let origin = demo.source();
+    check_time_steps(origin, demo.times())?;
+    check_square_sums(
+        origin,
+        demo.names(),
+        demo.times(),
+        demo.positions(),
+        "sample",
+        None,
+    )?;
+    if let Some(v) = demo.velocities() {
+        let names: Vec<String> = demo.names().iter().map(|n| format!("d{n}")).collect();
+        check_square_sums(origin, &names, demo.times(), v, "sample", None)?;
+    }
+    Ok(())
+}
+
+/// Refuse preprocessed states (spline velocities, alignment) whose squares, or sums of
+/// squares over a demo or over all of them, overflow, naming the demo and the column.
+fn check_preprocessed(demos: &[Demonstration], out: &[Trajectory]) -> Result<()> {
+    let Some(first) = out.first() else {
+        return Ok(());
+    };
+    let mut names = first.names().to_vec();
+    names.extend(first.velocity_names());
+    let mut totals = vec![0.0; names.len()];
+    for (demo, traj) in demos.iter().zip(out) {
+        check_square_sums(
+            demo.source(),
+            &names,
+            traj.times(),
+            traj.states(),
+            "state (after preprocessing: spline velocities, alignment)",
+            Some(&mut totals),
+        )?;
+    }
+    Ok(())
 }
 
 fn check_steps(opts: &Preprocessing) -> Result<()> {
@@ -250,6 +305,15 @@ fn align_one(
             d,
             opts.band,
         );
+        if !w.cost.is_finite() {
+            return Err(Error::input(
+                "demonstration",
+                Location::Whole,
+                InputKind::InvalidValue,
+                "found a DTW alignment cost against the reference that overflows, expected \
+                 positions whose distances sum to a finite number (rescale the coordinates)",
+            ));
+        }
         let matched = matched_times(&w.path, traj.times(), reference.len());
         grid.iter()
             .map(|&t| interpolate(reference.times(), &matched, t))

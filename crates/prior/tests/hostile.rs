@@ -1,0 +1,111 @@
+//! Hostile numbers (issue 14): values whose squares overflow, time columns whose steps
+//! under- or overflow, DTW on such demos. Every one is bad input naming the demo and the
+//! column, never a panic or a numerical failure deep in a learner.
+
+use clamp_api::{io, Demonstration, InputKind, PriorLearner};
+use clamp_prior::{preprocess, Align, BatchLearner, Preprocessing};
+
+fn parse(text: &str, origin: &str) -> Demonstration {
+    io::parse_demonstration(text, origin).unwrap()
+}
+
+fn dtw() -> Preprocessing {
+    Preprocessing {
+        align: Align::Dtw,
+        ..Default::default()
+    }
+}
+
+/// The issue's case: demos of different lengths, the second at 1e200, with DTW. It
+/// panicked (index out of bounds in the DTW backtrack); now the square of 1e200 is
+/// refused up front, naming the demo and the column.
+#[test]
+fn dtw_on_values_whose_squares_overflow_is_refused_naming_the_demo() {
+    let a = parse("t,x\n0,0\n1,1\n2,2\n3,3\n", "a.csv");
+    let b = parse(
+        "t,x\n0,1e200\n1,2e200\n2,3e200\n3,4e200\n4,5e200\n",
+        "b.csv",
+    );
+    for opts in [dtw(), Preprocessing::default()] {
+        let e = preprocess(&[a.clone(), b.clone()], &opts).unwrap_err();
+        assert_eq!(e.input_kind(), Some(InputKind::InvalidValue), "{e}");
+        let s = e.to_string();
+        assert!(s.starts_with("b.csv: field `x`"), "{s}");
+        assert!(s.contains("1e200") && s.contains("overflows"), "{s}");
+    }
+}
+
+/// Coordinates near 1e300 made the batch learner fail with "the normal equations do not
+/// factor even with a ridge of inf" (exit 1, no file named).
+#[test]
+fn coordinates_near_1e300_are_refused_before_learning() {
+    let a = parse("t,x\n0,0\n1,1\n2,2\n3,3\n4,4\n", "a.csv");
+    let b = parse(
+        "t,x\n0,1e300\n1,1.1e300\n2,1.2e300\n3,1.3e300\n4,1.4e300\n",
+        "big.csv",
+    );
+    let e = preprocess(&[a, b], &Preprocessing::default()).unwrap_err();
+    assert!(e.is_bad_input());
+    assert!(e.to_string().starts_with("big.csv: field `x`"), "{e}");
+}
+
+/// A given velocity column is checked like a position.
+#[test]
+fn given_velocities_are_checked_and_named() {
+    let a = parse("t,x,dx\n0,0,1\n1,1,1\n2,2,1e250\n3,3,1\n", "v.csv");
+    let e = preprocess(&[a], &Preprocessing::default()).unwrap_err();
+    assert!(e.to_string().starts_with("v.csv: field `dx`"), "{e}");
+}
+
+/// Values whose squares fit one by one but whose sum over all demos overflows would make
+/// every learner's scatter infinite: refused, naming the demo that tips it over.
+#[test]
+fn sums_of_squares_over_all_demos_are_bounded() {
+    let big = "t,x\n0,1e147\n1,1e147\n2,1e147\n3,1e147\n";
+    let demos: Vec<Demonstration> = (0..60).map(|k| parse(big, &format!("d{k}.csv"))).collect();
+    let e = preprocess(&demos, &Preprocessing::default()).unwrap_err();
+    let s = e.to_string();
+    assert!(
+        s.contains("field `x`") && s.contains("demos learned together"),
+        "{s}"
+    );
+    // A few of them learn.
+    let few = preprocess(&demos[..2], &Preprocessing::default()).unwrap();
+    let learned = BatchLearner::default()
+        .learn(&few, &vec![vec![1.0; 4]; 2])
+        .unwrap();
+    assert!(learned.prior.initial_mean()[0].is_finite());
+}
+
+/// Times near 1e300 blamed `states[0][3]`, a derived velocity; now the time column of
+/// the demo is named.
+#[test]
+fn time_spans_whose_squares_overflow_name_the_time_column() {
+    let a = parse("t,x\n0,0\n1e300,1\n2e300,2\n3e300,3\n4e300,4\n", "bigt.csv");
+    let b = parse("t,x\n0,0\n1,1\n2,2\n3,3\n4,4\n", "c.csv");
+    for demos in [vec![a.clone(), b.clone()], vec![b, a]] {
+        let e = preprocess(&demos, &Preprocessing::default()).unwrap_err();
+        assert_eq!(e.input_kind(), Some(InputKind::InvalidValue));
+        let s = e.to_string();
+        assert!(s.starts_with("bigt.csv: field `t`"), "{s}");
+        assert!(s.contains("span"), "{s}");
+    }
+    let tiny = parse("t,x\n0,0\n1e-170,1\n1,2\n2,3\n", "tiny.csv");
+    let e = preprocess(&[tiny], &Preprocessing::default()).unwrap_err();
+    assert!(e.to_string().starts_with("tiny.csv: field `t`"), "{e}");
+    assert!(e.to_string().contains("time step"), "{e}");
+}
+
+/// Steps that are fine on their own but make spline velocities overflow are refused
+/// naming the velocity column.
+#[test]
+fn derived_velocities_that_overflow_are_named() {
+    let a = parse(
+        "t,x\n0,0\n1e-150,1e147\n2e-150,0\n3e-150,1e147\n",
+        "steep.csv",
+    );
+    let e = preprocess(&[a], &Preprocessing::default()).unwrap_err();
+    let s = e.to_string();
+    assert!(s.starts_with("steep.csv: field `dx`"), "{s}");
+    assert!(s.contains("after preprocessing"), "{s}");
+}
