@@ -40,12 +40,13 @@ impl GaussMarkovPrior {
         initial_cov: DMatrix<f64>,
         transitions: Vec<Transition>,
     ) -> Result<Self> {
-        if names.is_empty() {
+        crate::trajectory::check_names(&names, origin)?;
+        if transitions.is_empty() {
             return Err(Error::input(
                 origin,
-                Location::Field("names".into()),
-                InputKind::DimensionMismatch,
-                "expected at least one coordinate name",
+                Location::Field("transitions".into()),
+                InputKind::TooFewRows,
+                "found no transition, expected at least one (a prior spans two times or more)",
             ));
         }
         let dim = 2 * names.len();
@@ -100,7 +101,8 @@ impl GaussMarkovPrior {
         let sym = |m: &DMatrix<f64>| fits(m) && asymmetry(m).is_none();
         let vector = |v: &DVector<f64>| v.len() == dim && finite(v.as_slice());
         let cheap = !cfg!(debug_assertions)
-            && dim > 0
+            && crate::trajectory::check_names(&names, origin).is_ok()
+            && !transitions.is_empty()
             && times.len() == transitions.len() + 1
             && check_times(&times, origin).is_ok()
             && vector(&initial_mean)

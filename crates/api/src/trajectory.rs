@@ -5,6 +5,50 @@ use nalgebra::{DMatrix, DVectorView};
 use crate::error::{Error, InputKind, Location, Result};
 use crate::linalg::check_times;
 
+/// Check coordinate names as every table of clamp writes them (`t,<names>,d<names>`): at
+/// least one; each non-empty, without commas, quotes or line breaks, not `t`; all
+/// distinct; and none the velocity name `d<other>` of another, so that the written header
+/// has no duplicate column.
+pub fn check_names(names: &[String], origin: &str) -> Result<()> {
+    let bad = |k: usize, message: String| {
+        Err(Error::input(
+            origin,
+            Location::Field(format!("names[{k}]")),
+            InputKind::InvalidValue,
+            message,
+        ))
+    };
+    if names.is_empty() {
+        return Err(Error::input(
+            origin,
+            Location::Field("names".into()),
+            InputKind::DimensionMismatch,
+            "found no coordinate name, expected at least one",
+        ));
+    }
+    for (k, n) in names.iter().enumerate() {
+        if n.trim().is_empty() || n == "t" || n.contains([',', '"', '\n', '\r']) {
+            return bad(
+                k,
+                format!("found `{n}`, expected a non-empty name other than `t`, without commas, quotes or line breaks"),
+            );
+        }
+        if let Some(j) = names[..k].iter().position(|m| m == n) {
+            return bad(
+                k,
+                format!("found `{n}` again (also names[{j}]), expected distinct names"),
+            );
+        }
+        if let Some(j) = names.iter().position(|m| format!("d{m}") == *n) {
+            return bad(
+                k,
+                format!("found `{n}`, the velocity column of names[{j}] `{}`; expected names whose `d<name>` velocity columns are all distinct from them", names[j]),
+            );
+        }
+    }
+    Ok(())
+}
+
 /// A trajectory: `N+1` states at strictly increasing times. State `x_i ∈ R^D`, `D = 2d`,
 /// holds the `d` positions followed by their `d` velocities.
 #[derive(Debug, Clone, PartialEq)]
@@ -21,14 +65,7 @@ impl Trajectory {
     /// strictly increase.
     pub fn new(names: Vec<String>, times: Vec<f64>, states: DMatrix<f64>) -> Result<Self> {
         let origin = "trajectory";
-        if names.is_empty() {
-            return Err(Error::input(
-                origin,
-                Location::Field("names".into()),
-                InputKind::DimensionMismatch,
-                "at least one position coordinate is needed",
-            ));
-        }
+        check_names(&names, origin)?;
         if states.nrows() != 2 * names.len() || states.ncols() != times.len() {
             return Err(Error::input(
                 origin,
@@ -146,6 +183,27 @@ mod tests {
 
     fn names() -> Vec<String> {
         vec!["x".into(), "y".into()]
+    }
+
+    #[test]
+    fn names_that_would_collide_in_a_header_are_refused() {
+        let v = |n: &[&str]| n.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        for bad in [
+            &[][..],
+            &["x", "x", "z"],
+            &["x", "dx"],
+            &["t"],
+            &[""],
+            &["a,b"],
+        ] {
+            let e = check_names(&v(bad), "p.json").unwrap_err();
+            assert!(
+                e.is_bad_input() && e.to_string().starts_with("p.json"),
+                "{e}"
+            );
+        }
+        check_names(&v(&["x", "y", "z"]), "p.json").unwrap();
+        check_names(&v(&["q1", "q2"]), "p.json").unwrap();
     }
 
     #[test]

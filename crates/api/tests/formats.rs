@@ -408,3 +408,41 @@ fn two_d_data_lies_in_the_z_plane_of_the_scene() {
     assert_eq!(p, Vector3::new(1.0, 2.0, 0.0));
     assert!((scene.distance(&p) - 1.5).abs() < 1e-12);
 }
+
+#[test]
+fn a_velocity_of_a_velocity_is_refused_not_dropped() {
+    let (k, msg, loc) = demo_err("t,x,dx,ddx\n0,1,0,0\n1,2,0,0\n2,3,0,0\n3,4,0,0\n");
+    assert_eq!(k, InputKind::InvalidValue);
+    assert!(
+        msg.contains("ddx") && msg.contains("accelerations"),
+        "{msg}"
+    );
+    assert_eq!(
+        loc,
+        Location::Cell {
+            line: 1,
+            column: "ddx".into()
+        }
+    );
+}
+
+#[test]
+fn prior_names_that_collide_in_a_header_and_empty_priors_are_refused() {
+    let p = prior(3, 2);
+    for names in [
+        serde_json::json!(["x", "x", "z"]),
+        serde_json::json!(["x", "dx", "z"]),
+    ] {
+        let mut v = io::prior_to_json(&p);
+        v["names"] = names;
+        let (k, msg, loc) = prior_err(&v.to_string());
+        assert_eq!(k, InputKind::InvalidValue, "{msg}");
+        assert_eq!(loc, Location::Field("names[1]".into()));
+    }
+    let mut v = io::prior_to_json(&p);
+    v["transitions"] = serde_json::json!([]);
+    v["times"] = serde_json::json!([0.0]);
+    let (k, msg, _) = prior_err(&v.to_string());
+    assert_eq!(k, InputKind::TooFewRows, "{msg}");
+    assert!(msg.contains("no transition"), "{msg}");
+}

@@ -20,6 +20,25 @@ pub(crate) fn split_columns(table: &Table, origin: &str) -> Result<Columns> {
         n.strip_prefix('d')
             .is_some_and(|base| table.names.iter().any(|m| m == base))
     };
+    if let Some(k) = (0..table.names.len())
+        .find(|&k| is_velocity(&table.names[k]) && is_velocity(&table.names[k][1..]))
+    {
+        let n = &table.names[k];
+        return Err(Error::input(
+            origin,
+            Location::Cell {
+                line: 1,
+                column: n.clone(),
+            },
+            InputKind::InvalidValue,
+            format!(
+                "found `{n}`, the velocity of the velocity column `{}`; expected positions \
+                 and their `d<name>` velocities only (accelerations are not read: drop the \
+                 column or rename it)",
+                &n[1..]
+            ),
+        ));
+    }
     let pos: Vec<usize> = (0..table.names.len())
         .filter(|&k| !is_velocity(&table.names[k]))
         .collect();
