@@ -183,8 +183,6 @@ fn wrong_types_are_named() {
     let reg = clamp::registry().unwrap();
     for word in [
         "test-constant:value=abc",
-        "test-constant:value=NaN",
-        "test-constant:mode=c",
         "test-constant:count=1.5",
         "test-constant:flag=yes",
         "test-constant:point=1;x",
@@ -239,4 +237,40 @@ fn duplicate_names_are_reported_not_overwritten() {
     // The same name in another kind is fine.
     let r = Registry::from_plugins([&DUP_A, &OTHER_KIND]).unwrap();
     assert_eq!(r.plugins().count(), 2);
+}
+
+#[test]
+fn out_of_range_values_say_why_not_wrong_type() {
+    let reg = clamp::registry().unwrap();
+    for (word, kind, why) in [
+        (
+            "test-constant:count=99999999999999999999",
+            InputKind::InvalidValue,
+            "64-bit",
+        ),
+        (
+            "test-constant:value=1e400",
+            InputKind::NonFinite,
+            "not a finite",
+        ),
+        (
+            "test-constant:point=1;inf",
+            InputKind::NonFinite,
+            "not a finite",
+        ),
+        (
+            "test-constant:mode=c",
+            InputKind::InvalidValue,
+            "not one of",
+        ),
+        ("test-constant:count=x", InputKind::WrongType, "expected"),
+    ] {
+        let spec = PluginSpec::parse_word(word, "--w").unwrap();
+        let e = reg.check(PluginKind::Weight, &spec).unwrap_err();
+        let clamp::api::Error::Input(i) = &e else {
+            panic!("{word}: {e}")
+        };
+        assert_eq!(i.kind, kind, "{word}: {e}");
+        assert!(e.to_string().contains(why), "{word}: {e}");
+    }
 }

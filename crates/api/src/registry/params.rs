@@ -89,6 +89,34 @@ fn convert(ty: ParamType, v: &toml::Value, textual: bool) -> Option<ParamValue> 
     }
 }
 
+/// Why `v` did not convert to `ty`, when it is of the right kind but out of range: an
+/// integer beyond 64 bits, a number that is not finite, a choice not offered.
+fn mismatch(ty: ParamType, v: &toml::Value) -> (InputKind, &'static str) {
+    let text = match v {
+        toml::Value::String(s) => s.trim().to_string(),
+        toml::Value::Float(f) => f.to_string(),
+        other => other.to_string(),
+    };
+    let digits = text.strip_prefix(['-', '+']).unwrap_or(&text);
+    match ty {
+        ParamType::Int if !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) => (
+            InputKind::InvalidValue,
+            ", an integer beyond the 64-bit range (±9.2e18)",
+        ),
+        ParamType::Float | ParamType::FloatList
+            if text
+                .split(';')
+                .any(|x| x.trim().parse::<f64>().is_ok_and(|f| !f.is_finite())) =>
+        {
+            (InputKind::NonFinite, ", not a finite number")
+        }
+        ParamType::Choice(_) if matches!(v, toml::Value::String(_)) => {
+            (InputKind::InvalidValue, ", not one of the choices")
+        }
+        _ => (InputKind::WrongType, ""),
+    }
+}
+
 fn default_value(d: &ParamDefault) -> Option<ParamValue> {
     match *d {
         ParamDefault::Required | ParamDefault::Unset => None,
@@ -124,11 +152,12 @@ impl Params {
         for p in plugin.params {
             let value = match spec.table.get(p.name) {
                 Some(v) => Some(convert(p.ty, v, spec.textual).ok_or_else(|| {
+                    let (kind, why) = mismatch(p.ty, v);
                     Error::input(
                         spec.origin.clone(),
                         field(p.name),
-                        InputKind::WrongType,
-                        format!("found `{v}`, expected {}", p.ty.describe()),
+                        kind,
+                        format!("found `{v}`{why}, expected {}", p.ty.describe()),
                     )
                 })?),
                 None => {
