@@ -2,7 +2,7 @@
 //! clearance of any JACO2 body sphere (plugin `body-hinge`).
 
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
-use clamp_api::{scene, Body, Result, Weight, WeightContext, WeightFunction};
+use clamp_api::{Body, Error, InputKind, Location, Result, Weight, WeightContext, WeightFunction};
 use nalgebra::Vector3;
 
 use crate::body::ArmBody;
@@ -13,8 +13,11 @@ use crate::spheres::JACO2_SPHERES;
 /// forward kinematics of `q`, and `w = exp(−c² / (2σ²))` (paper eq. 9 with the hinge of
 /// the collision event, applied to every sphere rather than the end effector only).
 /// The scene is the context's signed distance; the body is the JACO2 arm, since the
-/// weight knows it. A state shorter than 7 has no arm pose and gets weight 1, with the
-/// empty-scene clearance [`scene::FAR`].
+/// weight knows it. It weighs joint-space states only: when the context's body does not
+/// read 7 coordinates (task-space demos, whose point body reads 3) or the state is
+/// shorter than 7, it has no arm pose and gives a NaN weight and clearance, which the
+/// weighing helpers of `clamp-weights` refuse as bad input naming the demo (it used to
+/// give weight 1 with the empty-scene clearance, ignoring the scene).
 #[derive(Debug, Clone)]
 pub struct BodyHinge {
     body: ArmBody,
@@ -22,14 +25,45 @@ pub struct BodyHinge {
     sigma: f64,
 }
 
+/// Smallest width σ (m) whose square is a normal number: `√f64::MIN_POSITIVE`.
+const MIN_SIGMA: f64 = 1.4916681462400413e-154;
+
+/// Largest safety distance or width (m) whose square is finite: `√f64::MAX`.
+const MAX_LENGTH: f64 = 1.3407807929942596e154;
+
+/// Why `value` is not a length of at least `min` (`0`, or [`MIN_SIGMA`] for a width)
+/// whose square is finite.
+fn length_problem(value: f64, min: f64) -> Option<String> {
+    if !(value.is_finite() && value >= min && value <= MAX_LENGTH) {
+        Some(format!(
+            "found {value:e}, expected a finite length between {min:.3e} and {MAX_LENGTH:.3e} m \
+             (its square must neither overflow nor underflow)"
+        ))
+    } else {
+        None
+    }
+}
+
 impl BodyHinge {
-    /// The weight with safety distance `epsilon` (m, ≥ 0) and width `sigma` (m, > 0).
-    pub fn new(epsilon: f64, sigma: f64) -> Self {
-        BodyHinge {
+    /// The weight with safety distance `epsilon` (m, ≥ 0) and width `sigma` (m, > 0),
+    /// both with finite squares, `sigma²` not below the smallest normal number (it
+    /// divides: `σ = 1e-200` would make every weight NaN).
+    pub fn new(epsilon: f64, sigma: f64) -> Result<Self> {
+        for (name, value, min) in [("epsilon", epsilon, 0.0), ("sigma", sigma, MIN_SIGMA)] {
+            if let Some(message) = length_problem(value, min) {
+                return Err(Error::input(
+                    "body-hinge",
+                    Location::Field(name.into()),
+                    InputKind::InvalidValue,
+                    message,
+                ));
+            }
+        }
+        Ok(BodyHinge {
             body: ArmBody::jaco2(),
             epsilon,
             sigma,
-        }
+        })
     }
 
     /// The smallest clearance `sdf(centre_k) − r_k` over the spheres for joints `q`.
@@ -48,10 +82,10 @@ impl BodyHinge {
 impl WeightFunction for BodyHinge {
     fn weight(&self, state: &[f64], ctx: &WeightContext<'_>) -> Weight {
         let dof = self.body.position_dim();
-        if state.len() < dof {
+        if state.len() < dof || ctx.body.position_dim() != dof {
             return Weight {
-                clearance: scene::FAR,
-                weight: 1.0,
+                clearance: f64::NAN,
+                weight: f64::NAN,
             };
         }
         let clearance = self.clearance(&state[..dof], ctx);
@@ -79,16 +113,19 @@ const PARAMS: &[ParamSpec] = &[
 ];
 
 fn build(p: &Params) -> Result<Box<dyn WeightFunction>> {
-    Ok(Box::new(BodyHinge::new(
-        p.non_negative("epsilon")?,
-        p.positive("sigma")?,
-    )))
+    let (epsilon, sigma) = (p.non_negative("epsilon")?, p.positive("sigma")?);
+    for (name, value, min) in [("epsilon", epsilon, 0.0), ("sigma", sigma, MIN_SIGMA)] {
+        if let Some(message) = length_problem(value, min) {
+            return Err(p.invalid(name, message));
+        }
+    }
+    Ok(Box::new(BodyHinge::new(epsilon, sigma)?))
 }
 
 inventory::submit! {
     Plugin::new(
         "body-hinge",
-        "hinge weight on the smallest clearance of any JACO2 body sphere (joint-space states q1..q7)",
+        "hinge weight on the smallest clearance of any JACO2 body sphere (joint-space demos q1..q7 only)",
         PARAMS,
         Builder::Weight(build),
     )

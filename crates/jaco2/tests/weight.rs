@@ -43,16 +43,19 @@ fn the_elbow_near_a_box_gives_a_small_weight_though_the_hand_is_far() {
         sdf: &scene,
         body: &body,
     };
-    let w = BodyHinge::new(0.3, 0.01).weight(&state(), &ctx);
+    let w = BodyHinge::new(0.3, 0.01).unwrap().weight(&state(), &ctx);
     // Elbow sphere (r = 0.045) centre 0.08 m from the box face.
     assert!((w.clearance - 0.035).abs() < 1e-9, "{w:?}");
     assert!(w.weight < 1e-100, "{w:?}");
     // A wide σ softens it but it stays below 1, and ε below the clearance gives 1.
-    let soft = BodyHinge::new(0.3, 1.0).weight(&state(), &ctx);
+    let soft = BodyHinge::new(0.3, 1.0).unwrap().weight(&state(), &ctx);
     let expected = (-(0.3f64 - 0.035).powi(2) / 2.0).exp();
     assert!((soft.weight - expected).abs() < 1e-9);
     assert_eq!(
-        BodyHinge::new(0.03, 0.01).weight(&state(), &ctx).weight,
+        BodyHinge::new(0.03, 0.01)
+            .unwrap()
+            .weight(&state(), &ctx)
+            .weight,
         1.0
     );
 }
@@ -83,6 +86,21 @@ fn an_empty_room_weighs_one_and_the_plugin_builds_with_defaults() {
         .err()
         .unwrap();
     assert!(e.to_string().contains("sigma"), "{e}");
-    // A state too short for the arm weighs 1.
-    assert_eq!(w.weight(&[0.1, 0.2], &ctx).weight, 1.0);
+    // A state too short for the arm, or a context whose body is not the arm's 7 joints
+    // (task-space demos), has no arm pose: NaN, which the weighing helpers refuse.
+    assert!(w.weight(&[0.1, 0.2], &ctx).weight.is_nan());
+    let point = PointBody::new(3, 0.0);
+    let task = WeightContext {
+        sdf: &scene,
+        body: &point,
+    };
+    assert!(w.weight(&state()[..6], &task).weight.is_nan());
+    for word in ["body-hinge:sigma=1e-200", "body-hinge:epsilon=1e200"] {
+        let e = reg
+            .weight(&PluginSpec::parse_word(word, "--weight").unwrap())
+            .err()
+            .unwrap();
+        assert!(e.to_string().starts_with("--weight: field `"), "{e}");
+        assert!(e.to_string().contains("square"), "{e}");
+    }
 }

@@ -6,16 +6,8 @@ use clamp_api::{
     Trajectory, Weight, WeightContext, WeightFunction,
 };
 
-/// Weights of the samples of a `d × n` column-major position block (`d` rows), checking
-/// the body's dimension and finiteness first. `origin` names the data in errors.
-fn weigh_columns(
-    weight: &dyn WeightFunction,
-    positions: &[f64],
-    d: usize,
-    sdf: &dyn SignedDistance,
-    body: &dyn Body,
-    origin: &str,
-) -> Result<Vec<Weight>> {
+/// Refuse a body that reads more coordinates than the data has (`d`).
+fn check_body(body: &dyn Body, d: usize, origin: &str) -> Result<()> {
     if body.position_dim() > d {
         return Err(Error::input(
             origin,
@@ -27,6 +19,43 @@ fn weigh_columns(
             ),
         ));
     }
+    Ok(())
+}
+
+/// Refuse a weight that is not a number in `[0, 1]` (a NaN, say), naming `origin` and
+/// the state: whatever a weight function computes, no such weight reaches a learner.
+fn check_weights(weights: Vec<Weight>, times: &[f64], origin: &str) -> Result<Vec<Weight>> {
+    match weights
+        .iter()
+        .position(|w| !(0.0..=1.0).contains(&w.weight))
+    {
+        None => Ok(weights),
+        Some(i) => Err(Error::input(
+            origin,
+            Location::Field(format!("states[{i}]")),
+            InputKind::InvalidValue,
+            format!(
+                "the weight function gave {} at state {i} (t = {}, clearance {}); expected a \
+                 weight in [0, 1]: the function cannot weigh this state (a weight for \
+                 another kind of demonstration, e.g. `body-hinge` on task-space demos?)",
+                weights[i].weight, times[i], weights[i].clearance
+            ),
+        )),
+    }
+}
+
+/// Weights of the samples of a `d × n` column-major position block (`d` rows) at
+/// `times`, checking the body's dimension and finiteness first and every weight after.
+/// `origin` names the data in errors.
+fn weigh_columns(
+    weight: &dyn WeightFunction,
+    positions: &[f64],
+    d: usize,
+    times: &[f64],
+    ctx: &WeightContext<'_>,
+    origin: &str,
+) -> Result<Vec<Weight>> {
+    check_body(ctx.body, d, origin)?;
     if let Some(k) = positions.iter().position(|v| !v.is_finite()) {
         return Err(Error::input(
             origin,
@@ -35,29 +64,29 @@ fn weigh_columns(
             "positions must be finite",
         ));
     }
-    let ctx = WeightContext { sdf, body };
-    Ok(positions
+    let weights = positions
         .chunks_exact(d)
-        .map(|p| weight.weight(p, &ctx))
-        .collect())
+        .map(|p| weight.weight(p, ctx))
+        .collect();
+    check_weights(weights, times, origin)
 }
 
 /// Weights of every sample of a demonstration, with the signed distance `sdf` of the
 /// room it was recorded in and the robot `body`. Only positions are read. Errors: a body
-/// reading more coordinates than the demonstration has, or a non-finite position.
+/// reading more coordinates than the demonstration has, a non-finite position, or a
+/// weight that is not in `[0, 1]`, each naming the demonstration.
 pub fn weigh_demonstration_with(
     weight: &dyn WeightFunction,
     demo: &Demonstration,
     sdf: &dyn SignedDistance,
     body: &dyn Body,
 ) -> Result<Vec<Weight>> {
-    let d = demo.position_dim();
     weigh_columns(
         weight,
         demo.positions().as_slice(),
-        d,
-        sdf,
-        body,
+        demo.position_dim(),
+        demo.times(),
+        &WeightContext { sdf, body },
         demo.source(),
     )
 }
@@ -73,30 +102,33 @@ pub fn weigh_demonstration(
     weigh_demonstration_with(weight, demo, scene, &body)
 }
 
-/// Weights of every state of a trajectory, with a signed distance and a body. Each state
-/// `[p; v]` is given to the weight function whole.
+/// Weights of every state of a trajectory that came from `origin` (the demonstration's
+/// file, named in errors), with a signed distance and a body. Each state `[p; v]` is
+/// given to the weight function whole. Errors: a body reading more coordinates than the
+/// trajectory has, or a weight that is not in `[0, 1]` (naming the state).
+pub fn weigh_trajectory_from(
+    weight: &dyn WeightFunction,
+    trajectory: &Trajectory,
+    origin: &str,
+    sdf: &dyn SignedDistance,
+    body: &dyn Body,
+) -> Result<Vec<Weight>> {
+    check_body(body, trajectory.position_dim(), origin)?;
+    let ctx = WeightContext { sdf, body };
+    let weights = (0..trajectory.len())
+        .map(|i| weight.weight(trajectory.state(i), &ctx))
+        .collect();
+    check_weights(weights, trajectory.times(), origin)
+}
+
+/// [`weigh_trajectory_from`] with the origin `trajectory`.
 pub fn weigh_trajectory_with(
     weight: &dyn WeightFunction,
     trajectory: &Trajectory,
     sdf: &dyn SignedDistance,
     body: &dyn Body,
 ) -> Result<Vec<Weight>> {
-    let d = trajectory.position_dim();
-    if body.position_dim() > d {
-        return Err(Error::input(
-            "trajectory",
-            Location::Whole,
-            InputKind::DimensionMismatch,
-            format!(
-                "{d} position coordinates, but the body reads {}",
-                body.position_dim()
-            ),
-        ));
-    }
-    let ctx = WeightContext { sdf, body };
-    Ok((0..trajectory.len())
-        .map(|i| weight.weight(trajectory.state(i), &ctx))
-        .collect())
+    weigh_trajectory_from(weight, trajectory, "trajectory", sdf, body)
 }
 
 /// Weights of every state of a task-space trajectory in `scene` (point body, radius 0).

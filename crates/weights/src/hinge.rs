@@ -37,8 +37,16 @@ fn bad(field: &str, message: String) -> Error {
     )
 }
 
+/// Smallest width σ (m) whose square is a normal number: `√f64::MIN_POSITIVE`.
+pub const MIN_SIGMA: f64 = 1.4916681462400413e-154;
+
+/// Largest danger radius or width (m) whose square is finite: `√f64::MAX`.
+pub const MAX_LENGTH: f64 = 1.3407807929942596e154;
+
 impl ObstacleHinge {
-    /// The hinge with danger radius `epsilon ≥ 0` and width `sigma > 0` (both m, finite).
+    /// The hinge with danger radius `epsilon ≥ 0` and width `sigma > 0` (both m, finite,
+    /// with squares that neither overflow nor, for `sigma`, underflow: `σ²` divides, and
+    /// `σ = 1e-200` would make every weight NaN).
     pub fn new(epsilon: f64, sigma: f64) -> Result<Self> {
         if !(epsilon.is_finite() && epsilon >= 0.0) {
             return Err(bad(
@@ -46,10 +54,33 @@ impl ObstacleHinge {
                 format!("found {epsilon}, expected a finite danger radius ≥ 0 m"),
             ));
         }
+        if epsilon > MAX_LENGTH {
+            return Err(bad(
+                "epsilon",
+                format!(
+                    "found {epsilon:e}, whose square overflows; expected a danger radius of \
+                     at most {MAX_LENGTH:.3e} m"
+                ),
+            ));
+        }
         if !(sigma.is_finite() && sigma > 0.0) {
             return Err(bad(
                 "sigma",
                 format!("found {sigma}, expected a finite width > 0 m"),
+            ));
+        }
+        if !(MIN_SIGMA..=MAX_LENGTH).contains(&sigma) {
+            let what = if sigma < MIN_SIGMA {
+                "underflows to 0"
+            } else {
+                "overflows"
+            };
+            return Err(bad(
+                "sigma",
+                format!(
+                    "found {sigma:e}, whose square {what}; expected a width between \
+                     {MIN_SIGMA:.3e} and {MAX_LENGTH:.3e} m"
+                ),
             ));
         }
         Ok(ObstacleHinge {
@@ -100,7 +131,15 @@ impl WeightFunction for ObstacleHinge {
 fn build(params: &Params) -> Result<Box<dyn WeightFunction>> {
     let epsilon = params.non_negative("epsilon")?;
     let sigma = params.positive("sigma")?;
-    Ok(Box::new(ObstacleHinge::new(epsilon, sigma)?))
+    // Name the parameter where it was given (`--weight`, an experiment's field).
+    let hinge = ObstacleHinge::new(epsilon, sigma).map_err(|e| match e.as_input() {
+        Some(i) => match &i.location {
+            Location::Field(name) => params.invalid(name, i.message.clone()),
+            _ => e,
+        },
+        None => e,
+    })?;
+    Ok(Box::new(hinge))
 }
 
 inventory::submit! {
@@ -150,5 +189,31 @@ mod tests {
         assert!(e.to_string().contains("epsilon"), "{e}");
         assert!(ObstacleHinge::new(0.0, 0.01).is_ok());
         assert!(ObstacleHinge::new(f64::NAN, 0.01).is_err());
+    }
+
+    /// `σ = 1e-200` made σ² underflow and every weight outside the danger zone NaN.
+    #[test]
+    fn widths_whose_squares_under_or_overflow_are_refused() {
+        for sigma in [1e-200, 1e-160, 1e200] {
+            let e = ObstacleHinge::new(0.3, sigma).unwrap_err();
+            assert_eq!(e.input_kind(), Some(InputKind::InvalidValue));
+            let s = e.to_string();
+            assert!(s.contains("sigma") && s.contains("square"), "{s}");
+        }
+        let e = ObstacleHinge::new(1e200, 0.01).unwrap_err();
+        assert!(e.to_string().contains("epsilon"), "{e}");
+        let h = ObstacleHinge::new(0.3, MIN_SIGMA).unwrap();
+        for d in [
+            -1e300,
+            -1.0,
+            0.0,
+            0.3,
+            1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ] {
+            let w = h.weight_of_clearance(d);
+            assert!((0.0..=1.0).contains(&w), "{d}: {w}");
+        }
     }
 }

@@ -39,10 +39,10 @@ mod hinge;
 mod uniform;
 
 pub use apply::{
-    weigh_demonstration, weigh_demonstration_with, weigh_trajectory, weigh_trajectory_with,
-    WeightSummary,
+    weigh_demonstration, weigh_demonstration_with, weigh_trajectory, weigh_trajectory_from,
+    weigh_trajectory_with, WeightSummary,
 };
 pub use clearance::clearance;
 pub use field::DistanceField;
-pub use hinge::{ObstacleHinge, DEFAULT_EPSILON, DEFAULT_SIGMA};
+pub use hinge::{ObstacleHinge, DEFAULT_EPSILON, DEFAULT_SIGMA, MAX_LENGTH, MIN_SIGMA};
 pub use uniform::Uniform;

@@ -109,3 +109,60 @@ fn bad_scenes_and_positions_are_clear_errors() {
     .unwrap_err();
     assert_eq!(e.input_kind(), Some(InputKind::NonFinite));
 }
+
+/// A weight function that gives NaN where the clearance is small (as `obstacle-hinge`
+/// with `sigma = 1e-200` did): the helpers refuse it, naming the data and the state,
+/// rather than letting a NaN reach a learner or a weights CSV.
+struct Rogue;
+
+impl clamp_api::WeightFunction for Rogue {
+    fn weight(&self, state: &[f64], _ctx: &clamp_api::WeightContext<'_>) -> clamp_api::Weight {
+        clamp_api::Weight {
+            clearance: 0.0,
+            weight: if state[0] > 0.25 { f64::NAN } else { 1.0 },
+        }
+    }
+}
+
+#[test]
+fn a_weight_that_is_not_in_0_1_is_refused_naming_the_demo_and_state() {
+    let room = io::parse_scene(ROOM, "room.toml").unwrap();
+    let demo = io::parse_demonstration(&demo_text(), "demo.csv").unwrap();
+    let e = weigh_demonstration(&Rogue, &demo, &room).unwrap_err();
+    assert_eq!(e.input_kind(), Some(InputKind::InvalidValue));
+    let s = e.to_string();
+    assert!(
+        s.starts_with("demo.csv: field `states[3]`") && s.contains("NaN"),
+        "{s}"
+    );
+    let mut states = DMatrix::zeros(4, demo.len());
+    states.rows_mut(0, 2).copy_from(demo.positions());
+    let traj = Trajectory::new(demo.names().to_vec(), demo.times().to_vec(), states).unwrap();
+    let body = clamp_api::PointBody::new(2, 0.0);
+    let e =
+        clamp_weights::weigh_trajectory_from(&Rogue, &traj, "demo.csv", &room, &body).unwrap_err();
+    assert!(
+        e.to_string().starts_with("demo.csv: field `states[3]`"),
+        "{e}"
+    );
+    let e = weigh_trajectory(&Rogue, &traj, &room).unwrap_err();
+    assert!(
+        e.to_string().starts_with("trajectory: field `states[3]`"),
+        "{e}"
+    );
+}
+
+/// The case end to end: `obstacle-hinge:sigma=1e-200` is refused when built,
+/// naming the parameter.
+#[test]
+fn a_hinge_whose_sigma_squared_underflows_is_refused_by_the_registry() {
+    let registry = clamp_api::registry::Registry::global().unwrap();
+    let spec =
+        clamp_api::registry::PluginSpec::parse_word("obstacle-hinge:sigma=1e-200", "--weight")
+            .unwrap();
+    let e = registry.weight(&spec).err().unwrap();
+    assert!(e.is_bad_input());
+    let s = e.to_string();
+    assert!(s.starts_with("--weight: field `sigma`"), "{s}");
+    assert!(s.contains("underflows"), "{s}");
+}
