@@ -4,6 +4,26 @@ use nalgebra::DMatrix;
 
 use crate::error::{Error, InputKind, Location, Result};
 
+/// The largest magnitude clamp reads for any number a user gives (a coordinate, a size,
+/// a time, a parameter): beyond it squares and sums of squares overflow, so larger
+/// values are refused where they are read instead of turning into `inf` later.
+pub const MAX_MAGNITUDE: f64 = 1e150;
+
+/// `None` when `v` is finite and at most [`MAX_MAGNITUDE`] in magnitude, else what is
+/// wrong with it, to follow "found `v`, ".
+pub fn out_of_range(v: f64) -> Option<(InputKind, String)> {
+    if !v.is_finite() {
+        Some((InputKind::NonFinite, "expected a finite number".into()))
+    } else if v.abs() > MAX_MAGNITUDE {
+        Some((
+            InputKind::InvalidValue,
+            format!("expected a number of magnitude at most {MAX_MAGNITUDE:e} (its square must not overflow)"),
+        ))
+    } else {
+        None
+    }
+}
+
 /// Relative tolerance on asymmetry: `|A − Aᵀ| ≤ tol · max(1, max|A|)`.
 pub const SYMMETRY_TOLERANCE: f64 = 1e-9;
 

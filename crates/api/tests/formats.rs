@@ -446,3 +446,24 @@ fn prior_names_that_collide_in_a_header_and_empty_priors_are_refused() {
     assert_eq!(k, InputKind::TooFewRows, "{msg}");
     assert!(msg.contains("no transition"), "{msg}");
 }
+
+#[test]
+fn numbers_whose_squares_overflow_are_refused_where_read() {
+    let (k, msg, loc) = demo_err("t,x\n0,0\n1,1e200\n2,2\n3,3\n");
+    assert_eq!(k, InputKind::InvalidValue);
+    assert!(msg.contains("1e200") && msg.contains("overflow"), "{msg}");
+    assert_eq!(
+        loc,
+        Location::Cell {
+            line: 3,
+            column: "x".into()
+        }
+    );
+    let (k, msg, _) =
+        scene_err("[[obstacle]]\nshape = \"sphere\"\nradius = 1\nposition = [0, 1e300, 0]\n");
+    assert_eq!(k, InputKind::InvalidValue);
+    assert!(
+        msg.contains("obstacle[1].position[1]") && msg.contains("overflow"),
+        "{msg}"
+    );
+}

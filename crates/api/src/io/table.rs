@@ -123,12 +123,12 @@ pub(crate) fn parse_table(text: &str, origin: &str, min_rows: usize) -> Result<T
                     format!("found `{cell}`, expected a number"),
                 )
             })?;
-            if !v.is_finite() {
+            if let Some((kind, expected)) = crate::linalg::out_of_range(v) {
                 return Err(Error::input(
                     origin,
                     at(),
-                    InputKind::NonFinite,
-                    format!("found `{cell}`, expected a finite number"),
+                    kind,
+                    format!("found `{cell}`, {expected}"),
                 ));
             }
             if k == 0 {

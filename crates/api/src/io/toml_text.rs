@@ -35,15 +35,14 @@ pub fn float(v: &toml::Value, origin: &str, field: &str) -> Result<f64> {
             ))
         }
     };
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(Error::input(
+    match crate::linalg::out_of_range(x) {
+        None => Ok(x),
+        Some((kind, expected)) => Err(Error::input(
             origin,
             Location::Field(field.into()),
-            InputKind::NonFinite,
-            format!("found {x}, expected a finite number"),
-        ))
+            kind,
+            format!("found {x:e}, {expected}"),
+        )),
     }
 }
 

@@ -43,7 +43,7 @@ fn accepted(specs: &[ParamSpec]) -> String {
 }
 
 fn finite(v: f64) -> Option<f64> {
-    v.is_finite().then_some(v)
+    crate::linalg::out_of_range(v).is_none().then_some(v)
 }
 
 /// Convert one given value to the declared type; `None` when it does not fit.
@@ -95,6 +95,14 @@ fn mismatch(ty: ParamType, v: &toml::Value) -> (InputKind, &'static str) {
     let text = match v {
         toml::Value::String(s) => s.trim().to_string(),
         toml::Value::Float(f) => f.to_string(),
+        toml::Value::Array(a) => a
+            .iter()
+            .map(|x| match x {
+                toml::Value::Float(f) => f.to_string(),
+                other => other.to_string(),
+            })
+            .collect::<Vec<_>>()
+            .join(";"),
         other => other.to_string(),
     };
     let digits = text.strip_prefix(['-', '+']).unwrap_or(&text);
@@ -109,6 +117,18 @@ fn mismatch(ty: ParamType, v: &toml::Value) -> (InputKind, &'static str) {
                 .any(|x| x.trim().parse::<f64>().is_ok_and(|f| !f.is_finite())) =>
         {
             (InputKind::NonFinite, ", not a finite number")
+        }
+        ParamType::Float | ParamType::FloatList
+            if text.split(';').any(|x| {
+                x.trim()
+                    .parse::<f64>()
+                    .is_ok_and(|f| f.abs() > crate::linalg::MAX_MAGNITUDE)
+            }) =>
+        {
+            (
+                InputKind::InvalidValue,
+                ", a number beyond ±1e150 (its square overflows)",
+            )
         }
         ParamType::Choice(_) if matches!(v, toml::Value::String(_)) => {
             (InputKind::InvalidValue, ", not one of the choices")

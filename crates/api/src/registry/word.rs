@@ -144,7 +144,7 @@ mod tests {
     fn awkward_values_read_back_to_the_same_bits() {
         let (word, params, back) = round_trip(
             "name = \"every-type\"\nf = 0.30000000000000004\ni = 123456789\nb = false\n\
-             s = \"x;y\"\nc = \"full\"\nl = [1e300, 5e-324, 123456789.5, 0.0]\nu = -0.0\n\
+             s = \"x;y\"\nc = \"full\"\nl = [1e150, 5e-324, 123456789.5, 0.0]\nu = -0.0\n\
              r = 1e10",
         );
         assert_eq!(back.values(), params.values(), "{word}");
