@@ -11,14 +11,16 @@ pub struct Args {
     /// Output folders of the shards.
     #[arg(required = true)]
     shards: Vec<PathBuf>,
-    /// Where to write the joined `metrics.json` and `summary.md`.
+    /// Where to write the joined run: the folder the unsharded run would have written
+    /// (a new or empty folder, or one clamp wrote, whose earlier outputs are replaced).
     #[arg(long, short)]
     out: PathBuf,
 }
 
 /// Merge the shards and print the summary.
 pub fn run(args: Args) -> Result<ExitCode> {
-    let m = clamp::experiment::merge(&args.shards, &args.out)?;
+    let registry = clamp::registry()?;
+    let m = clamp::experiment::merge(&args.shards, &args.out, registry)?;
     print!("{}", clamp::experiment::summary_md(&m));
     Ok(ExitCode::SUCCESS)
 }

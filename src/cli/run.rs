@@ -4,9 +4,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clamp::api::registry::{spec_word, PluginKind, PluginSpec, Registry};
-use clamp::api::Result;
+use clamp::api::{Error, InputKind, Location, Result};
 use clamp::experiment::{
     run as run_experiment, slug, Choices, Experiment, Shard, BUILTIN_NAME, BUILTIN_REACHING,
+    NAME_MAX,
 };
 
 /// Arguments of `clamp run`.
@@ -52,6 +53,24 @@ fn used(registry: &Registry, c: &Choices) -> String {
     )
 }
 
+/// `runs/<name>`: the output folder of an experiment run without `--out`.
+fn default_out(exp: &Experiment) -> Result<PathBuf> {
+    let name = slug(&exp.name);
+    if name.is_empty() || name.len() > NAME_MAX {
+        return Err(Error::input(
+            exp.origin.clone(),
+            Location::Field("name".into()),
+            InputKind::InvalidValue,
+            format!(
+                "found `{}`, which makes the folder name `{name}` of the default output \
+                 runs/<name>; expected a name of 1 to {NAME_MAX} bytes, or --out DIR",
+                exp.name
+            ),
+        ));
+    }
+    Ok(PathBuf::from("runs").join(name))
+}
+
 /// Run the experiment, write its outputs and print the summary.
 pub fn run(args: Args) -> Result<ExitCode> {
     let registry = clamp::registry()?;
@@ -65,9 +84,10 @@ pub fn run(args: Args) -> Result<ExitCode> {
             registry,
         )?,
     };
-    let out = args
-        .out
-        .unwrap_or_else(|| PathBuf::from("runs").join(slug(&exp.name)));
+    let out = match args.out {
+        Some(o) => o,
+        None => default_out(&exp)?,
+    };
     eprintln!(
         "clamp run: {} — {} variants × {} cases → {}",
         exp.name,

@@ -1,11 +1,11 @@
-//! `clamp synth reaching|placing --out DIR [--seed S]`: write a built-in scenario's
-//! demonstrations and scenes.
+//! `clamp synth reaching|placing --out DIR [--seed S] [--demos K]`: write a built-in
+//! scenario's demonstrations and scenes.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clamp::api::Result;
-use clamp::scenario::{placing, reaching};
+use clamp::api::{Location, Result};
+use clamp::scenario::{check_demos, default_demos, placing, reaching};
 
 /// Which built-in scenario.
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -34,14 +34,18 @@ pub struct Args {
     demos: Option<usize>,
 }
 
-/// Generate and write the scenario.
+/// Generate and write the scenario. A number of demos that `clamp run` would refuse
+/// (0, or more than the memory budget holds) is refused here, before anything is written.
 pub fn run(args: Args) -> Result<ExitCode> {
+    let name = match args.scenario {
+        Which::Reaching => "reaching",
+        Which::Placing => "placing",
+    };
+    let k = args.demos.unwrap_or_else(|| default_demos(name));
+    check_demos(name, k, "--demos", Location::Whole)?;
     let scenario = match args.scenario {
-        Which::Reaching => reaching(args.demos.unwrap_or(8), args.seed)?,
-        Which::Placing => {
-            let k = args.demos.unwrap_or(3);
-            placing(k, k, args.seed)?
-        }
+        Which::Reaching => reaching(k, args.seed)?,
+        Which::Placing => placing(k, k, args.seed)?,
     };
     scenario.write(&args.out)?;
     println!(

@@ -6,12 +6,13 @@ use std::sync::Arc;
 
 use super::config::{err, Experiment, Variant};
 use super::metrics::path_metrics;
-use super::pipeline::{CaseOutcome, PreparedCase};
+use super::outcome::CaseOutcome;
+use super::pipeline::{case_field, PreparedCase};
 use crate::api::nalgebra::Vector3;
 use crate::api::registry::Registry;
 use crate::api::{GaussMarkovPrior, InputKind, Likelihood, Result};
 use crate::arm::{ArmProblem, ArmSetup};
-use crate::jaco2::Endpoint;
+use crate::jaco2::{ArmBody, Endpoint};
 use crate::reproduction::obstacle_clearances;
 
 fn endpoint(v: &[f64], origin: &str, field: &str) -> Result<Endpoint> {
@@ -29,18 +30,10 @@ fn endpoint(v: &[f64], origin: &str, field: &str) -> Result<Endpoint> {
     }
 }
 
-/// Reproduce `pc` with the arm; `start` and `goal` are end-effector positions (3 values)
-/// or configurations (7 values).
-pub(super) fn reproduce_with_arm(
-    exp: &Experiment,
-    variant: &Variant,
-    prior: &GaussMarkovPrior,
-    pc: &PreparedCase<'_>,
-    start: Vec<f64>,
-    goal: Vec<f64>,
-    registry: &Registry,
-) -> Result<CaseOutcome> {
-    let field = format!("case[{}]", pc.index + 1);
+/// What can be checked of an arm case before learning: the start and goal given (3 or 7
+/// values) and no via-points.
+pub(super) fn check(exp: &Experiment, variant: &Variant, pc: &PreparedCase<'_>) -> Result<()> {
+    let field = case_field(variant, pc.index);
     if !pc.case.via.is_empty() {
         return Err(err(
             &exp.origin,
@@ -49,23 +42,74 @@ pub(super) fn reproduce_with_arm(
             "via-points are not supported with body = \"jaco2\" (they would be joint angles)",
         ));
     }
+    for (v, key) in [(&pc.case.start, "start"), (&pc.case.goal, "goal")] {
+        if let Some(v) = v {
+            endpoint(v, &exp.origin, &format!("{field}.{key}"))?;
+        }
+    }
+    Ok(())
+}
+
+/// An arm case assembled (its graph and initial guess) and ready to solve.
+pub(super) struct ArmCase {
+    setup: ArmSetup,
+    body: Arc<ArmBody>,
+    start: Vec<f64>,
+    goal: Vec<f64>,
+}
+
+/// Check and assemble the case with the arm; `start` and `goal` are end-effector
+/// positions (3 values) or configurations (7 values).
+pub(super) fn setup(
+    exp: &Experiment,
+    variant: &Variant,
+    prior: &GaussMarkovPrior,
+    pc: &PreparedCase<'_>,
+    start: Vec<f64>,
+    goal: Vec<f64>,
+    registry: &Registry,
+) -> Result<ArmCase> {
+    check(exp, variant, pc)?;
+    let field = case_field(variant, pc.index);
     let mut problem = ArmProblem::new(
         endpoint(&start, &exp.origin, &format!("{field}.start"))?,
         endpoint(&goal, &exp.origin, &format!("{field}.goal"))?,
     );
     problem.start_origin = format!("{}: {field}.start", exp.origin);
     problem.goal_origin = format!("{}: {field}.goal", exp.origin);
-    let c = &variant.choices;
-    problem.events = c
+    problem.events = variant
+        .choices
         .events
         .iter()
         .chain(&pc.case.events)
         .map(|e| registry.likelihood(e))
         .collect::<Result<Vec<Box<dyn Likelihood>>>>()?;
     let body = Arc::new(problem.body.clone());
+    let setup = ArmSetup::new(prior, pc.scene.clone(), problem)?;
+    Ok(ArmCase {
+        setup,
+        body,
+        start,
+        goal,
+    })
+}
+
+/// Solve an assembled arm case, refine, assess and measure it.
+pub(super) fn solve(
+    a: ArmCase,
+    variant: &Variant,
+    pc: &PreparedCase<'_>,
+    registry: &Registry,
+) -> Result<CaseOutcome> {
+    let ArmCase {
+        mut setup,
+        body,
+        start,
+        goal,
+    } = a;
+    let c = &variant.choices;
     let solver = registry.solver(&c.solver)?;
-    let r = ArmSetup::new(prior, pc.scene.clone(), problem)?
-        .solve_checked(solver.as_ref(), &c.checks)?;
+    let r = setup.solve_checked(solver.as_ref(), &c.checks)?;
     let ee = &r.end_effector;
     let last = ee.len() - 1;
     let tip = |i: usize| Vector3::from_column_slice(ee.position(i));

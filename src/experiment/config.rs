@@ -136,8 +136,36 @@ pub struct Case {
 pub struct Variant {
     /// Name (unique).
     pub name: String,
+    /// 1-based index of its `[[variant]]` table; `None` for the base variant of a file
+    /// without `[[variant]]` tables.
+    pub index: Option<usize>,
     /// Its choices.
     pub choices: Choices,
+}
+
+impl Variant {
+    /// The field `key` of this variant in its experiment file, for errors:
+    /// `variant[2].key`, or `key` for the base variant.
+    pub fn field(&self, key: &str) -> String {
+        match self.index {
+            Some(k) => format!("variant[{k}].{key}"),
+            None => key.to_string(),
+        }
+    }
+
+    /// How errors name the variant: `variant[2] \`name\``, or `the base variant`.
+    pub fn label(&self) -> String {
+        match self.index {
+            Some(k) => format!("variant[{k}] `{}`", self.name),
+            None => "the base variant".to_string(),
+        }
+    }
+
+    /// Whether the variant reproduces with a whole arm (`body = "jaco2"`): joint-space
+    /// trajectories, an end-effector path beside each, and the arm's figures.
+    pub fn whole_arm(&self) -> bool {
+        self.choices.body.name == "jaco2"
+    }
 }
 
 /// What to write besides priors, trajectories, metrics and the summary.
@@ -227,12 +255,17 @@ impl Experiment {
                 };
                 let mut choices = base_choices.clone();
                 choices.apply(vt, origin, &field)?;
-                variants.push(Variant { name, choices });
+                variants.push(Variant {
+                    name,
+                    index: Some(k + 1),
+                    choices,
+                });
             }
         }
         if variants.is_empty() {
             variants.push(Variant {
                 name: "base".into(),
+                index: None,
                 choices: base_choices,
             });
         }

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::config::{err, DataSource};
-use crate::api::io::{parse_toml, read_demonstration, read_scene, read_text};
+use crate::api::io::{deny_unknown, parse_toml, read_demonstration, read_scene, read_text, table};
 use crate::api::{Demonstration, InputKind, Result, Scene};
 use crate::scenario::{placing, reaching};
 
@@ -19,6 +19,8 @@ pub struct Data {
     /// The goal all demos share, when the data is known to have one (the reaching
     /// scenario); cases without a goal use it, or else the prior's mean end.
     pub goal: Option<[f64; 3]>,
+    /// Every file the data was read from (manifest, demonstrations, scenes).
+    pub files: Vec<PathBuf>,
 }
 
 fn stem(p: &Path) -> String {
@@ -26,10 +28,16 @@ fn stem(p: &Path) -> String {
         .map_or("scene".into(), |s| s.to_string_lossy().into_owned())
 }
 
+/// Keys of a manifest (`clamp synth` writes them) and of each of its `[[demo]]` tables.
+const MANIFEST_KEYS: &[&str] = &["scenario", "demo"];
+const MANIFEST_DEMO_KEYS: &[&str] = &["file", "scene"];
+
 fn from_manifest(path: &Path) -> Result<Data> {
     let origin = path.display().to_string();
     let t = parse_toml(&read_text(path)?, &origin)?;
+    deny_unknown(&t, MANIFEST_KEYS, &origin, "")?;
     let base = path.parent().unwrap_or(Path::new("."));
+    let mut files = vec![path.to_path_buf()];
     let items = t.get("demo").and_then(|d| d.as_array()).ok_or_else(|| {
         err(
             &origin,
@@ -41,8 +49,22 @@ fn from_manifest(path: &Path) -> Result<Data> {
     let mut scenes: BTreeMap<String, Arc<Scene>> = BTreeMap::new();
     let mut by_path: BTreeMap<PathBuf, Arc<Scene>> = BTreeMap::new();
     let mut demos = Vec::new();
+    if items.is_empty() {
+        return Err(err(
+            &origin,
+            "demo",
+            InputKind::TooFewRows,
+            "found no [[demo]] table, expected at least one demonstration",
+        ));
+    }
     for (k, item) in items.iter().enumerate() {
         let field = format!("demo[{}]", k + 1);
+        deny_unknown(
+            table(item, &origin, &field)?,
+            MANIFEST_DEMO_KEYS,
+            &origin,
+            &field,
+        )?;
         let get = |key: &str| {
             item.get(key).and_then(|v| v.as_str()).ok_or_else(|| {
                 err(
@@ -55,6 +77,7 @@ fn from_manifest(path: &Path) -> Result<Data> {
         };
         let file = base.join(get("file")?);
         let demo = read_demonstration(&file)?;
+        files.push(file);
         let demo = match item.get("scene") {
             None => demo.with_scene(Arc::new(Scene::empty())),
             Some(_) => {
@@ -63,6 +86,7 @@ fn from_manifest(path: &Path) -> Result<Data> {
                     Some(s) => s.clone(),
                     None => {
                         let s = Arc::new(read_scene(&sp)?);
+                        files.push(sp.clone());
                         by_path.insert(sp.clone(), s.clone());
                         scenes.insert(stem(&sp), s.clone());
                         s
@@ -84,6 +108,7 @@ fn from_manifest(path: &Path) -> Result<Data> {
         extra.sort();
         for p in extra {
             if let Ok(s) = read_scene(&p) {
+                files.push(p.clone());
                 scenes.entry(stem(&p)).or_insert_with(|| Arc::new(s));
             }
         }
@@ -93,6 +118,7 @@ fn from_manifest(path: &Path) -> Result<Data> {
         demos,
         scenes,
         goal: None,
+        files,
     })
 }
 
@@ -101,20 +127,22 @@ impl Data {
     pub fn load(source: &DataSource) -> Result<Data> {
         match source {
             DataSource::Scenario { name, seed, demos } => {
+                let k = demos.unwrap_or_else(|| crate::scenario::default_demos(name));
                 let s = if name == "reaching" {
-                    reaching(demos.unwrap_or(8), *seed)?
+                    reaching(k, *seed)?
                 } else {
-                    let k = demos.unwrap_or(3);
                     placing(k, k, *seed)?
                 };
                 Ok(Data {
                     goal: (name == "reaching").then_some(s.anchor),
                     demos: s.demos,
                     scenes: s.scenes.into_iter().collect(),
+                    files: Vec::new(),
                 })
             }
             DataSource::Manifest(p) => from_manifest(p),
             DataSource::Files { files, scene } => {
+                let scene_file = scene.as_ref();
                 let (name, scene) = match scene {
                     Some(p) => (stem(p), Arc::new(read_scene(p)?)),
                     None => ("room".to_string(), Arc::new(Scene::empty())),
@@ -128,9 +156,37 @@ impl Data {
                     demos,
                     scenes: [(name, scene)].into_iter().collect(),
                     goal: None,
+                    files: files.iter().chain(scene_file).cloned().collect(),
                 })
             }
         }
+    }
+
+    /// The rooms the demos were recorded in, in order of first use: each scene (`None`:
+    /// no scene) with the indices of its demos.
+    pub fn rooms(&self) -> Vec<(Option<&Scene>, Vec<usize>)> {
+        let mut rooms: Vec<(Option<&Scene>, Vec<usize>)> = Vec::new();
+        for (k, d) in self.demos.iter().enumerate() {
+            let scene = d.scene().map(|s| s.as_ref());
+            let same = |s: &Option<&Scene>| match (s, &scene) {
+                (Some(a), Some(b)) => std::ptr::eq(*a, *b),
+                (None, None) => true,
+                _ => false,
+            };
+            match rooms.iter_mut().find(|(s, _)| same(s)) {
+                Some((_, ks)) => ks.push(k),
+                None => rooms.push((scene, vec![k])),
+            }
+        }
+        rooms
+    }
+
+    /// The scene file a case names (a path relative to `base` that is not a scene of the
+    /// data), if any: an input of the run.
+    pub fn scene_file(&self, name: Option<&str>, base: &Path) -> Option<PathBuf> {
+        let name = name?;
+        let p = base.join(name);
+        (!self.scenes.contains_key(name) && p.is_file()).then_some(p)
     }
 
     /// The scene a case names: a scene of the data, or a TOML file (relative to `base`);

@@ -1,34 +1,83 @@
 //! The figures of a run (`plots/` in the output folder), in the paper's order: the
 //! demonstrations with their weights (Fig. 3), the priors of the variants side by side
 //! (Fig. 4), the reproductions of every case (Fig. 5), the incremental priors after each
-//! update (Figs. 7–8), and the weights along each demonstration.
-
-use std::path::Path;
+//! update (Figs. 7–8), and the weights along each demonstration. They are drawn from
+//! [`Drawn`] views, which a run makes from its outcomes and `clamp merge` from the files
+//! of its shards, at the paths of the run's [`PlotFiles`].
 
 use super::data::Data;
-use super::outputs::slug;
-use super::pipeline::{CaseOutcome, PreparedCase, VariantOutcome};
-use crate::api::{Error, Result, Scene};
+use super::layout::PlotFiles;
+use super::outcome::{CaseOutcome, VariantOutcome};
+use crate::api::{Error, GaussMarkovPrior, Result, Scene, Trajectory};
 use crate::plot;
+
+/// What the figures show of one case of one variant.
+pub struct DrawnCase<'a> {
+    /// The start used (a position, or a configuration of a whole arm).
+    pub start: &'a [f64],
+    /// The goal used.
+    pub goal: &'a [f64],
+    /// The certified closest point and the via-points.
+    pub marks: plot::Marks,
+    /// The reproduced trajectory (joint space for a whole arm).
+    pub trajectory: &'a Trajectory,
+    /// The end-effector path of a whole arm.
+    pub end_effector: Option<&'a Trajectory>,
+}
+
+/// What the figures show of one variant.
+pub struct Drawn<'a> {
+    /// The variant's name.
+    pub name: &'a str,
+    /// Its preprocessed demos.
+    pub demos: &'a [Trajectory],
+    /// The weight of every state of every demo.
+    pub weights: &'a [Vec<f64>],
+    /// The prior after each update, or the one prior.
+    pub priors: &'a [GaussMarkovPrior],
+    /// Per case of the run, in case order.
+    pub cases: Vec<DrawnCase<'a>>,
+}
+
+impl<'a> Drawn<'a> {
+    /// The view of a run's outcome.
+    pub fn of(v: &'a VariantOutcome) -> Drawn<'a> {
+        Drawn {
+            name: &v.name,
+            demos: &v.trajectories,
+            weights: &v.weights,
+            priors: &v.priors,
+            cases: v.cases.iter().map(drawn_case).collect(),
+        }
+    }
+}
+
+fn drawn_case(c: &CaseOutcome) -> DrawnCase<'_> {
+    DrawnCase {
+        start: &c.start,
+        goal: &c.goal,
+        marks: plot::Marks {
+            closest: c.assessment.clearance.as_ref().map(|x| x.closest.clone()),
+            via: c.via.clone(),
+        },
+        trajectory: &c.trajectory,
+        end_effector: c.end_effector.as_ref(),
+    }
+}
 
 fn xyz(v: &[f64]) -> [f64; 3] {
     let p = crate::api::PointBody::point(v);
     [p.x, p.y, p.z]
 }
 
-/// The figures of a case reproduced with the whole arm (none for a task-space case): the
-/// arm along the path with its certified closest sphere, and the joints over time
-/// against their limits.
+/// The arm along the path with its certified closest sphere, and the joints over time
+/// against their limits, into `stems`.
 fn arm_figures(
-    plots: &Path,
-    name: &str,
-    variant: &str,
-    c: &CaseOutcome,
+    stems: &(std::path::PathBuf, std::path::PathBuf),
+    title: &str,
+    c: &DrawnCase<'_>,
     scene: &Scene,
 ) -> Result<()> {
-    if c.end_effector.is_none() || c.trajectory.position_dim() != 7 {
-        return Ok(());
-    }
     let q: Vec<[f64; 7]> = (0..c.trajectory.len())
         .map(|i| {
             let mut a = [0.0; 7];
@@ -36,157 +85,131 @@ fn arm_figures(
             a
         })
         .collect();
-    let stem = format!("{}_{}", slug(variant), slug(&c.case));
     plot::arm_with(
-        &plots.join(format!("arm_{stem}")),
-        &format!(
-            "{name}: {variant} / {}, the arm along the reproduction",
-            c.case
-        ),
+        &stems.0,
+        &format!("{title}, the arm along the reproduction"),
         scene,
         &q,
         (q.len() / 6).max(1),
-        &marks(c),
+        &c.marks,
     )?;
     plot::joints(
-        &plots.join(format!("joints_{stem}")),
-        &format!("{name}: {variant} / {}, joints over time", c.case),
-        &c.trajectory,
+        &stems.1,
+        &format!("{title}, joints over time"),
+        c.trajectory,
         &plot::JointLimits::of(&crate::jaco2::jaco2()),
     )
 }
 
-/// The certified closest point and the via-points of a case, for its figures.
-fn marks(c: &CaseOutcome) -> plot::Marks {
-    plot::Marks {
-        closest: c.assessment.clearance.as_ref().map(|x| x.closest.clone()),
-        via: c.via.clone(),
+/// The demonstrations coloured by the weights of the first variant that weighs them, one
+/// figure per room they were recorded in (placing: with and without the crate).
+fn demo_figures(files: &PlotFiles, name: &str, data: &Data, drawn: &[Drawn<'_>]) -> Result<()> {
+    let empty = Scene::empty();
+    let weighted = drawn
+        .iter()
+        .find(|v| v.weights.iter().flatten().any(|w| *w < 1.0))
+        .unwrap_or(&drawn[0]);
+    let rooms = data.rooms();
+    for (r, ((scene, ks), stem)) in rooms.iter().zip(&files.demos).enumerate() {
+        let trajs: Vec<_> = ks.iter().map(|&k| weighted.demos[k].clone()).collect();
+        let weights: Vec<_> = ks.iter().map(|&k| weighted.weights[k].clone()).collect();
+        let which = if rooms.len() == 1 {
+            String::new()
+        } else {
+            format!("in room {} of {}", r + 1, rooms.len())
+        };
+        plot::demos(
+            stem,
+            &format!(
+                "{name}: demonstrations {which}, coloured by weight ({})",
+                weighted.name
+            ),
+            &trajs,
+            Some(&weights),
+            scene.unwrap_or(&empty),
+        )?;
     }
+    Ok(())
 }
 
-/// Write every figure of a run into `dir/plots`.
+/// Write every figure of a run to the stems of `files`: `cases` are the run's cases in
+/// order, each with its name and scene; every [`Drawn`] holds one entry per case.
 pub fn write_figures(
-    dir: &Path,
+    files: &PlotFiles,
     name: &str,
     data: &Data,
-    outcomes: &[VariantOutcome],
-    cases: &[PreparedCase<'_>],
+    drawn: &[Drawn<'_>],
+    cases: &[(&str, &Scene)],
 ) -> Result<()> {
-    let plots = dir.join("plots");
-    std::fs::create_dir_all(&plots).map_err(|e| Error::io(&plots, &e))?;
+    std::fs::create_dir_all(&files.dir).map_err(|e| Error::io(&files.dir, &e))?;
+    let Some(first) = drawn.first() else {
+        return Ok(());
+    };
+    demo_figures(files, name, data, drawn)?;
     let empty = Scene::empty();
     let room = data
         .demos
         .first()
         .and_then(|d| d.scene())
         .map_or(&empty, |s| s.as_ref());
-    let Some(first) = outcomes.first() else {
-        return Ok(());
-    };
-    // Demonstrations coloured by the weights of the first variant that weighs them, one
-    // figure per room they were recorded in (placing: with and without the crate).
-    let weighted = outcomes
+    let priors: Vec<(&str, &GaussMarkovPrior)> = drawn
         .iter()
-        .find(|v| v.weights.iter().flatten().any(|w| *w < 1.0))
-        .unwrap_or(first);
-    let mut rooms: Vec<(&Scene, Vec<usize>)> = Vec::new();
-    for (k, d) in data.demos.iter().enumerate() {
-        let scene = d.scene().map_or(&empty, |s| s.as_ref());
-        match rooms.iter_mut().find(|(s, _)| std::ptr::eq(*s, scene)) {
-            Some((_, ks)) => ks.push(k),
-            None => rooms.push((scene, vec![k])),
-        }
-    }
-    for (r, (scene, ks)) in rooms.iter().enumerate() {
-        let trajs: Vec<_> = ks
-            .iter()
-            .map(|&k| weighted.trajectories[k].clone())
-            .collect();
-        let weights: Vec<_> = ks.iter().map(|&k| weighted.weights[k].clone()).collect();
-        let stem = if rooms.len() == 1 {
-            "demos".to_string()
-        } else {
-            format!("demos_room{}", r + 1)
-        };
-        plot::demos(
-            &plots.join(stem),
-            &format!(
-                "{name}: demonstrations {}, coloured by weight ({})",
-                if rooms.len() == 1 {
-                    String::new()
-                } else {
-                    format!("in room {} of {}", r + 1, rooms.len())
-                },
-                weighted.name
-            ),
-            &trajs,
-            Some(&weights),
-            scene,
-        )?;
-    }
-    let priors: Vec<(&str, &crate::api::GaussMarkovPrior)> = outcomes
-        .iter()
-        .map(|v| (v.name.as_str(), v.priors.last().expect("a prior")))
+        .map(|v| (v.name, v.priors.last().expect("a prior")))
         .collect();
     plot::priors(
-        &plots.join("priors"),
+        &files.priors,
         &format!("{name}: prior mean ± 1σ"),
         &priors,
         room,
-        &first.trajectories,
+        first.demos,
     )?;
-    for (k, pc) in cases.iter().enumerate() {
-        let paths: Vec<(&str, &crate::api::Trajectory)> = outcomes
+    for (k, ((case, scene), stem)) in cases.iter().zip(&files.reproductions).enumerate() {
+        let paths: Vec<(&str, &Trajectory)> = drawn
             .iter()
             .map(|v| {
                 let c = &v.cases[k];
-                (
-                    v.name.as_str(),
-                    c.end_effector.as_ref().unwrap_or(&c.trajectory),
-                )
+                (v.name, c.end_effector.unwrap_or(c.trajectory))
             })
             .collect();
-        let marks: Vec<plot::Marks> = outcomes.iter().map(|v| marks(&v.cases[k])).collect();
+        let marks: Vec<plot::Marks> = drawn.iter().map(|v| v.cases[k].marks.clone()).collect();
         let c = &first.cases[k];
         plot::reproductions_with(
-            &plots.join(format!("reproduction_{}", slug(&pc.case.name))),
-            &format!("{name}: {}", pc.case.name),
-            &pc.scene,
+            stem,
+            &format!("{name}: {case}"),
+            scene,
             &paths,
-            Some((xyz(&c.start), xyz(&c.goal))),
+            Some((xyz(c.start), xyz(c.goal))),
             &plot::ReproductionOptions {
                 marks: &marks,
-                demos: &first.trajectories,
+                demos: first.demos,
             },
         )?;
     }
-    for v in outcomes {
-        for c in &v.cases {
-            let scene = cases
-                .iter()
-                .find(|pc| pc.case.name == c.case)
-                .map_or(&empty, |pc| pc.scene.as_ref());
-            arm_figures(&plots, name, &v.name, c, scene)?;
+    for (v, vp) in drawn.iter().zip(&files.variants) {
+        for ((c, stems), (case, scene)) in v.cases.iter().zip(&vp.arm).zip(cases) {
+            if let Some(stems) = stems {
+                arm_figures(stems, &format!("{name}: {} / {case}", v.name), c, scene)?;
+            }
         }
-        if v.priors.len() > 1 {
+        if let Some(stem) = &vp.incremental {
             let scenes: Vec<&Scene> = data
                 .demos
                 .iter()
                 .map(|d| d.scene().map_or(&empty, |s| s.as_ref()))
                 .collect();
             plot::incremental(
-                &plots.join(format!("incremental_{}", slug(&v.name))),
+                stem,
                 &format!("{name}: {} prior after each update", v.name),
-                &v.priors,
+                v.priors,
                 &scenes,
             )?;
         }
-        if let Some(t) = v.trajectories.first() {
+        if let Some(t) = v.demos.first() {
             plot::weights(
-                &plots.join(format!("weights_{}", slug(&v.name))),
+                &vp.weights,
                 &format!("{name}: weights ({})", v.name),
                 t.times(),
-                &v.weights,
+                v.weights,
             )?;
         }
     }

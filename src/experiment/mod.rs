@@ -8,23 +8,31 @@ mod builtin;
 mod config;
 mod data;
 mod figures;
+mod folder;
+mod layout;
+mod learn;
 mod merge;
 mod metrics;
+mod outcome;
 mod outputs;
 mod pipeline;
 mod resolved;
 mod run;
+mod task_case;
 
 pub use body::{build_body, point_radius};
 pub use builtin::{BUILTIN_NAME, BUILTIN_REACHING};
 pub use config::{Case, Choices, DataSource, Experiment, Outputs, Variant, TOP_KEYS, VARIANT_KEYS};
 pub use data::Data;
-pub use figures::write_figures;
+pub use figures::{write_figures, Drawn, DrawnCase};
+pub use folder::{Folder, MARKER_FORMAT};
+pub use layout::{
+    CaseFiles, Facts, Layout, PlotFiles, VariantFiles, VariantPlots, MARKER, NAME_MAX,
+};
 pub use merge::merge;
 pub use metrics::{path_metrics, PathMetrics};
-pub use outputs::{metrics_json, slug, summary_md, write_outputs, METRICS_FORMAT};
-pub use pipeline::{
-    preprocessing, run_variant, CaseOutcome, PreparedCase, PriorMetrics, VariantOutcome,
-};
+pub use outcome::{CaseOutcome, PriorMetrics, VariantOutcome};
+pub use outputs::{metrics_json, slug, summary_md, weights_csv, write_outputs, METRICS_FORMAT};
+pub use pipeline::{preprocessing, PreparedCase};
 pub use resolved::resolved_toml;
 pub use run::{run, RunOutcome, Shard};

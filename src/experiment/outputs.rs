@@ -1,12 +1,13 @@
-//! The output folder of `clamp run`: priors, trajectories, weights, `metrics.json`,
-//! `summary.md` and the resolved config. Every file is written whole or not at all.
+//! The files of a run besides its figures: priors, trajectories, weights, `metrics.json`,
+//! `summary.md` and the resolved config, at the paths of its [`Layout`]. Every file is
+//! written whole or not at all.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
 use serde_json::{json, Value};
 
-use super::pipeline::VariantOutcome;
+use super::layout::Layout;
+use super::outcome::VariantOutcome;
 use crate::api::io::{write_atomic, write_prior, write_trajectory};
 use crate::api::{Error, Result};
 
@@ -171,40 +172,69 @@ pub fn summary_md(metrics: &Value) -> String {
     s
 }
 
-/// Write everything of a run into `dir` (created if needed).
+/// `weights.csv`: `demo,i,w`, the weight of every state of every demo (1-based demo).
+pub fn weights_csv(weights: &[Vec<f64>]) -> String {
+    let mut w = String::from("demo,i,w\n");
+    for (k, ws) in weights.iter().enumerate() {
+        for (i, x) in ws.iter().enumerate() {
+            let _ = writeln!(w, "{},{i},{x}", k + 1);
+        }
+    }
+    w
+}
+
+/// `metrics.json` as text.
+pub fn metrics_text(metrics: &Value) -> String {
+    serde_json::to_string_pretty(metrics).expect("metrics serialise") + "\n"
+}
+
+/// An internal inconsistency between the layout and what a run produced.
+fn mismatch(what: &str, layout: usize, produced: usize) -> Error {
+    Error::Numerical(format!(
+        "internal: the run's layout has {layout} {what}, the run produced {produced}"
+    ))
+}
+
+/// Write the priors, weights and trajectories of `outcomes` and the run's `metrics.json`,
+/// `summary.md` and `config.toml` (`resolved`) to the paths of `layout` (its folders
+/// exist). Every file is written whole or not at all.
 pub fn write_outputs(
-    dir: &Path,
+    layout: &Layout,
     resolved: &str,
     metrics: &Value,
     outcomes: &[VariantOutcome],
 ) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, &e))?;
-    for v in outcomes {
-        let vd = dir.join(slug(&v.name));
-        std::fs::create_dir_all(&vd).map_err(|e| Error::io(&vd, &e))?;
-        write_prior(&vd.join("prior.json"), v.priors.last().expect("a prior"))?;
-        if v.priors.len() > 1 {
-            for (k, p) in v.priors.iter().enumerate() {
-                write_prior(&vd.join(format!("prior_after_{:02}.json", k + 1)), p)?;
-            }
+    if layout.variants.len() != outcomes.len() {
+        return Err(mismatch("variants", layout.variants.len(), outcomes.len()));
+    }
+    for (files, v) in layout.variants.iter().zip(outcomes) {
+        write_prior(&files.prior, v.priors.last().expect("a prior"))?;
+        let after = if v.priors.len() > 1 {
+            v.priors.len()
+        } else {
+            0
+        };
+        if files.priors_after.len() != after {
+            return Err(mismatch("updates", files.priors_after.len(), after));
         }
-        let mut w = String::from("demo,i,w\n");
-        for (k, ws) in v.weights.iter().enumerate() {
-            for (i, x) in ws.iter().enumerate() {
-                let _ = writeln!(w, "{},{i},{x}", k + 1);
-            }
+        for (path, p) in files.priors_after.iter().zip(&v.priors) {
+            write_prior(path, p)?;
         }
-        write_atomic(&vd.join("weights.csv"), w.as_bytes())?;
-        for c in &v.cases {
-            write_trajectory(&vd.join(format!("{}.csv", slug(&c.case))), &c.trajectory)?;
-            if let Some(ee) = &c.end_effector {
-                write_trajectory(&vd.join(format!("{}_ee.csv", slug(&c.case))), ee)?;
+        write_atomic(&files.weights, weights_csv(&v.weights).as_bytes())?;
+        if files.cases.len() != v.cases.len() {
+            return Err(mismatch("cases", files.cases.len(), v.cases.len()));
+        }
+        for (cf, c) in files.cases.iter().zip(&v.cases) {
+            write_trajectory(&cf.trajectory, &c.trajectory)?;
+            match (&cf.end_effector, &c.end_effector) {
+                (Some(path), Some(ee)) => write_trajectory(path, ee)?,
+                (None, None) => {}
+                _ => return Err(mismatch("end-effector paths", 1, 0)),
             }
         }
     }
-    let text = serde_json::to_string_pretty(metrics).expect("metrics serialise") + "\n";
-    write_atomic(&dir.join("metrics.json"), text.as_bytes())?;
-    write_atomic(&dir.join("summary.md"), summary_md(metrics).as_bytes())?;
-    write_atomic(&dir.join("config.toml"), resolved.as_bytes())?;
+    write_atomic(&layout.metrics, metrics_text(metrics).as_bytes())?;
+    write_atomic(&layout.summary, summary_md(metrics).as_bytes())?;
+    write_atomic(&layout.config, resolved.as_bytes())?;
     Ok(())
 }

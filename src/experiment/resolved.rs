@@ -2,6 +2,8 @@
 //! `config.toml`: every variant with every choice spelled out, defaults included, so a run
 //! can be repeated and compared without knowing the defaults of the day.
 
+use std::path::Path;
+
 use super::config::{Case, DataSource, Experiment};
 use super::pipeline::preprocessing;
 use crate::api::registry::{ParamValue, PluginKind, PluginSpec, Registry};
@@ -39,9 +41,17 @@ fn plugin(kind: PluginKind, spec: &PluginSpec, registry: &Registry) -> Result<to
     Ok(toml::Value::Table(t))
 }
 
+/// `p` as an absolute path, so that the resolved configuration reruns from any folder.
+fn absolute(p: &Path) -> String {
+    std::path::absolute(p)
+        .unwrap_or_else(|_| p.to_path_buf())
+        .display()
+        .to_string()
+}
+
 fn data(d: &DataSource) -> toml::Table {
     let mut t = toml::Table::new();
-    let path = |p: &std::path::Path| toml::Value::String(p.display().to_string());
+    let path = |p: &Path| toml::Value::String(absolute(p));
     match d {
         DataSource::Scenario { name, seed, demos } => {
             t.insert("scenario".into(), toml::Value::String(name.clone()));
@@ -66,11 +76,18 @@ fn data(d: &DataSource) -> toml::Table {
     t
 }
 
-fn case(c: &Case, registry: &Registry) -> Result<toml::Value> {
+fn case(c: &Case, base: &Path, registry: &Registry) -> Result<toml::Value> {
     let mut t = toml::Table::new();
     t.insert("name".into(), toml::Value::String(c.name.clone()));
     if let Some(s) = &c.scene {
-        t.insert("scene".into(), toml::Value::String(s.clone()));
+        // A scene file is written as an absolute path; a scene of the data by its name.
+        let file = base.join(s);
+        let s = if file.is_file() {
+            absolute(&file)
+        } else {
+            s.clone()
+        };
+        t.insert("scene".into(), toml::Value::String(s));
     }
     if let Some(s) = &c.start {
         t.insert("start".into(), list(s));
@@ -156,9 +173,12 @@ pub fn resolved_toml(exp: &Experiment, registry: &Registry) -> Result<String> {
     let cases = exp
         .cases
         .iter()
-        .map(|c| case(c, registry))
+        .map(|c| case(c, &exp.base, registry))
         .collect::<Result<Vec<_>>>()?;
     top.insert("case".into(), toml::Value::Array(cases));
+    let mut outputs = toml::Table::new();
+    outputs.insert("plots".into(), toml::Value::Boolean(exp.outputs.plots));
+    top.insert("outputs".into(), toml::Value::Table(outputs));
     let body = toml::to_string(&top).expect("a TOML table serialises");
     Ok(format!(
         "# The resolved configuration of `{}`: every variant with every parameter, defaults\n# included. Read from {}.\n{body}",

@@ -1,18 +1,26 @@
-//! Running an experiment: load the data, prepare the cases (every scene read before any
-//! work starts), run the variants in parallel, write the outputs.
+//! Running an experiment in stages: check everything that can be checked before any
+//! work (the data, the scenes, the output names and folder, every case of every variant
+//! on the variant's grid), learn every variant, set every case up on its prior, reproduce
+//! every case, and write the outputs over those of an earlier run.
 
 use std::io::IsTerminal;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use rayon::prelude::*;
 
 use super::config::Experiment;
 use super::data::Data;
+use super::figures::{write_figures, Drawn};
+use super::folder::Folder;
+use super::layout::{Facts, Layout};
+use super::learn::{learn, preprocessed};
+use super::outcome::{all_prior_metrics, VariantOutcome};
 use super::outputs::{metrics_json, write_outputs};
-use super::pipeline::{run_variant, PreparedCase, VariantOutcome};
+use super::pipeline::{check_case, reproduce, setup, PreparedCase};
+use crate::api::io::FilePlan;
 use crate::api::registry::Registry;
-use crate::api::{Error, InputKind, Location, Result};
+use crate::api::{Error, InputKind, Location, Result, Scene, Trajectory};
 
 /// Which share of the cases to run: `index`-th (1-based) of `count` shards.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -101,49 +109,212 @@ impl Progress {
     }
 }
 
+/// The first error of results computed in parallel, in their order (so that a run
+/// reports the same error every time).
+fn in_order<T>(results: Vec<Result<T>>) -> Result<Vec<T>> {
+    results.into_iter().collect()
+}
+
+/// Every file the run reads: the experiment file, the data's files and the cases' scene
+/// files.
+fn inputs(exp: &Experiment, data: &Data) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = Path::new(&exp.origin)
+        .is_file()
+        .then(|| PathBuf::from(&exp.origin))
+        .into_iter()
+        .collect();
+    files.extend(data.files.iter().cloned());
+    for c in &exp.cases {
+        files.extend(data.scene_file(c.scene.as_deref(), &exp.base));
+    }
+    files
+}
+
+/// Refuse an output of `layout` that is one of `inputs` (by any name).
+pub(super) fn check_inputs(inputs: &[PathBuf], layout: &Layout) -> Result<()> {
+    let mut plan = FilePlan::new();
+    plan.inputs("input", inputs);
+    for f in layout.files() {
+        plan.output(format!("output {}", f.display()), &f);
+    }
+    plan.check()
+}
+
+/// Everything of a run that is checked before any work: the data and every case's scene
+/// loaded, the output layout (of every case, so a shard refuses what a merge would),
+/// the outputs apart from the inputs, the output folder claimed, every variant's demos
+/// preprocessed and every case of every variant checked on that grid.
+struct Checked<'e> {
+    data: Data,
+    cases: Vec<PreparedCase<'e>>,
+    layout: Layout,
+    folder: Folder,
+    inputs: Vec<PathBuf>,
+    demos: Vec<Vec<Trajectory>>,
+}
+
+fn check<'e>(
+    exp: &'e Experiment,
+    out: &Path,
+    shard: Option<Shard>,
+    registry: &Registry,
+) -> Result<Checked<'e>> {
+    let data = Data::load(&exp.data)?;
+    let mut all = Vec::new();
+    for (i, c) in exp.cases.iter().enumerate() {
+        let field = format!("case[{}].scene", i + 1);
+        let scene = data.scene(c.scene.as_deref(), &exp.base, &exp.origin, &field)?;
+        all.push(PreparedCase {
+            index: i,
+            case: c,
+            scene,
+        });
+    }
+    let facts = Facts {
+        demos: data.demos.len(),
+        rooms: data.rooms().len(),
+    };
+    let every: Vec<usize> = (0..exp.cases.len()).collect();
+    Layout::new(exp, &facts, &every, out, registry)?;
+    let mine: Vec<usize> = every
+        .into_iter()
+        .filter(|&i| shard.is_none_or(|s| s.holds(i)))
+        .collect();
+    let layout = Layout::new(exp, &facts, &mine, out, registry)?;
+    let inputs = inputs(exp, &data);
+    check_inputs(&inputs, &layout)?;
+    let folder = Folder::claim(out)?;
+    let demos = in_order(
+        exp.variants
+            .par_iter()
+            .map(|v| preprocessed(exp, &data, v))
+            .collect(),
+    )?;
+    for (v, d) in exp.variants.iter().zip(&demos) {
+        for pc in &all {
+            check_case(exp, &data, v, d, pc, registry)?;
+        }
+    }
+    let cases = all
+        .into_iter()
+        .filter(|pc| mine.contains(&pc.index))
+        .collect();
+    Ok(Checked {
+        data,
+        cases,
+        layout,
+        folder,
+        inputs,
+        demos,
+    })
+}
+
 /// Run `exp` (the cases of `shard` only, when given) and write its outputs to `out`.
+///
+/// Nothing is learned, solved or written before every check passed: the experiment,
+/// the data and the scenes, the output names and folder, and every case of every
+/// variant against the variant's grid. Once every variant is learned, every case is set
+/// up on its prior (events assembled, the arm's initial guess) before any is solved.
+/// The outputs replace those of an earlier run in `out` ([`Folder`]).
 pub fn run(
     exp: &Experiment,
     out: &Path,
     shard: Option<Shard>,
     registry: &Registry,
 ) -> Result<RunOutcome> {
-    let data = Data::load(&exp.data)?;
-    let mut prepared = Vec::new();
-    for (i, c) in exp.cases.iter().enumerate() {
-        let scene = data.scene(
-            c.scene.as_deref(),
-            &exp.base,
-            &exp.origin,
-            &format!("case[{}].scene", i + 1),
-        )?;
-        if shard.is_none_or(|s| s.holds(i)) {
-            prepared.push(PreparedCase {
-                index: i,
-                case: c,
-                scene,
-            });
-        }
-    }
-    let progress = Progress::new(exp.variants.len() * (1 + prepared.len()));
-    let step = |m: &str| progress.step(m);
-    let variants = exp
-        .variants
-        .par_iter()
-        .map(|v| run_variant(exp, &data, v, &prepared, registry, &step))
-        .collect::<Result<Vec<_>>>();
+    let Checked {
+        data,
+        cases,
+        layout,
+        folder,
+        inputs,
+        demos,
+    } = check(exp, out, shard, registry)?;
+    let progress = Progress::new(exp.variants.len() * (1 + cases.len()));
+    let done = learn_and_reproduce(exp, &data, demos, &cases, registry, &progress);
     progress.finish();
-    let variants = variants?;
-    let index: Vec<usize> = prepared.iter().map(|p| p.index).collect();
+    let variants = done?;
     let metrics = metrics_json(
         &exp.name,
         shard.map(|s| (s.index, s.count)),
         &variants,
-        &index,
+        &layout.cases,
     );
-    write_outputs(out, &exp.resolved, &metrics, &variants)?;
-    if exp.outputs.plots {
-        super::figures::write_figures(out, &exp.name, &data, &variants, &prepared)?;
-    }
+    folder.write(&layout, &inputs, || {
+        write_outputs(&layout, &exp.resolved, &metrics, &variants)?;
+        match &layout.plots {
+            Some(files) => {
+                let drawn: Vec<Drawn<'_>> = variants.iter().map(Drawn::of).collect();
+                let scenes: Vec<(&str, &Scene)> = cases
+                    .iter()
+                    .map(|pc| (pc.case.name.as_str(), pc.scene.as_ref()))
+                    .collect();
+                write_figures(files, &exp.name, &data, &drawn, &scenes)
+            }
+            None => Ok(()),
+        }
+    })?;
     Ok(RunOutcome { variants, metrics })
+}
+
+/// Learn every variant, set every case up on its prior, then reproduce every case.
+fn learn_and_reproduce(
+    exp: &Experiment,
+    data: &Data,
+    demos: Vec<Vec<Trajectory>>,
+    cases: &[PreparedCase<'_>],
+    registry: &Registry,
+    progress: &Progress,
+) -> Result<Vec<VariantOutcome>> {
+    let learned = in_order(
+        exp.variants
+            .par_iter()
+            .zip(demos)
+            .map(|(v, d)| {
+                let l = learn(data, v, d, registry)?;
+                progress.step(&format!(
+                    "{}: learned ({} demos)",
+                    v.name,
+                    l.trajectories.len()
+                ));
+                Ok(l)
+            })
+            .collect(),
+    )?;
+    let pairs: Vec<(usize, &PreparedCase<'_>)> = (0..exp.variants.len())
+        .flat_map(|k| cases.iter().map(move |pc| (k, pc)))
+        .collect();
+    let prior = |k: usize| learned[k].priors.last().expect("at least one prior");
+    in_order(
+        pairs
+            .par_iter()
+            .map(|&(k, pc)| setup(exp, data, &exp.variants[k], prior(k), pc, registry).map(drop))
+            .collect(),
+    )?;
+    let mut solved = in_order(
+        pairs
+            .par_iter()
+            .map(|&(k, pc)| {
+                let v = &exp.variants[k];
+                let c = reproduce(exp, data, v, prior(k), pc, registry)?;
+                progress.step(&format!("{}: case {}", v.name, pc.case.name));
+                Ok(c)
+            })
+            .collect(),
+    )?
+    .into_iter();
+    Ok(exp
+        .variants
+        .iter()
+        .zip(learned)
+        .map(|(v, l)| VariantOutcome {
+            name: v.name.clone(),
+            prior_metrics: all_prior_metrics(&l.priors, l.trajectories.len()),
+            trajectories: l.trajectories,
+            weights: l.weights,
+            priors: l.priors,
+            report: l.report,
+            cases: solved.by_ref().take(cases.len()).collect(),
+        })
+        .collect())
 }

@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use crate::api::nalgebra::Vector3;
-use crate::api::{Demonstration, Obstacle, Result, Scene, Shape};
+use crate::api::{Demonstration, Location, Obstacle, Result, Scene, Shape};
 use rand::{Rng, SeedableRng};
 
 use super::path::{detour, straight, PATH_POINTS};
@@ -14,6 +14,9 @@ use super::Scenario;
 /// Where the object is picked up (m).
 pub const START: [f64; 3] = [0.45, -0.25, 0.05];
 
+/// Samples of each demonstration.
+pub const SAMPLES: usize = 200;
+
 /// Clearance (m) kept above the obstacle.
 const HUMAN_MARGIN: f64 = 0.06;
 
@@ -22,7 +25,15 @@ const NATURAL_LIFT: f64 = 0.055;
 
 /// Generate `influenced` demos over the obstacle followed by `clean` demos without it.
 /// Rooms: `cluttered` (with the obstacle) and `clean`.
+/// `influenced` must pass [`check_demos`](super::check_demos).
 pub fn placing(influenced: usize, clean: usize, seed: u64) -> Result<Scenario> {
+    let location = || Location::Field("demos".into());
+    super::check_demos(
+        "placing",
+        influenced.max(clean),
+        "scenario placing",
+        location(),
+    )?;
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     let cluttered = Arc::new(Scene::new(vec![Obstacle::new(
         Some("crate".into()),
@@ -34,7 +45,7 @@ pub fn placing(influenced: usize, clean: usize, seed: u64) -> Result<Scenario> {
     )?]));
     let empty = Arc::new(Scene::empty());
     let timing = Timing {
-        samples: 200,
+        samples: SAMPLES,
         rate: 46.0,
         pace_spread: 0.12,
         noise: 0.001,

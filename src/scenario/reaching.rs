@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use crate::api::nalgebra::Vector3;
-use crate::api::{Demonstration, Obstacle, Result, Scene, Shape};
+use crate::api::{Demonstration, Location, Obstacle, Result, Scene, Shape};
 use rand::{Rng, SeedableRng};
 
 use super::path::{detour, straight, PATH_POINTS};
@@ -13,6 +13,9 @@ use super::Scenario;
 
 /// The goal all reaching demos share (m).
 pub const GOAL: [f64; 3] = [0.0, -0.69, 0.07];
+
+/// Samples of each demonstration.
+pub const SAMPLES: usize = 250;
 
 /// Clearance (m) a person keeps from a box when going around it.
 const HUMAN_MARGIN: f64 = 0.1;
@@ -41,12 +44,19 @@ fn boxes(offset: Vector3<f64>) -> Result<Scene> {
 /// Generate `count` reaching demos with the given seed. Half start on the open side of the
 /// room and go nearly straight; the others start behind the boxes and detour around them.
 /// Rooms: `room` (where the demos were recorded), `room_empty`, `room_displaced`.
+/// `count` must pass [`check_demos`](super::check_demos).
 pub fn reaching(count: usize, seed: u64) -> Result<Scenario> {
+    super::check_demos(
+        "reaching",
+        count,
+        "scenario reaching",
+        Location::Field("demos".into()),
+    )?;
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     let room = Arc::new(boxes(Vector3::zeros())?);
     let displaced = Arc::new(boxes(Vector3::new(-0.12, -0.04, 0.0))?);
     let timing = Timing {
-        samples: 250,
+        samples: SAMPLES,
         rate: 46.0,
         pace_spread: 0.15,
         noise: 0.0015,

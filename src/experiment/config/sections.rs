@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use super::choices::plugins;
 use super::{err, Case, DataSource};
 use crate::api::io::{deny_unknown, float_list, string, table};
-use crate::api::{InputKind, Result};
+use crate::api::{InputKind, Location, Result};
 
 pub(super) fn data_source(t: &toml::Table, origin: &str, base: &Path) -> Result<DataSource> {
     deny_unknown(
@@ -28,7 +28,7 @@ pub(super) fn data_source(t: &toml::Table, origin: &str, base: &Path) -> Result<
     };
     let demos = match t.get("demos") {
         None => None,
-        Some(toml::Value::Integer(i)) if *i >= 1 => Some(*i as usize),
+        Some(toml::Value::Integer(i)) if *i >= 0 => Some(*i as usize),
         Some(v) => {
             return Err(err(
                 origin,
@@ -53,7 +53,7 @@ pub(super) fn data_source(t: &toml::Table, origin: &str, base: &Path) -> Result<
     };
     if let Some(s) = t.get("scenario") {
         let name = string(s, origin, "data.scenario")?;
-        if !["reaching", "placing"].contains(&name.as_str()) {
+        if !crate::scenario::NAMES.contains(&name.as_str()) {
             return Err(err(
                 origin,
                 "data.scenario",
@@ -61,6 +61,9 @@ pub(super) fn data_source(t: &toml::Table, origin: &str, base: &Path) -> Result<
                 format!("`{name}`, expected reaching or placing"),
             ));
         }
+        let count = demos.unwrap_or_else(|| crate::scenario::default_demos(&name));
+        let at = Location::Field("data.demos".into());
+        crate::scenario::check_demos(&name, count, origin, at)?;
         return Ok(DataSource::Scenario { name, seed, demos });
     }
     if let Some(m) = t.get("manifest") {

@@ -1,0 +1,156 @@
+//! A case reproduced in task space (a point body): the case's events — start, goal,
+//! via-points, the variant's and the case's own — on the prior's grid, solved coarse to
+//! fine, refined against tunnelling and assessed.
+
+use std::sync::Arc;
+
+use super::body::build_body;
+use super::config::{Experiment, Variant};
+use super::metrics::path_metrics;
+use super::outcome::{xyz, CaseOutcome};
+use super::pipeline::{case_field, PreparedCase};
+use crate::api::registry::{PluginSpec, Registry};
+use crate::api::{Body, FactorGraph, GaussMarkovPrior, Likelihood, Result, Trajectory};
+use crate::reproduction::{obstacle_clearances, solve_task};
+use crate::solvers::problem::assemble;
+
+fn event(
+    name: &str,
+    table: toml::Table,
+    origin: &str,
+    field: &str,
+    registry: &Registry,
+) -> Result<Box<dyn Likelihood>> {
+    registry.likelihood(&PluginSpec {
+        name: name.into(),
+        table,
+        origin: origin.into(),
+        prefix: field.into(),
+        textual: false,
+    })
+}
+
+fn list(v: &[f64]) -> toml::Value {
+    toml::Value::Array(v.iter().map(|x| toml::Value::Float(*x)).collect())
+}
+
+fn position(p: &[f64]) -> toml::Table {
+    let mut t = toml::Table::new();
+    t.insert("position".into(), list(p));
+    t
+}
+
+/// The events of a task-space case: its start and goal (each when known), its
+/// via-points, the variant's events and the case's own. Their errors name the case's
+/// fields (`variant[k].case[i].start`, ...).
+pub(super) fn case_events(
+    exp: &Experiment,
+    variant: &Variant,
+    pc: &PreparedCase<'_>,
+    start: Option<&[f64]>,
+    goal: Option<&[f64]>,
+    registry: &Registry,
+) -> Result<Vec<Box<dyn Likelihood>>> {
+    let field = case_field(variant, pc.index);
+    let mut events = Vec::new();
+    if let Some(s) = start {
+        let f = format!("{field}.start");
+        events.push(event("start", position(s), &exp.origin, &f, registry)?);
+    }
+    if let Some(g) = goal {
+        let f = format!("{field}.goal");
+        events.push(event("goal", position(g), &exp.origin, &f, registry)?);
+    }
+    for (k, (time, pos)) in pc.case.via.iter().enumerate() {
+        let mut t = position(pos);
+        t.insert("t".into(), toml::Value::Float(*time));
+        let f = format!("{field}.via[{k}]");
+        events.push(event("via-point", t, &exp.origin, &f, registry)?);
+    }
+    for e in variant.choices.events.iter().chain(&pc.case.events) {
+        events.push(registry.likelihood(e)?);
+    }
+    Ok(events)
+}
+
+/// A task-space case assembled and ready to solve.
+pub(super) struct TaskSetup {
+    graph: FactorGraph,
+    events: Vec<Box<dyn Likelihood>>,
+    body: Arc<dyn Body>,
+    start: Vec<f64>,
+    goal: Vec<f64>,
+}
+
+/// Build the case's events and assemble its graph on `prior` (every check of the events
+/// against the prior, the scene and the body happens here).
+pub(super) fn setup(
+    exp: &Experiment,
+    variant: &Variant,
+    prior: &GaussMarkovPrior,
+    pc: &PreparedCase<'_>,
+    start: Vec<f64>,
+    goal: Vec<f64>,
+    registry: &Registry,
+) -> Result<TaskSetup> {
+    let events = case_events(exp, variant, pc, Some(&start), Some(&goal), registry)?;
+    let body = build_body(&variant.choices.body, prior.position_dim(), registry)?;
+    let graph = assemble(prior, pc.scene.clone(), body.clone(), &events)?;
+    Ok(TaskSetup {
+        graph,
+        events,
+        body,
+        start,
+        goal,
+    })
+}
+
+/// Solve an assembled case, refine, assess and measure it.
+pub(super) fn solve(
+    s: TaskSetup,
+    variant: &Variant,
+    prior: &GaussMarkovPrior,
+    pc: &PreparedCase<'_>,
+    registry: &Registry,
+) -> Result<CaseOutcome> {
+    let c = &variant.choices;
+    let solver = registry.solver(&c.solver)?;
+    let done = solve_task(
+        s.graph,
+        prior,
+        pc.scene.clone(),
+        s.body.clone(),
+        &s.events,
+        solver.as_ref(),
+        c.coarse,
+        &c.checks,
+    )?;
+    let states = &done.solution.states;
+    let clearances = obstacle_clearances(&pc.scene, s.body.as_ref(), states, prior.times())?;
+    let metrics = path_metrics(
+        states,
+        prior.times(),
+        &xyz(&s.start),
+        &xyz(&s.goal),
+        &clearances,
+        Some(&done.assessment),
+    );
+    let trajectory = Trajectory::new(
+        prior.names().to_vec(),
+        prior.times().to_vec(),
+        done.solution.states,
+    )?;
+    Ok(CaseOutcome {
+        case: pc.case.name.clone(),
+        start: s.start,
+        goal: s.goal,
+        report: done.solution.report,
+        metrics,
+        cost_by_kind: done.cost_by_kind,
+        refine: done.refine,
+        assessment: done.assessment,
+        via: pc.case.via.clone(),
+        trajectory,
+        end_effector: None,
+    })
+}
