@@ -1,12 +1,32 @@
 //! Hostile numbers (issue 14): values whose squares overflow, time columns whose steps
 //! under- or overflow, DTW on such demos. Every one is bad input naming the demo and the
-//! column, never a panic or a numerical failure deep in a learner.
+//! column, never a panic or a numerical failure deep in a learner. The CSV reader
+//! refuses numbers beyond ±1e150 itself; these demos are built in code, as a library
+//! user (or a future reader) may build them, and the preprocessing must hold on its own.
 
+use clamp_api::nalgebra::DMatrix;
 use clamp_api::{io, Demonstration, InputKind, PriorLearner};
 use clamp_prior::{preprocess, Align, BatchLearner, Preprocessing};
 
+/// A demo from CSV-like text, parsed here without the reader's range check: header
+/// `t,<names>[,d<names>]`, one row per sample.
 fn parse(text: &str, origin: &str) -> Demonstration {
-    io::parse_demonstration(text, origin).unwrap()
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    let names: Vec<String> = header[1..]
+        .iter()
+        .filter(|n| !n.starts_with('d'))
+        .cloned()
+        .collect();
+    let d = names.len();
+    let n = rows.len();
+    let column = |k: usize| DMatrix::from_fn(d, n, |r, c| rows[c][k + r]);
+    let velocities = (header.len() == 1 + 2 * d).then(|| column(1 + d));
+    let times = rows.iter().map(|r| r[0]).collect();
+    Demonstration::new(origin, names, times, column(1), velocities).unwrap()
 }
 
 fn dtw() -> Preprocessing {
@@ -90,7 +110,8 @@ fn time_spans_whose_squares_overflow_name_the_time_column() {
         assert!(s.starts_with("bigt.csv: field `t`"), "{s}");
         assert!(s.contains("span"), "{s}");
     }
-    let tiny = parse("t,x\n0,0\n1e-170,1\n1,2\n2,3\n", "tiny.csv");
+    // Tiny steps pass the CSV reader: the preprocessing refuses them.
+    let tiny = io::parse_demonstration("t,x\n0,0\n1e-170,1\n1,2\n2,3\n", "tiny.csv").unwrap();
     let e = preprocess(&[tiny], &Preprocessing::default()).unwrap_err();
     assert!(e.to_string().starts_with("tiny.csv: field `t`"), "{e}");
     assert!(e.to_string().contains("time step"), "{e}");

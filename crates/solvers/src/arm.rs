@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::factors::{gp_prior_factor, mapped_prior_factors, JointLimitFactor};
 use crate::problem::finish;
+use crate::sigma::sigma_problem;
 
 /// Settings of [`assemble_arm`]; defaults in the field docs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -45,26 +46,30 @@ impl Default for ArmParams {
 }
 
 impl ArmParams {
-    /// Refuse values outside the documented ranges.
+    /// Refuse values outside the documented ranges: `qc` a normal positive number (it
+    /// is inverted), `limit_epsilon` finite ≥ 0, `limit_sigma` a standard deviation
+    /// whose square is normal and finite ([`crate::sigma`]).
     pub fn validate(&self) -> Result<()> {
-        let checks = [
-            ("qc", self.qc, self.qc > 0.0),
-            (
+        let bad = |name: &str, msg: String| {
+            Err(Error::input(
+                "arm parameters",
+                Location::Field(name.into()),
+                InputKind::InvalidValue,
+                msg,
+            ))
+        };
+        let range = "expected a finite value in the documented range";
+        if !(self.qc.is_finite() && self.qc >= f64::MIN_POSITIVE) {
+            return bad("qc", format!("found {:e}, {range} (> 0, normal)", self.qc));
+        }
+        if !(self.limit_epsilon.is_finite() && self.limit_epsilon >= 0.0) {
+            return bad(
                 "limit_epsilon",
-                self.limit_epsilon,
-                self.limit_epsilon >= 0.0,
-            ),
-            ("limit_sigma", self.limit_sigma, self.limit_sigma > 0.0),
-        ];
-        for (name, v, ok) in checks {
-            if !(ok && v.is_finite()) {
-                return Err(Error::input(
-                    "arm parameters",
-                    Location::Field(name.into()),
-                    InputKind::InvalidValue,
-                    format!("found {v}, expected a finite value in the documented range"),
-                ));
-            }
+                format!("found {}, {range}", self.limit_epsilon),
+            );
+        }
+        if let Some(msg) = sigma_problem(self.limit_sigma) {
+            return bad("limit_sigma", msg);
         }
         Ok(())
     }

@@ -53,6 +53,7 @@ pub mod problem;
 mod qp;
 mod qp_pattern;
 pub mod refine;
+pub mod sigma;
 pub mod sqp;
 
 pub use clamp_api::GaussMarkovPrior;

@@ -180,10 +180,14 @@ fn solver_parameters_are_checked() {
             "{word}: {e}"
         );
     }
-    // A choice outside its list is a wrong type, named by the registry.
+    // A choice outside its list is an invalid value, named by the registry.
     let e = r
         .solver(&PluginSpec::parse_word("clarabel-sqp:endpoints=maybe", "--solver").unwrap())
         .err()
         .unwrap();
-    assert_eq!(e.input_kind(), Some(clamp_api::InputKind::WrongType), "{e}");
+    assert_eq!(
+        e.input_kind(),
+        Some(clamp_api::InputKind::InvalidValue),
+        "{e}"
+    );
 }

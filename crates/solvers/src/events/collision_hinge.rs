@@ -7,7 +7,7 @@
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
 use clamp_api::{ClearanceChecks, EventContext, Factor, InputKind, Likelihood, Result};
 
-use super::common::param_error;
+use super::common::{check_scaled, param_error, sigma};
 use crate::factors::HingeFactor;
 
 const PARAMS: &[ParamSpec] = &[
@@ -41,10 +41,15 @@ pub struct CollisionHingeEvent {
 
 impl CollisionHingeEvent {
     /// Build from checked parameters.
+    /// `sigma` must square to a normal, finite number, and `epsilon` divided by it too
+    /// ([`crate::sigma`]).
     pub fn from_params(params: &Params) -> Result<Self> {
+        let sigma = sigma(params, "sigma")?;
+        let epsilon = params.non_negative("epsilon")?;
+        check_scaled(params, "epsilon", &[epsilon], sigma)?;
         Ok(CollisionHingeEvent {
-            epsilon: params.non_negative("epsilon")?,
-            sigma: params.positive("sigma")?,
+            epsilon,
+            sigma,
             checks_between: params.usize("checks_between")?,
             params: params.clone(),
         })

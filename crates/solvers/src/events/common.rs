@@ -5,6 +5,8 @@ use clamp_api::registry::Params;
 use clamp_api::{Error, EventContext, InputKind, Result};
 use nalgebra::Vector3;
 
+use crate::sigma::{scaled_problem, sigma_problem};
+
 /// A bad-input error for parameter `name` of the event, of the given class.
 pub fn param_error(params: &Params, name: &str, kind: InputKind, msg: impl Into<String>) -> Error {
     match params.invalid(name, msg) {
@@ -13,6 +15,25 @@ pub fn param_error(params: &Params, name: &str, kind: InputKind, msg: impl Into<
             Error::Input(e)
         }
         other => other,
+    }
+}
+
+/// The standard deviation `name`: a finite number whose square is normal and finite
+/// ([`crate::sigma`]); anything else is bad input naming the parameter.
+pub fn sigma(params: &Params, name: &str) -> Result<f64> {
+    let v = params.f64(name)?;
+    match sigma_problem(v) {
+        None => Ok(v),
+        Some(msg) => Err(params.invalid(name, msg)),
+    }
+}
+
+/// Refuse values of parameter `name` (positions, a margin) that, measured with
+/// standard deviation `sigma`, give an infinite cost ([`scaled_problem`]).
+pub fn check_scaled(params: &Params, name: &str, values: &[f64], sigma: f64) -> Result<()> {
+    match scaled_problem(values, sigma) {
+        None => Ok(()),
+        Some(msg) => Err(params.invalid(name, msg)),
     }
 }
 

@@ -5,7 +5,7 @@ use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, P
 use clamp_api::{EventContext, Factor, Likelihood, NoiseModel, Result};
 use nalgebra::{DMatrix, DVector};
 
-use super::common::{check_dim, check_outside};
+use super::common::{check_dim, check_outside, check_scaled, sigma};
 use super::task_endpoint::task_endpoint;
 use crate::factors::{selection, LinearFactor};
 
@@ -43,12 +43,17 @@ pub struct GoalEvent {
 
 impl GoalEvent {
     /// Build from checked parameters.
+    /// `sigma` must square to a normal, finite number, and the position divided by it
+    /// too ([`crate::sigma`]).
     pub fn from_params(params: &Params) -> Result<Self> {
+        let sigma = sigma(params, "sigma")?;
+        let position = params.list("position")?.to_vec();
+        check_scaled(params, "position", &position, sigma)?;
         Ok(GoalEvent {
             params: params.clone(),
-            position: params.list("position")?.to_vec(),
+            position,
             zero_velocity: params.bool("zero_velocity")?,
-            sigma: params.positive("sigma")?,
+            sigma,
         })
     }
 }

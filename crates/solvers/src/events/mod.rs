@@ -8,7 +8,7 @@ mod task_endpoint;
 mod via_point;
 
 pub use collision_hinge::CollisionHingeEvent;
-pub use common::{check_dim, check_outside, param_error};
+pub use common::{check_dim, check_outside, check_scaled, param_error, sigma};
 pub use goal::{GoalEvent, GOAL_KIND};
 pub use start::{StartEvent, START_KIND};
 pub use task_endpoint::task_endpoint;

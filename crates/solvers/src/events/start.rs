@@ -5,7 +5,7 @@ use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, P
 use clamp_api::{EventContext, Factor, Likelihood, NoiseModel, Result};
 use nalgebra::{DMatrix, DVector};
 
-use super::common::{check_dim, check_outside};
+use super::common::{check_dim, check_outside, check_scaled, sigma};
 use super::task_endpoint::task_endpoint;
 use crate::factors::{selection, LinearFactor};
 
@@ -43,12 +43,24 @@ pub struct StartEvent {
 
 impl StartEvent {
     /// Build from checked parameters.
+    /// `sigma` must square to a normal, finite number, and the position and velocity
+    /// divided by it too ([`crate::sigma`]).
     pub fn from_params(params: &Params) -> Result<Self> {
+        let sigma = sigma(params, "sigma")?;
+        let position = params.list("position")?.to_vec();
+        let velocity = params.opt_list("velocity")?.map(<[f64]>::to_vec);
+        check_scaled(params, "position", &position, sigma)?;
+        check_scaled(
+            params,
+            "velocity",
+            velocity.as_deref().unwrap_or(&[]),
+            sigma,
+        )?;
         Ok(StartEvent {
             params: params.clone(),
-            position: params.list("position")?.to_vec(),
-            velocity: params.opt_list("velocity")?.map(<[f64]>::to_vec),
-            sigma: params.positive("sigma")?,
+            position,
+            velocity,
+            sigma,
         })
     }
 }

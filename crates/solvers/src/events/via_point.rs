@@ -8,7 +8,7 @@ use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, P
 use clamp_api::{EventContext, Factor, InputKind, Likelihood, NoiseModel, Result};
 use nalgebra::{DMatrix, DVector};
 
-use super::common::{check_dim, param_error};
+use super::common::{check_dim, check_scaled, param_error, sigma};
 use crate::factors::{hermite_weights, selection, LinearFactor};
 
 /// Kind name of the via-point factor.
@@ -45,12 +45,17 @@ pub struct ViaPointEvent {
 
 impl ViaPointEvent {
     /// Build from checked parameters.
+    /// `sigma` must square to a normal, finite number, and the position divided by it
+    /// too ([`crate::sigma`]).
     pub fn from_params(params: &Params) -> Result<Self> {
+        let sigma = sigma(params, "sigma")?;
+        let position = params.list("position")?.to_vec();
+        check_scaled(params, "position", &position, sigma)?;
         Ok(ViaPointEvent {
             params: params.clone(),
             t: params.f64("t")?,
-            position: params.list("position")?.to_vec(),
-            sigma: params.positive("sigma")?,
+            position,
+            sigma,
         })
     }
 }
