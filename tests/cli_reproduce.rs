@@ -189,7 +189,11 @@ fn bad_input_exits_2_naming_the_flag_and_writes_nothing() {
         (&["--event", "collision-hinge:sigma=-1"], "--event"),
         (&["--solver", "newton"], "no solver named `newton`"),
         (&["--repeat", "0"], "--repeat"),
+        (&["--repeat", "1000000000000"], "expected 1 to 10000"),
         (&["--radius", "-0.1"], "--radius"),
+        (&["--radius", "1e300"], "--radius"),
+        (&["--start", "1e300,0,0"], "overflow"),
+        (&["--event", "via-point:t=0.5,position=0;1e200;0"], "overflow"),
         (&["--coarse", "0"], "--coarse"),
         (&["--coarse", "fine"], "expected `off`, `auto` or a stride"),
     ];

@@ -173,32 +173,46 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
+/// The most solves `--repeat` asks for: timing needs tens, not millions.
+const MAX_REPEAT: usize = 10_000;
+
+/// `--repeat` in 1 ..= [`MAX_REPEAT`], `--radius` finite, ≥ 0 and of a size whose square
+/// does not overflow.
+fn check_numbers(args: &Args) -> Result<()> {
+    if !(1..=MAX_REPEAT).contains(&args.repeat) {
+        return Err(Error::input(
+            "--repeat",
+            Location::Whole,
+            InputKind::InvalidValue,
+            format!("found {}, expected 1 to {MAX_REPEAT} solves", args.repeat),
+        ));
+    }
+    if args.radius < 0.0 || clamp::api::linalg::out_of_range(args.radius).is_some() {
+        return Err(Error::input(
+            "--radius",
+            Location::Whole,
+            InputKind::InvalidValue,
+            format!(
+                "found {:e}, expected a finite radius ≥ 0 (m) of at most {:e}",
+                args.radius,
+                clamp::api::linalg::MAX_MAGNITUDE
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Reproduce, write the outputs, and exit 1 unless the verdict is valid.
 pub fn run(args: Args) -> Result<ExitCode> {
     // Checked first, so a bad value is refused with `--robot` too (which solves directly).
     let coarsening = Coarsening::parse(&args.coarse, "--coarse", Location::Whole)?;
     files(&args, None).check()?;
+    check_numbers(&args)?;
     if let Some(robot) = args.arm.robot() {
         let robot = robot.to_string();
         return arm::run(args, &robot);
     }
     let registry = Registry::global()?;
-    if args.repeat == 0 {
-        return Err(Error::input(
-            "--repeat",
-            Location::Whole,
-            InputKind::InvalidValue,
-            "found 0, expected at least 1",
-        ));
-    }
-    if !(args.radius.is_finite() && args.radius >= 0.0) {
-        return Err(Error::input(
-            "--radius",
-            Location::Whole,
-            InputKind::InvalidValue,
-            format!("found {}, expected a finite radius ≥ 0 (m)", args.radius),
-        ));
-    }
     let prior = io::read_prior(&args.prior)?;
     let scene = match &args.scene {
         Some(p) => io::read_scene(p)?,

@@ -126,9 +126,6 @@ fn default_ee_path(output: &Path) -> PathBuf {
 pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
     let registry = Registry::global()?;
     let arm = &args.arm;
-    if args.repeat == 0 {
-        return Err(bad("--repeat", "found 0, expected at least 1".into()));
-    }
     let body = robot_by_name(robot, "--robot")?;
     let ee_out = arm
         .ee_out
