@@ -10,6 +10,7 @@ use clamp_api::{
 
 pub use crate::arm::{assemble_arm, ArmParams, Joints};
 use crate::factors::prior_factors;
+use crate::sigma::sigma_problem;
 
 /// The MAP problem of reproducing `prior` under `events` in a scene with signed distance
 /// `sdf`, for `body`. Events that do not fit the prior (dimensions, times) are `Err`s;
@@ -61,6 +62,14 @@ pub(crate) fn finish(
                 f.keys()
             )));
         }
+        if let Some(msg) = noise_problem(f.noise()) {
+            return Err(Error::input(
+                "events",
+                Location::Field(f.kind().to_string()),
+                InputKind::InvalidValue,
+                format!("a `{}` factor's noise: {msg}", f.kind()),
+            ));
+        }
         if !noise_fits(f.noise(), f.dim()) {
             return Err(Error::Numerical(format!(
                 "a `{}` factor's noise does not match its dimension",
@@ -73,6 +82,17 @@ pub(crate) fn finish(
         num_states,
         factors,
     })
+}
+
+/// A standard deviation of an isotropic or diagonal noise model that the factors cannot
+/// whiten with ([`sigma_problem`]): a backstop for events of other crates, which may not
+/// check their σ the way this crate's do.
+fn noise_problem(noise: &NoiseModel) -> Option<String> {
+    match noise {
+        NoiseModel::Isotropic { sigma } => sigma_problem(*sigma),
+        NoiseModel::Diagonal { sigmas } => sigmas.iter().find_map(|s| sigma_problem(*s)),
+        NoiseModel::Gaussian { .. } => None,
+    }
 }
 
 fn noise_fits(noise: &NoiseModel, dim: usize) -> bool {

@@ -2,8 +2,15 @@
 //! overflow, event values that square to an infinite cost, and problems larger than the
 //! memory budget are bad input naming the parameter, before any work.
 
+mod common;
+
+use std::sync::Arc;
+
 use clamp_api::registry::{PluginSpec, Registry};
-use clamp_api::InputKind;
+use clamp_api::{EventContext, Factor, InputKind, Likelihood, NoiseModel, PointBody, Scene};
+use clamp_solvers::factors::{selection, LinearFactor};
+use clamp_solvers::problem::assemble;
+use nalgebra::DVector;
 
 fn build_err(word: &str) -> clamp_api::Error {
     let spec = PluginSpec::parse_word(word, "--event").unwrap();
@@ -77,4 +84,39 @@ fn the_arm_s_limit_sigma_and_qc_are_checked() {
         assert!(e.to_string().contains(&format!("field `{field}`")), "{e}");
     }
     assert!(ArmParams::default().validate().is_ok());
+}
+
+/// An event of another crate that does not check its σ.
+struct Careless;
+
+impl Likelihood for Careless {
+    fn factors(&self, ctx: &EventContext<'_>) -> clamp_api::Result<Vec<Box<dyn Factor>>> {
+        let d = ctx.names.len();
+        Ok(vec![Box::new(LinearFactor::new(
+            "careless",
+            vec![0],
+            vec![selection(d, 0, 2 * d)],
+            DVector::zeros(d),
+            NoiseModel::isotropic(1e-300),
+        ))])
+    }
+}
+
+/// The assembly refuses any factor whose σ the solvers cannot whiten with, naming its
+/// kind, whichever crate made it.
+#[test]
+fn assembly_refuses_a_factor_whose_sigma_squares_to_zero() {
+    let prior = common::constant_velocity(3, 10, &[0.0; 3], &[1.0, 0.0, 0.0], 1.0);
+    let events: Vec<Box<dyn Likelihood>> = vec![Box::new(Careless)];
+    let e = assemble(
+        &prior,
+        Arc::new(Scene::empty()),
+        Arc::new(PointBody::new(3, 0.0)),
+        &events,
+    )
+    .err()
+    .unwrap();
+    assert!(e.is_bad_input(), "{e}");
+    let s = e.to_string();
+    assert!(s.contains("`careless`") && s.contains("underflows"), "{s}");
 }
