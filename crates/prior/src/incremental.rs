@@ -21,12 +21,13 @@ use clamp_api::{
 };
 
 use crate::floor::{apply_floor_with, Floor, FloorScratch};
+use crate::magnitude::check_learned_together;
 use crate::mniw::{Mniw, MniwScratch};
 use crate::moments::Moments;
 use crate::options::{
-    floor_from, min_weight_from, structure_from, weak_weights, DEFAULT_MIN_WEIGHT,
-    DEFAULT_VARIANCE_FLOOR, MIN_WEIGHT_PARAM, STRUCTURE_PARAM, VARIANCE_FLOOR_ABS_PARAM,
-    VARIANCE_FLOOR_PARAM,
+    floor_from, min_weight_from, strength_problem, structure_from, weak_weights,
+    DEFAULT_MIN_WEIGHT, DEFAULT_VARIANCE_FLOOR, MIN_WEIGHT_PARAM, STRUCTURE_PARAM,
+    VARIANCE_FLOOR_ABS_PARAM, VARIANCE_FLOOR_PARAM,
 };
 use crate::report::{
     check_inputs, finish, initial_gaussian, report_uniform, scatter_block, what, zero_transition,
@@ -188,6 +189,13 @@ impl IncrementalLearner for Incremental {
         let structure = self.params.structure;
         let post = self.posterior.as_mut().expect("set above");
         Self::check_grid(post, demo)?;
+        // The sums of squares so far plus this demo's must stay within range.
+        check_learned_together(
+            std::slice::from_ref(demo),
+            &|_| "demonstration".to_string(),
+            "state (with the demos assimilated before)",
+            &mut post.scale.sq.clone(),
+        )?;
         for i in 0..demo.len() {
             post.scale.add(demo.state(i));
         }
@@ -330,9 +338,16 @@ pub const PARAMS: &[ParamSpec] = &[
 
 /// Read and check the parameters of the `incremental` plugin.
 pub fn params_from(params: &Params) -> Result<IncrementalParams> {
+    let strength = |name: &str| {
+        let v = params.positive(name)?;
+        match strength_problem(v) {
+            None => Ok(v),
+            Some(msg) => Err(params.invalid(name, msg)),
+        }
+    };
     Ok(IncrementalParams {
-        alpha: params.positive("alpha")?,
-        beta: params.positive("beta")?,
+        alpha: strength("alpha")?,
+        beta: strength("beta")?,
         structure: structure_from(params)?,
         floor: floor_from(params)?,
         min_weight: min_weight_from(params)?,

@@ -49,6 +49,7 @@ pub mod rollout;
 pub mod scale;
 pub mod spline;
 pub mod state;
+mod state_check;
 pub mod structure;
 
 pub use batch::{BatchLearner, BatchParams};

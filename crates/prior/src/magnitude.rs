@@ -13,7 +13,7 @@
 //!   the Hermite curves multiply steps with steps.
 
 use clamp_api::nalgebra::DMatrix;
-use clamp_api::{Error, InputKind, Location, Result};
+use clamp_api::{Error, InputKind, Location, Result, Trajectory};
 
 /// Largest sum of squares of one coordinate (over a demo, and over all demos learned
 /// together): `f64::MAX · 2⁻⁴⁰ ≈ 1.6e296`.
@@ -48,7 +48,7 @@ pub fn check_time_steps(origin: &str, times: &[f64]) -> Result<()> {
     };
     let (first, last) = (times[0], times[times.len() - 1]);
     let span = last - first;
-    if !(span <= MAX_TIME_SPAN) {
+    if !(0.0..=MAX_TIME_SPAN).contains(&span) {
         return Err(bad(format!(
             "found a time span of {} s (t = {} .. {}), whose square overflows; expected a \
              span of at most {MAX_TIME_SPAN:.3e} s (rescale the time column)",
@@ -59,7 +59,7 @@ pub fn check_time_steps(origin: &str, times: &[f64]) -> Result<()> {
     }
     if let Some(i) = times
         .windows(2)
-        .position(|w| !(w[1] - w[0] >= MIN_TIME_STEP))
+        .position(|w| !(MIN_TIME_STEP..=f64::INFINITY).contains(&(w[1] - w[0])))
     {
         return Err(bad(format!(
             "found a time step of {} s between samples {i} and {} (t = {} and {}), whose \
@@ -100,7 +100,7 @@ pub fn check_square_sums(
     for (c, column) in values.column_iter().enumerate() {
         for (r, &v) in column.iter().enumerate() {
             let sq = v * v;
-            if !(sq <= MAX_SUM_OF_SQUARES) {
+            if !(0.0..=MAX_SUM_OF_SQUARES).contains(&sq) {
                 return Err(bad(
                     r,
                     format!(
@@ -111,7 +111,7 @@ pub fn check_square_sums(
                 ));
             }
             sums[r] += sq;
-            if !(sums[r] <= MAX_SUM_OF_SQUARES) {
+            if !(0.0..=MAX_SUM_OF_SQUARES).contains(&sums[r]) {
                 return Err(bad(
                     r,
                     format!(
@@ -126,7 +126,7 @@ pub fn check_square_sums(
     if let Some(totals) = totals {
         for (r, (t, s)) in totals.iter_mut().zip(&sums).enumerate() {
             *t += s;
-            if !(*t <= MAX_SUM_OF_SQUARES) {
+            if !(0.0..=MAX_SUM_OF_SQUARES).contains(t) {
                 return Err(bad(
                     r,
                     format!(
@@ -139,6 +139,34 @@ pub fn check_square_sums(
         }
     }
     Ok(sums)
+}
+
+/// Check the states of trajectories learned together (`origin(k)` names trajectory
+/// `k`): every coordinate's sums of squares per trajectory, and running in `totals`
+/// (one per state coordinate; start from zeros, or from what a learner already holds)
+/// over all of them, within [`MAX_SUM_OF_SQUARES`]. `what` says what the states are.
+pub fn check_learned_together(
+    trajectories: &[Trajectory],
+    origin: &dyn Fn(usize) -> String,
+    what: &str,
+    totals: &mut [f64],
+) -> Result<()> {
+    let Some(first) = trajectories.first() else {
+        return Ok(());
+    };
+    let mut names = first.names().to_vec();
+    names.extend(first.velocity_names());
+    for (k, t) in trajectories.iter().enumerate() {
+        check_square_sums(
+            &origin(k),
+            &names,
+            t.times(),
+            t.states(),
+            what,
+            Some(&mut *totals),
+        )?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -51,6 +51,20 @@ pub fn weak_weights(sum_w: f64, min_weight: f64) -> bool {
     sum_w <= 0.0 || sum_w < min_weight
 }
 
+/// What is wrong with `value` as the strength `α` or `β` of the incremental learner's
+/// prior (`R⁰ = I/α`, `V⁰ = I/β`, `ν⁰ = 1/β`), or `None`: a finite number > 0 whose
+/// inverse is finite and not below the smallest normal number.
+pub fn strength_problem(value: f64) -> Option<String> {
+    let inverse = 1.0 / value;
+    if value.is_finite() && value > 0.0 && inverse.is_finite() && inverse >= f64::MIN_POSITIVE {
+        None
+    } else {
+        Some(format!(
+            "found {value:e}, expected a finite number > 0 whose inverse is finite and normal"
+        ))
+    }
+}
+
 /// Read and check the `min_weight` parameter (finite, ≥ 0).
 pub fn min_weight_from(params: &Params) -> Result<f64> {
     let v = params.non_negative("min_weight")?;

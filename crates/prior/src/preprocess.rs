@@ -30,7 +30,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::dtw::{dtw, matched_times};
-use crate::magnitude::{check_square_sums, check_time_steps};
+use crate::magnitude::{check_learned_together, check_square_sums, check_time_steps};
 use crate::resample::state_at;
 use crate::spline::SplineSlopes;
 use clamp_api::nalgebra::DMatrix;
@@ -255,23 +255,13 @@ fn check_ranges(demo: &Demonstration) -> Result<()> {
 /// Refuse preprocessed states (spline velocities, alignment) whose squares, or sums of
 /// squares over a demo or over all of them, overflow, naming the demo and the column.
 fn check_preprocessed(demos: &[Demonstration], out: &[Trajectory]) -> Result<()> {
-    let Some(first) = out.first() else {
-        return Ok(());
-    };
-    let mut names = first.names().to_vec();
-    names.extend(first.velocity_names());
-    let mut totals = vec![0.0; names.len()];
-    for (demo, traj) in demos.iter().zip(out) {
-        check_square_sums(
-            demo.source(),
-            &names,
-            traj.times(),
-            traj.states(),
-            "state (after preprocessing: spline velocities, alignment)",
-            Some(&mut totals),
-        )?;
-    }
-    Ok(())
+    let dim = out.first().map_or(0, Trajectory::state_dim);
+    check_learned_together(
+        out,
+        &|k| demos[k].source().to_string(),
+        "state (after preprocessing: spline velocities, alignment)",
+        &mut vec![0.0; dim],
+    )
 }
 
 fn check_steps(opts: &Preprocessing) -> Result<()> {

@@ -8,7 +8,9 @@ use clamp_api::{
 };
 
 use crate::floor::apply_floor;
+use crate::magnitude::check_learned_together;
 use crate::moments::{Moments, MomentsFallback};
+use clamp_api::trajectory::check_names;
 
 /// Regularisation kinds, as written in reports.
 pub mod what {
@@ -158,8 +160,10 @@ pub fn finish(
     Ok(Learned { prior, report })
 }
 
-/// Check demos and weights: at least one demo, same names, same grid, one finite
-/// non-negative weight per state.
+/// Check demos and weights: at least one demo, names as tables write them, the same
+/// names and grid for all, one weight in `[0, 1]` per state (the learners' fallbacks and
+/// a saved state's consistency rest on it), and states whose squares sum to what the
+/// learners can hold ([`crate::magnitude`]).
 pub fn check_inputs(demos: &[Trajectory], weights: &[Vec<f64>]) -> Result<()> {
     let bad =
         |loc: Location, kind, msg: String| Err(Error::input("demonstrations", loc, kind, msg));
@@ -185,6 +189,7 @@ pub fn check_inputs(demos: &[Trajectory], weights: &[Vec<f64>]) -> Result<()> {
         );
     }
     for (k, (d, w)) in demos.iter().zip(weights).enumerate() {
+        check_names(d.names(), &format!("demonstrations[{k}]"))?;
         if d.names() != first.names() || d.len() != first.len() {
             return bad(
                 Location::Field(format!("demos[{k}]")),
@@ -201,13 +206,18 @@ pub fn check_inputs(demos: &[Trajectory], weights: &[Vec<f64>]) -> Result<()> {
                 format!("{} weights for {} states", w.len(), d.len()),
             );
         }
-        if let Some(i) = w.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
+        if let Some(i) = w.iter().position(|v| !(0.0..=1.0).contains(v)) {
             return bad(
                 Location::Field(format!("weights[{k}][{i}]")),
                 InputKind::InvalidValue,
-                format!("found {}, expected a finite weight ≥ 0", w[i]),
+                format!("found {}, expected a weight in [0, 1]", w[i]),
             );
         }
     }
-    Ok(())
+    check_learned_together(
+        demos,
+        &|k| format!("demonstrations[{k}]"),
+        "state",
+        &mut vec![0.0; first.state_dim()],
+    )
 }

@@ -16,6 +16,9 @@
 //! fallback needs, so it resumes; its priors may then fall back at steps whose weights are
 //! tiny but not all zero, where the learner that wrote it did not).
 //!
+//! Every field is validated on reading (`state_check.rs` lists what): a state the
+//! learner could not have written is refused naming the file and the field.
+//!
 //! Matrices are row-major nested arrays; `l` is the Cholesky factor of `R`; `m` is the
 //! mean `M = P R⁻¹`, written for readers and only shape-checked on reading (the learner
 //! solves it from `p` and `l`). Numbers are
@@ -32,7 +35,9 @@ use crate::floor::Floor;
 use crate::incremental::{Incremental, IncrementalParams, Posterior, StepPosterior};
 use crate::mniw::Mniw;
 use crate::moments::Moments;
+use crate::options::strength_problem;
 use crate::scale::CoordinateScale;
+use crate::state_check::check_state;
 use crate::structure::Structure;
 
 /// The `format` of learner state files.
@@ -225,22 +230,28 @@ pub fn from_json(value: &serde_json::Value, origin: &str) -> Result<Incremental>
         ));
     }
     let pf = &file.params;
-    if !(pf.alpha > 0.0 && pf.beta > 0.0) {
-        return Err(invalid(
-            origin,
-            "params".into(),
-            InputKind::InvalidValue,
-            "alpha and beta must be > 0",
-        ));
+    for (name, value) in [("alpha", pf.alpha), ("beta", pf.beta)] {
+        if let Some(msg) = strength_problem(value) {
+            return Err(invalid(
+                origin,
+                format!("params.{name}"),
+                InputKind::InvalidValue,
+                msg,
+            ));
+        }
     }
-    if !(pf.variance_floor >= 0.0 && pf.variance_floor_abs >= 0.0)
+    let floor_ok = |v: f64| v.is_finite() && v >= 0.0;
+    if !(floor_ok(pf.variance_floor) && floor_ok(pf.variance_floor_abs))
         || pf.variance_floor + pf.variance_floor_abs <= 0.0
     {
         return Err(invalid(
             origin,
             "params.variance_floor".into(),
             InputKind::InvalidValue,
-            "variance floors must be ≥ 0 and not both 0",
+            format!(
+                "found {} and {}, expected finite variance floors ≥ 0, not both 0",
+                pf.variance_floor, pf.variance_floor_abs
+            ),
         ));
     }
     if !(pf.min_weight >= 0.0 && pf.min_weight.is_finite()) {
@@ -333,9 +344,11 @@ pub fn from_json(value: &serde_json::Value, origin: &str) -> Result<Incremental>
             })
         }
     };
-    Ok(Incremental {
+    let learner = Incremental {
         params,
         count: file.count,
         posterior,
-    })
+    };
+    check_state(&learner, origin)?;
+    Ok(learner)
 }

@@ -130,3 +130,46 @@ fn derived_velocities_that_overflow_are_named() {
     assert!(s.starts_with("steep.csv: field `dx`"), "{s}");
     assert!(s.contains("after preprocessing"), "{s}");
 }
+
+/// Learners called directly (without the preprocessing) refuse weights outside [0, 1]
+/// and states whose squares overflow; the incremental learner also refuses a demo that
+/// would make its running sums of squares overflow.
+#[test]
+fn learners_refuse_what_preprocessing_would_have() {
+    use clamp_api::nalgebra::DMatrix;
+    use clamp_api::Trajectory;
+    use clamp_prior::IncrementalLearnerPlugin;
+    let times: Vec<f64> = (0..4).map(|i| i as f64).collect();
+    let traj = |v: f64| {
+        Trajectory::new(
+            vec!["x".into()],
+            times.clone(),
+            DMatrix::from_element(2, 4, v),
+        )
+        .unwrap()
+    };
+    let e = BatchLearner::default()
+        .learn(&[traj(1.0)], &[vec![1.0, 2.0, 1.0, 1.0]])
+        .unwrap_err();
+    assert!(e.to_string().contains("weights[0][1]"), "{e}");
+    let e = BatchLearner::default()
+        .learn(&[traj(1e155)], &[vec![1.0; 4]])
+        .unwrap_err();
+    assert!(
+        e.to_string().starts_with("demonstrations[0]: field `x`"),
+        "{e}"
+    );
+    let plugin = IncrementalLearnerPlugin::default();
+    let mut l = plugin.incremental().unwrap();
+    let big = traj(THIRD_OF_THE_LIMIT);
+    for _ in 0..3 {
+        l.assimilate(&big, &[1.0; 4]).unwrap();
+    }
+    let e = l.assimilate(&big, &[1.0; 4]).unwrap_err();
+    assert!(e.to_string().contains("learned together"), "{e}");
+    assert_eq!(l.count(), 3);
+}
+
+/// A value whose 4 states per demo sum to between a quarter and a third of the learners'
+/// limit of sums of squares: three demos fit, a fourth does not.
+const THIRD_OF_THE_LIMIT: f64 = 3.5e147;

@@ -17,7 +17,7 @@ pub fn sigma_problem(sigma: f64) -> Option<String> {
     if (MIN_SIGMA..=MAX_SIGMA).contains(&sigma) {
         return None;
     }
-    let why = if !(sigma > 0.0) || sigma.is_nan() {
+    let why = if sigma.is_nan() || sigma <= 0.0 {
         "expected a standard deviation > 0".to_string()
     } else if sigma < MIN_SIGMA {
         format!(
@@ -36,7 +36,7 @@ pub fn scaled_problem(values: &[f64], sigma: f64) -> Option<String> {
     let (k, v) = values
         .iter()
         .enumerate()
-        .find(|(_, v)| !((*v / sigma).abs() <= MAX_SIGMA))?;
+        .find(|(_, v)| !(0.0..=MAX_SIGMA).contains(&(*v / sigma).abs()))?;
     Some(format!(
         "value {k} is {v:e}, which squares to an infinite cost with sigma = {sigma:e}; \
          expected |value / sigma| ≤ {MAX_SIGMA:.3e}"
