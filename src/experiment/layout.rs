@@ -341,13 +341,13 @@ impl Layout {
                     exp,
                     e.owner,
                     format!(
-                        "{} would write `{}` ({}), the path of {} ({what}); names become \
+                        "{} would write {} to `{}`, where {} writes {what}; names become \
                          file names with every character other than A-Z, a-z, 0-9, `-` and \
                          `_` replaced by `_`, compared ignoring case: expected names that \
                          stay apart",
                         describe(exp, e.owner),
-                        e.path.display(),
                         e.what,
+                        e.path.display(),
                         describe(exp, *other),
                     ),
                 ));

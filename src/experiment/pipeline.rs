@@ -11,7 +11,9 @@ use super::data::Data;
 use super::outcome::CaseOutcome;
 use super::{arm_case, task_case};
 use crate::api::registry::Registry;
-use crate::api::{EventContext, GaussMarkovPrior, InputKind, Result, Scene, Trajectory};
+use crate::api::{
+    Error, EventContext, GaussMarkovPrior, InputKind, Location, Result, Scene, Trajectory,
+};
 use crate::prior::{rollout, Preprocessing};
 
 /// Preprocessing options from a `[preprocess]` table.
@@ -114,6 +116,20 @@ pub(super) enum Setup {
     Arm(Box<arm_case::ArmCase>),
 }
 
+/// A bad-input error of a case's set-up that names another origin than the experiment
+/// (`body`, `initial guess`, ...), put under the case's field of the experiment file.
+fn in_case(e: Error, exp: &Experiment, field: &str) -> Error {
+    match e {
+        Error::Input(ie) if !ie.origin.starts_with(&exp.origin) => Error::input(
+            exp.origin.clone(),
+            Location::Field(field.to_string()),
+            ie.kind,
+            format!("{}{}: {}", ie.origin, ie.location, ie.message),
+        ),
+        other => other,
+    }
+}
+
 /// Set a case up on the variant's learned `prior`: its start and goal resolved, every
 /// event built and checked, the graph assembled (and the arm's initial guess computed).
 pub(super) fn setup(
@@ -125,15 +141,13 @@ pub(super) fn setup(
     registry: &Registry,
 ) -> Result<Setup> {
     let (start, goal) = endpoints(data, prior, pc.case);
-    Ok(if variant.whole_arm() {
-        Setup::Arm(Box::new(arm_case::setup(
-            exp, variant, prior, pc, start, goal, registry,
-        )?))
+    let done = if variant.whole_arm() {
+        arm_case::setup(exp, variant, prior, pc, start, goal, registry)
+            .map(|a| Setup::Arm(Box::new(a)))
     } else {
-        Setup::Task(task_case::setup(
-            exp, variant, prior, pc, start, goal, registry,
-        )?)
-    })
+        task_case::setup(exp, variant, prior, pc, start, goal, registry).map(Setup::Task)
+    };
+    done.map_err(|e| in_case(e, exp, &case_field(variant, pc.index)))
 }
 
 /// Reproduce a case with the variant's learned `prior`: set it up and solve it.

@@ -133,9 +133,9 @@ fn inputs(exp: &Experiment, data: &Data) -> Vec<PathBuf> {
 /// Refuse an output of `layout` that is one of `inputs` (by any name).
 pub(super) fn check_inputs(inputs: &[PathBuf], layout: &Layout) -> Result<()> {
     let mut plan = FilePlan::new();
-    plan.inputs("input", inputs);
+    plan.inputs("file", inputs);
     for f in layout.files() {
-        plan.output(format!("output {}", f.display()), &f);
+        plan.output("--out", &f);
     }
     plan.check()
 }
