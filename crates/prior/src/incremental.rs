@@ -22,6 +22,7 @@ use clamp_api::{
 
 use crate::floor::{apply_floor_with, Floor, FloorScratch};
 use crate::magnitude::check_learned_together;
+use crate::memory::posterior_bytes;
 use crate::mniw::{Mniw, MniwScratch};
 use crate::moments::Moments;
 use crate::options::{
@@ -35,6 +36,7 @@ use crate::report::{
 };
 use crate::scale::CoordinateScale;
 use crate::structure::Structure;
+use clamp_api::budget::require;
 
 /// Parameters of the incremental learner.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -126,14 +128,26 @@ impl IncrementalLearnerPlugin {
 }
 
 impl Incremental {
-    fn new_posterior(&self, demo: &Trajectory) -> Posterior {
+    /// A fresh posterior on the grid of `demo`, once its size fits the memory budget.
+    fn new_posterior(&self, demo: &Trajectory) -> Result<Posterior> {
         let dim = demo.state_dim();
         let blocks = self.params.structure.blocks(demo.position_dim());
+        let sizes: Vec<usize> = blocks.iter().map(Vec::len).collect();
+        let steps = demo.len() - 1;
+        require(
+            posterior_bytes(steps, &sizes),
+            "demonstration",
+            Location::Whole,
+            &format!(
+                "an incremental posterior of {steps} steps of state dimension {dim} ({} structure)",
+                self.params.structure.name()
+            ),
+        )?;
         let fresh: Vec<Mniw> = blocks
             .iter()
             .map(|b| Mniw::prior(b.len(), self.params.alpha, self.params.beta))
             .collect();
-        Posterior {
+        Ok(Posterior {
             names: demo.names().to_vec(),
             times: demo.times().to_vec(),
             scale: CoordinateScale::new(dim),
@@ -145,7 +159,7 @@ impl Incremental {
                     uniform: None,
                 })
                 .collect(),
-        }
+        })
     }
 
     fn check_grid(post: &Posterior, demo: &Trajectory) -> Result<()> {
@@ -184,7 +198,7 @@ impl IncrementalLearner for Incremental {
     fn assimilate(&mut self, demo: &Trajectory, weights: &[f64]) -> Result<()> {
         check_inputs(std::slice::from_ref(demo), &[weights.to_vec()])?;
         if self.posterior.is_none() {
-            self.posterior = Some(self.new_posterior(demo));
+            self.posterior = Some(self.new_posterior(demo)?);
         }
         let structure = self.params.structure;
         let post = self.posterior.as_mut().expect("set above");

@@ -39,6 +39,7 @@ pub mod eigen;
 pub mod floor;
 pub mod incremental;
 pub mod magnitude;
+pub mod memory;
 pub mod mniw;
 pub mod moments;
 pub mod options;

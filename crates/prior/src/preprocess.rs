@@ -31,8 +31,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::dtw::{dtw, matched_times};
 use crate::magnitude::{check_learned_together, check_square_sums, check_time_steps};
+use crate::memory::{dtw_bytes, prior_bytes, trajectories_bytes};
 use crate::resample::state_at;
 use crate::spline::SplineSlopes;
+use clamp_api::budget::require;
 use clamp_api::nalgebra::DMatrix;
 use clamp_api::{Demonstration, Error, InputKind, Location, Result, Trajectory};
 
@@ -162,6 +164,8 @@ pub fn preprocess(demos: &[Demonstration], opts: &Preprocessing) -> Result<Vec<T
     Demonstration::check_consistent(demos)?;
     check_steps(opts)?;
     demos.iter().try_for_each(check_ranges)?;
+    let grid_states = opts.steps.map_or(demos[0].len(), |n| n.saturating_add(1));
+    check_memory(demos, opts, grid_states, true)?;
     let own = demos
         .iter()
         .map(|d| with_velocities(d, opts.velocity))
@@ -220,6 +224,7 @@ pub fn preprocess_onto(
         ));
     }
     demos.iter().try_for_each(check_ranges)?;
+    check_memory(demos, opts, reference.len(), false)?;
     let out = demos
         .iter()
         .map(|d| {
@@ -230,6 +235,53 @@ pub fn preprocess_onto(
         .collect::<Result<Vec<_>>>()?;
     check_preprocessed(demos, &out)?;
     Ok(out)
+}
+
+/// Refuse preprocessing `demos` onto a grid of `grid_states` states (and, `with_prior`,
+/// learning a prior on it) when it needs more memory than the budget allows
+/// ([`crate::memory`]), naming `steps` when it was given and the first demo otherwise.
+fn check_memory(
+    demos: &[Demonstration],
+    opts: &Preprocessing,
+    grid_states: usize,
+    with_prior: bool,
+) -> Result<()> {
+    let (k, d) = (demos.len(), demos[0].position_dim());
+    let dim = 2 * d;
+    let samples: usize = demos.iter().map(Demonstration::len).sum();
+    let steps = grid_states.saturating_sub(1);
+    let prior = if with_prior {
+        prior_bytes(steps, dim)
+    } else {
+        0
+    };
+    let bytes = trajectories_bytes(1, samples, dim)
+        .saturating_add(trajectories_bytes(k, grid_states, dim))
+        .saturating_add(prior);
+    let learned = if with_prior {
+        format!(", and a prior of {steps} steps of {dim}×{dim} blocks")
+    } else {
+        String::new()
+    };
+    match opts.steps {
+        Some(n) => require(
+            bytes,
+            "preprocessing",
+            Location::Field("steps".into()),
+            &format!(
+                "steps = {n} ({grid_states} states of dimension {dim} for {k} demos{learned})"
+            ),
+        ),
+        None => require(
+            bytes,
+            demos[0].source(),
+            Location::Whole,
+            &format!(
+                "{grid_states} states (the grid of the first demo's samples) × {d} coordinates \
+                 (state dimension {dim}) for {k} demos{learned}"
+            ),
+        ),
+    }
 }
 
 /// Refuse a demo whose time steps or values the preprocessing and the learners cannot
@@ -289,6 +341,17 @@ fn align_one(
     let (t0, span) = (reference.times()[0], reference.duration());
     let warp: Vec<f64> = if opts.align == Align::Dtw {
         let d = reference.position_dim();
+        let band = opts.band.map_or(String::new(), |b| format!(" (band {b})"));
+        require(
+            dtw_bytes(reference.len(), traj.len(), opts.band),
+            "demonstration",
+            Location::Whole,
+            &format!(
+                "DTW of {} reference samples against {} samples{band}",
+                reference.len(),
+                traj.len()
+            ),
+        )?;
         let w = dtw(
             reference.states().rows(0, d).clone_owned().as_slice(),
             traj.states().rows(0, d).clone_owned().as_slice(),

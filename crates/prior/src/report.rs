@@ -9,7 +9,9 @@ use clamp_api::{
 
 use crate::floor::apply_floor;
 use crate::magnitude::check_learned_together;
+use crate::memory::prior_bytes;
 use crate::moments::{Moments, MomentsFallback};
+use clamp_api::budget::require;
 use clamp_api::trajectory::check_names;
 
 /// Regularisation kinds, as written in reports.
@@ -163,7 +165,8 @@ pub fn finish(
 /// Check demos and weights: at least one demo, names as tables write them, the same
 /// names and grid for all, one weight in `[0, 1]` per state (the learners' fallbacks and
 /// a saved state's consistency rest on it), and states whose squares sum to what the
-/// learners can hold ([`crate::magnitude`]).
+/// learners can hold ([`crate::magnitude`]); the prior they will make must fit the
+/// memory budget ([`crate::memory`]).
 pub fn check_inputs(demos: &[Trajectory], weights: &[Vec<f64>]) -> Result<()> {
     let bad =
         |loc: Location, kind, msg: String| Err(Error::input("demonstrations", loc, kind, msg));
@@ -181,6 +184,13 @@ pub fn check_inputs(demos: &[Trajectory], weights: &[Vec<f64>]) -> Result<()> {
             "a demonstration needs at least 2 states to learn a transition".into(),
         );
     }
+    let (steps, dim) = (first.len() - 1, first.state_dim());
+    require(
+        prior_bytes(steps, dim),
+        "demonstrations",
+        Location::Whole,
+        &format!("a prior of {steps} steps of state dimension {dim} ({dim}×{dim} blocks Φ and Q per step)"),
+    )?;
     if weights.len() != demos.len() {
         return bad(
             Location::Field("weights".into()),
