@@ -38,8 +38,8 @@ enum Command {
     Merge(merge::Args),
     /// List every registered plugin by kind, with its summary and parameters.
     Plugins(plugins::Args),
-    /// Read any clamp file (demonstration, trajectory, scene, prior) and summarise it,
-    /// or report the first error in it.
+    /// Read any file clamp reads or writes and summarise it (its kind told from the
+    /// content), or report the first error in it.
     Inspect(inspect::Args),
     /// Forward kinematics of a joint-space CSV: end-effector (and link) positions.
     Fk(fk::Args),

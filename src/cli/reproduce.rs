@@ -22,7 +22,8 @@ use clamp::solvers::refine::RefineParams;
 use serde_json::json;
 
 /// Format and version of the report file.
-const REPORT_FORMAT: &str = "clamp-reproduce-report";
+/// The `format` of the report JSON that `--report` writes.
+pub(crate) const REPORT_FORMAT: &str = "clamp-reproduce-report";
 const REPORT_VERSION: u32 = 1;
 
 /// The files `clamp reproduce` reads (prior, scene, events) and writes (trajectory,

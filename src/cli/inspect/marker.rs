@@ -13,7 +13,7 @@ use super::fields::Field;
 use super::numbers::count;
 
 /// The `format` of the marker.
-pub(super) const FORMAT: &str = "clamp-run-outputs";
+pub(super) use clamp::experiment::MARKER_FORMAT as FORMAT;
 
 /// How many of `files` there are of each extension: `4 .csv, 2 .json`.
 fn by_extension(files: &[&str]) -> String {

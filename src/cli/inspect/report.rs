@@ -10,7 +10,7 @@ use super::fields::Field;
 use super::numbers::{count, num};
 
 /// The `format` of a report (`clamp reproduce` writes it; version 1).
-pub(super) const FORMAT: &str = "clamp-reproduce-report";
+pub(super) use super::super::reproduce::REPORT_FORMAT as FORMAT;
 
 /// The verdict line: valid or not, converged or not, and the solve.
 fn verdict(r: &Field<'_>) -> Result<String> {

@@ -71,10 +71,6 @@ impl ArmArgs {
     }
 }
 
-fn bad(flag: &str, msg: String) -> Error {
-    Error::input(flag, Location::Whole, InputKind::InvalidValue, msg)
-}
-
 /// The endpoint given by a position flag (`--start`) or a configuration flag
 /// (`--start-q`): exactly one is needed.
 fn endpoint(
