@@ -393,3 +393,49 @@ fn synth_refuses_demo_counts_that_run_would_refuse() {
         "{err}"
     );
 }
+
+#[test]
+fn shards_without_out_get_a_folder_each_and_an_empty_name_none() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write(
+        dir.path(),
+        "exp.toml",
+        &SMALL.replace("[[variant]]\nname = \"plain\"\nweight = \"uniform\"\n", ""),
+    );
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_clamp"))
+            .args(args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap()
+    };
+    for k in ["1/2", "2/2"] {
+        let o = run(&["run", &exp, "--shard", k]);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    for d in ["small-shard-1-of-2", "small-shard-2-of-2"] {
+        assert!(dir
+            .path()
+            .join("runs")
+            .join(d)
+            .join("metrics.json")
+            .is_file());
+    }
+    let unnamed = write(
+        dir.path(),
+        "unnamed.toml",
+        &SMALL.replace("name = \"small\"", "name = \"\""),
+    );
+    let o = run(&["run", &unnamed]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("field `name`") && err.contains("--out"),
+        "{err}"
+    );
+}

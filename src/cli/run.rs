@@ -16,7 +16,9 @@ pub struct Args {
     /// The experiment file; without one, the built-in reaching experiment
     /// (`examples/reaching.toml`).
     experiment: Option<PathBuf>,
-    /// Output folder; default `runs/<experiment name>`.
+    /// Output folder: new, empty, or one an earlier run wrote (its outputs are replaced);
+    /// default `runs/<experiment name>`, or `runs/<experiment name>-shard-K-of-N` with
+    /// `--shard`, so that the shards of one split never share a folder.
     #[arg(long, short)]
     out: Option<PathBuf>,
     /// Run only every N-th case, starting with the K-th (`K/N`), e.g. one Slurm array
@@ -53,9 +55,13 @@ fn used(registry: &Registry, c: &Choices) -> String {
     )
 }
 
-/// `runs/<name>`: the output folder of an experiment run without `--out`.
-fn default_out(exp: &Experiment) -> Result<PathBuf> {
-    let name = slug(&exp.name);
+/// `runs/<name>` (`runs/<name>-shard-K-of-N` for a shard): the output folder of an
+/// experiment run without `--out`.
+fn default_out(exp: &Experiment, shard: Option<Shard>) -> Result<PathBuf> {
+    let mut name = slug(&exp.name);
+    if let (false, Some(s)) = (name.is_empty(), shard) {
+        name = format!("{name}-shard-{}-of-{}", s.index, s.count);
+    }
     if name.is_empty() || name.len() > NAME_MAX {
         return Err(Error::input(
             exp.origin.clone(),
@@ -86,7 +92,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
     };
     let out = match args.out {
         Some(o) => o,
-        None => default_out(&exp)?,
+        None => default_out(&exp, shard)?,
     };
     eprintln!(
         "clamp run: {} — {} variants × {} cases → {}",
