@@ -15,7 +15,7 @@ use clamp_api::{
 use serde::{Deserialize, Serialize};
 
 use crate::factors::{gp_prior_factor, mapped_prior_factors, JointLimitFactor};
-use crate::problem::finish;
+use crate::problem::{finish, require_prior_problem};
 use crate::sigma::sigma_problem;
 
 /// Settings of [`assemble_arm`]; defaults in the field docs.
@@ -145,6 +145,7 @@ pub fn assemble_arm(
             ),
         ));
     }
+    require_prior_problem(prior, 2 * n)?;
     let times = prior.times();
     let mut factors = mapped_prior_factors(prior, &map)?;
     let qc = vec![params.qc; n];

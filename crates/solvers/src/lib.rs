@@ -47,6 +47,7 @@ pub mod gauss_newton;
 pub mod initial;
 mod lagrangian;
 pub mod linearize;
+pub mod memory;
 pub mod normal;
 mod one_sided;
 pub mod problem;

@@ -15,6 +15,7 @@ use faer::{Conj, MatMut, Par, Side};
 
 use crate::banded::BlockTridiagonal;
 use crate::linearize::Linearization;
+use crate::memory::require_graph;
 
 /// One block `(key a, key b)` of a factor with `a ≤ b` in state order: column `c` of the
 /// block starts at value slot `col_ptr[first_col + c] + offset`.
@@ -95,7 +96,9 @@ fn block_columns(graph: &FactorGraph, mask: &[bool]) -> Vec<Vec<usize>> {
 
 impl NormalEquations {
     /// The pattern and symbolic analysis for the factors of `graph` selected by `mask`.
+    /// A graph above the memory budget ([`crate::memory`]) is refused first.
     pub fn new(graph: &FactorGraph, mask: Vec<bool>) -> Result<Self> {
+        require_graph(graph)?;
         let d = graph.state_dim;
         let n = d * graph.num_states;
         let cols = block_columns(graph, &mask);

@@ -10,6 +10,7 @@ use clamp_api::{
 
 pub use crate::arm::{assemble_arm, ArmParams, Joints};
 use crate::factors::prior_factors;
+use crate::memory::require_problem;
 use crate::sigma::sigma_problem;
 
 /// The MAP problem of reproducing `prior` under `events` in a scene with signed distance
@@ -33,6 +34,7 @@ pub fn assemble(
             ),
         ));
     }
+    require_prior_problem(prior, prior.state_dim())?;
     let ctx = EventContext {
         times: prior.times(),
         names: prior.names(),
@@ -45,6 +47,25 @@ pub fn assemble(
         factors.extend(e.factors(&ctx)?);
     }
     finish(factors, prior.steps() + 1, prior.state_dim())
+}
+
+/// Refuse the problem of `prior` over states of dimension `dim` (the prior's, or an
+/// arm's joint states) before its factors are made, when it is above the memory budget
+/// ([`crate::memory`]): bad input naming the prior's steps.
+pub(crate) fn require_prior_problem(prior: &GaussMarkovPrior, dim: usize) -> Result<()> {
+    let states = prior.steps() + 1;
+    require_problem(
+        states,
+        dim,
+        0,
+        0,
+        "prior",
+        Location::Field("transitions".into()),
+        &format!(
+            "a MAP problem of {states} states (the prior's {} steps) of dimension {dim}",
+            prior.steps()
+        ),
+    )
 }
 
 /// The graph of `factors` over `num_states` states of dimension `d`, once every factor

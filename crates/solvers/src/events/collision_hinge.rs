@@ -5,10 +5,12 @@
 //! radius is the body's (the task-space point body has radius 0 unless told otherwise).
 
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
-use clamp_api::{ClearanceChecks, EventContext, Factor, InputKind, Likelihood, Result};
+use clamp_api::{ClearanceChecks, EventContext, Factor, InputKind, Likelihood, Location, Result};
 
 use super::common::{check_scaled, param_error, sigma};
 use crate::factors::HingeFactor;
+use crate::memory::problem_bytes;
+use clamp_api::budget::require;
 
 const PARAMS: &[ParamSpec] = &[
     ParamSpec::new(
@@ -88,6 +90,36 @@ impl CollisionHingeEvent {
     }
 }
 
+impl CollisionHingeEvent {
+    /// Refuse checks whose factors (a row per sphere at every state and every check
+    /// between states, four curve weights per check) need more memory than the budget
+    /// allows ([`crate::memory`]), naming `checks_between`.
+    fn check_memory(&self, ctx: &EventContext<'_>) -> Result<()> {
+        let (n, spheres) = (ctx.times.len() as u128, ctx.body.sphere_count() as u128);
+        let checks = (n.saturating_sub(1)).saturating_mul(self.checks_between as u128);
+        let rows = n
+            .saturating_add(checks)
+            .saturating_mul(spheres)
+            .saturating_add(checks.saturating_mul(2));
+        let what = format!(
+            "checks_between = {} ({checks} checks of {spheres} spheres over {} intervals)",
+            self.checks_between,
+            n.saturating_sub(1)
+        );
+        let bytes = problem_bytes(0, ctx.state_dim, rows, 2);
+        // The budget's message, at the parameter's field of the event's origin.
+        require(bytes, self.params.origin(), Location::Whole, &what).map_err(|e| {
+            let message = e.as_input().map_or(e.to_string(), |i| i.message.clone());
+            param_error(
+                &self.params,
+                "checks_between",
+                InputKind::InvalidSize,
+                message,
+            )
+        })
+    }
+}
+
 impl ClearanceChecks for CollisionHingeEvent {
     fn margin(&self) -> f64 {
         self.epsilon
@@ -147,6 +179,7 @@ impl Likelihood for CollisionHingeEvent {
     fn factors(&self, ctx: &EventContext<'_>) -> Result<Vec<Box<dyn Factor>>> {
         self.check_body(ctx)?;
         let n = ctx.times.len();
+        self.check_memory(ctx)?;
         let mut out: Vec<Box<dyn Factor>> = Vec::with_capacity(2 * n);
         for i in 0..n {
             out.push(Box::new(HingeFactor::at_state(
