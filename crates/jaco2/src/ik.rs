@@ -137,17 +137,9 @@ impl<'r> Ik<'r> {
     /// beyond the arm's reach, or one no attempt reaches, is an [`Error::Input`] naming the
     /// target.
     pub fn solve(&mut self, target: &IkTarget, seed: &[f64]) -> Result<IkSolution> {
-        let n = self.robot.dof();
         let p = target.position();
         let bad = |kind, msg: String| Error::input("IK target", Location::Whole, kind, msg);
-        if seed.len() != n || seed.iter().any(|s| !s.is_finite()) {
-            return Err(Error::input(
-                "IK seed",
-                Location::Whole,
-                InputKind::DimensionMismatch,
-                format!("{} values, expected {n} finite joint positions", seed.len()),
-            ));
-        }
+        self.robot.check_joints(seed, "IK seed")?;
         if p.iter().any(|v| !v.is_finite()) {
             return Err(bad(
                 InputKind::NonFinite,

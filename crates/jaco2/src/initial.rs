@@ -201,19 +201,7 @@ pub fn straight_joint_path(
 }
 
 fn check_configuration(robot: &Robot, q: &[f64]) -> Result<()> {
-    if q.len() != robot.dof() || q.iter().any(|v| !v.is_finite()) {
-        return Err(Error::input(
-            "configuration",
-            Location::Whole,
-            InputKind::DimensionMismatch,
-            format!(
-                "{} values, expected {} finite joint positions",
-                q.len(),
-                robot.dof()
-            ),
-        ));
-    }
-    Ok(())
+    robot.check_joints(q, "configuration")
 }
 
 #[cfg(test)]

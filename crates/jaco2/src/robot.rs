@@ -1,6 +1,7 @@
 //! [`Robot`]: a serial chain of moving joints between a base link and a tip link, and
 //! its [`Joint`]s.
 
+use clamp_api::{Error, InputKind, Location, Result};
 use nalgebra::{IsometryMatrix3, Unit, Vector3};
 
 /// A pose (rotation matrix and translation): the frame type of the kinematics.
@@ -81,6 +82,30 @@ pub struct Robot {
 }
 
 impl Robot {
+    /// Check that `q` is a configuration of this robot: one finite value per joint.
+    /// Errors name `origin`; a wrong count is a dimension mismatch, a NaN or infinite
+    /// value is named as not finite with its joint (`q3`).
+    pub fn check_joints(&self, q: &[f64], origin: &str) -> Result<()> {
+        let n = self.dof();
+        if q.len() != n {
+            return Err(Error::input(
+                origin,
+                Location::Whole,
+                InputKind::DimensionMismatch,
+                format!("found {} values, expected {n} joint positions", q.len()),
+            ));
+        }
+        if let Some((j, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(Error::input(
+                origin,
+                Location::Field(format!("q{}", j + 1)),
+                InputKind::NonFinite,
+                format!("found {v}, expected a finite joint position"),
+            ));
+        }
+        Ok(())
+    }
+
     /// The robot's name in the URDF.
     pub fn name(&self) -> &str {
         &self.name

@@ -136,3 +136,30 @@ fn bad_seeds_and_options_are_refused() {
     let e = Ik::new(&arm, bad).unwrap_err();
     assert!(e.to_string().contains("tolerance"), "{e}");
 }
+
+/// `ik --initial nan,...` said "found 7 values, expected 7": a NaN seed or configuration
+/// is named as not finite, with its joint; a wrong count is a dimension mismatch.
+#[test]
+fn a_nan_seed_or_configuration_is_named_as_not_finite() {
+    let arm = jaco2();
+    let mut ik = Ik::new(&arm, IkOptions::default()).unwrap();
+    let mut seed = JACO2_HOME.to_vec();
+    seed[2] = f64::NAN;
+    let target = IkTarget::Position(tip(&JACO2_HOME).translation.vector);
+    let e = ik.solve(&target, &seed).unwrap_err();
+    assert_eq!(e.input_kind(), Some(InputKind::NonFinite), "{e}");
+    let s = e.to_string();
+    assert!(
+        s.starts_with("IK seed: field `q3`") && s.contains("NaN"),
+        "{s}"
+    );
+    let e = ik.solve(&target, &seed[..6]).unwrap_err();
+    assert_eq!(e.input_kind(), Some(InputKind::DimensionMismatch), "{e}");
+    assert!(e.to_string().contains("found 6 values, expected 7"), "{e}");
+    let times = [0.0, 0.5, 1.0];
+    let e = clamp_jaco2::straight_joint_path(&arm, &seed, &JACO2_HOME, &times).unwrap_err();
+    assert!(
+        e.to_string().starts_with("configuration: field `q3`"),
+        "{e}"
+    );
+}
