@@ -44,7 +44,7 @@ fn inside(text: &str, marker: &Path, field: &str) -> Result<PathBuf> {
     let p = PathBuf::from(text);
     let plain = !text.is_empty()
         && !text.contains('\\')
-        && text.split('/').all(|c| !c.is_empty())
+        && text.split('/').all(|c| !["", ".", ".."].contains(&c))
         && p.components().all(|c| matches!(c, Component::Normal(_)));
     if plain {
         Ok(p)
@@ -244,5 +244,74 @@ impl Folder {
             let _ = std::fs::remove_dir(self.root.join(d));
         }
         write_atomic(&layout.marker, marker_text(&files, &folders).as_bytes())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_marker_lists_only_paths_inside_the_folder() {
+        let m = Path::new("out/.clamp-run.json");
+        for good in ["a.csv", "weighted/prior.json", "plots/x.svg"] {
+            assert_eq!(inside(good, m, "files[0]").unwrap(), PathBuf::from(good));
+        }
+        for bad in [
+            "",
+            "../a",
+            "/etc/passwd",
+            "a//b",
+            "a/./b",
+            "a/",
+            "a\\..\\b",
+            ".",
+        ] {
+            assert!(inside(bad, m, "files[0]").is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn a_marker_reads_back_what_it_lists() {
+        let dir = tempfile::tempdir().unwrap();
+        let marker = dir.path().join(MARKER);
+        let files = vec![PathBuf::from("config.toml"), PathBuf::from("w/a.csv")];
+        let folders = vec![PathBuf::from("w")];
+        std::fs::write(&marker, marker_text(&files, &folders)).unwrap();
+        assert_eq!(read_marker(&marker).unwrap(), (files, folders));
+        std::fs::write(
+            &marker,
+            r#"{"format": "clamp-run-outputs", "version": 1, "files": [], "folders": [], "x": 1}"#,
+        )
+        .unwrap();
+        let e = read_marker(&marker).unwrap_err().to_string();
+        assert!(e.contains("`x`") && e.contains("unknown field"), "{e}");
+    }
+
+    #[test]
+    fn a_folder_is_claimed_when_new_empty_or_marked() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        assert!(Folder::claim(&out).unwrap().previous.is_empty());
+        std::fs::create_dir(&out).unwrap();
+        assert!(Folder::claim(&out).unwrap().previous.is_empty());
+        std::fs::write(out.join("mine.txt"), "x").unwrap();
+        let e = Folder::claim(&out).unwrap_err();
+        assert!(
+            e.is_bad_input() && e.to_string().contains("mine.txt"),
+            "{e}"
+        );
+        std::fs::write(
+            out.join(MARKER),
+            marker_text(&[PathBuf::from("a.csv")], &[]),
+        )
+        .unwrap();
+        assert_eq!(
+            Folder::claim(&out).unwrap().previous,
+            [PathBuf::from("a.csv")]
+        );
+        let file = dir.path().join("file");
+        std::fs::write(&file, "x").unwrap();
+        assert!(Folder::claim(&file).unwrap_err().is_bad_input());
     }
 }

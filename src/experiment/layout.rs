@@ -434,3 +434,81 @@ fn blame(exp: &Experiment, owner: Owner, msg: String) -> Error {
         msg,
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const EXP: &str = r#"
+name = "layout"
+[data]
+scenario = "reaching"
+demos = 2
+[[case]]
+name = "a b"
+[[case]]
+name = "c"
+[[variant]]
+name = "w"
+[[variant]]
+name = "arm"
+body = "jaco2"
+[[variant]]
+name = "inc"
+learner = "incremental"
+"#;
+
+    fn layout(text: &str, cases: &[usize]) -> Result<Layout> {
+        let registry = crate::registry().unwrap();
+        let exp = Experiment::parse(text, "exp.toml", Path::new("."), registry).unwrap();
+        let facts = Facts { demos: 2, rooms: 1 };
+        Layout::new(&exp, &facts, cases, Path::new("out"), registry)
+    }
+
+    #[test]
+    fn every_output_has_one_path() {
+        let l = layout(EXP, &[0, 1]).unwrap();
+        let files = l.files();
+        let mut unique = files.clone();
+        unique.sort();
+        unique.dedup();
+        assert_eq!(unique.len(), files.len());
+        for f in [
+            "out/w/a_b.csv",
+            "out/arm/c_ee.csv",
+            "out/inc/prior_after_02.json",
+        ] {
+            assert!(files.contains(&PathBuf::from(f)), "{f}: {files:?}");
+        }
+        for f in [
+            "out/plots/arm_arm_c.png",
+            "out/plots/incremental_inc.svg",
+            "out/.clamp-run.json",
+        ] {
+            assert!(files.contains(&PathBuf::from(f)), "{f}");
+        }
+        assert!(!files.iter().any(|f| f.ends_with("w/a_b_ee.csv")));
+        assert_eq!(l.folders().len(), 4);
+        // A shard's layout holds its cases only.
+        let one = layout(EXP, &[1]).unwrap();
+        assert_eq!(one.variants[0].cases.len(), 1);
+        assert_eq!(
+            one.variants[0].cases[0].trajectory,
+            PathBuf::from("out/w/c.csv")
+        );
+    }
+
+    #[test]
+    fn collisions_blame_the_later_name() {
+        let text = EXP.replace("name = \"c\"", "name = \"A_B\"");
+        let e = layout(&text, &[0, 1]).unwrap_err().to_string();
+        assert!(e.starts_with("exp.toml: field `case[2].name`"), "{e}");
+        assert!(e.contains("case[1] `a b`"), "{e}");
+        let text = EXP.replace("name = \"inc\"", "name = \"plots\"");
+        let e = layout(&text, &[]).unwrap_err().to_string();
+        assert!(
+            e.contains("`variant[3].name`") && e.contains("plots folder"),
+            "{e}"
+        );
+    }
+}
