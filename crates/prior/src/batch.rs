@@ -288,7 +288,7 @@ impl PriorLearner for BatchLearner {
             initial.add(demo.state(0), w[0]);
         }
         let scales = scale.variances();
-        let floor = self.params.floor.values(&scales);
+        let floor = self.params.floor.values(&scales)?;
         let mut report = Report::default();
         let (mean, cov) = initial_gaussian(&initial, &floor, self.params.min_weight, &mut report);
         let blocks = self.params.structure.blocks(first.position_dim());

@@ -153,7 +153,9 @@ fn band_limits(n: usize, m: usize, band: Option<usize>) -> (Vec<usize>, Vec<usiz
                 }
             };
             let lo = (0..n).map(|i| centre(i).saturating_sub(r)).collect();
-            let hi = (0..n).map(|i| (centre(i) + r).min(m - 1)).collect();
+            let hi = (0..n)
+                .map(|i| centre(i).saturating_add(r).min(m - 1))
+                .collect();
             (lo, hi)
         }
     }

@@ -9,6 +9,7 @@
 //! already `⪰ F` is not touched at all.
 
 use clamp_api::nalgebra::DMatrix;
+use clamp_api::{Error, InputKind, Location, Result};
 
 use crate::eigen::SymmetricEigen;
 
@@ -26,11 +27,27 @@ pub struct Floor {
 
 impl Floor {
     /// The floor of every coordinate, given the data scales².
-    pub fn values(&self, scales: &[f64]) -> Vec<f64> {
-        scales
+    ///
+    /// A floor that is not a finite number (`variance_floor` times a data variance near
+    /// the largest the learners accept) is bad input naming `variance_floor`.
+    pub fn values(&self, scales: &[f64]) -> Result<Vec<f64>> {
+        let values: Vec<f64> = scales
             .iter()
             .map(|s| self.relative * s + self.absolute)
-            .collect()
+            .collect();
+        match values.iter().position(|v| !v.is_finite()) {
+            None => Ok(values),
+            Some(j) => Err(Error::input(
+                "learner",
+                Location::Field("variance_floor".into()),
+                InputKind::InvalidValue,
+                format!(
+                    "variance_floor {:e} × the data variance {:e} of state coordinate {j} \
+                     (+ variance_floor_abs {:e}) overflows; expected a smaller floor",
+                    self.relative, scales[j], self.absolute
+                ),
+            )),
+        }
     }
 }
 

@@ -256,7 +256,7 @@ impl IncrementalLearner for Incremental {
             ));
         };
         let dim = 2 * post.names.len();
-        let floor = self.params.floor.values(&post.scale.variances());
+        let floor = self.params.floor.values(&post.scale.variances())?;
         let mut report = Report::default();
         let min_weight = self.params.min_weight;
         let (mean, cov) = initial_gaussian(&post.initial, &floor, min_weight, &mut report);

@@ -83,7 +83,8 @@ fn lower(m: &DMatrix<f64>) -> Result<DMatrix<f64>> {
 }
 
 /// `count` random trajectories of the prior (seeded), from its initial Gaussian, or from
-/// `start` when given.
+/// `start` when given. A `count` whose trajectories are above the memory budget is bad
+/// input, refused before sampling.
 pub fn sample(
     prior: &GaussMarkovPrior,
     count: usize,
@@ -93,6 +94,13 @@ pub fn sample(
     if let Some(s) = start {
         check_start(prior, s)?;
     }
+    let (d, n) = (prior.state_dim(), prior.steps() + 1);
+    clamp_api::budget::require(
+        crate::memory::trajectories_bytes(count, n, d),
+        "samples",
+        Location::Whole,
+        &format!("{count} samples of {n} states of dimension {d}"),
+    )?;
     let mut rng = StdRng::seed_from_u64(seed);
     let l0 = lower(prior.initial_cov())?;
     let lq = prior
@@ -100,8 +108,6 @@ pub fn sample(
         .iter()
         .map(|t| lower(&t.q))
         .collect::<Result<Vec<_>>>()?;
-    let d = prior.state_dim();
-    let n = prior.steps() + 1;
     let mut out = Vec::with_capacity(count);
     for _ in 0..count {
         let mut states = DMatrix::zeros(d, n);

@@ -173,3 +173,63 @@ fn learners_refuse_what_preprocessing_would_have() {
 /// A value whose 4 states per demo sum to between a quarter and a third of the learners'
 /// limit of sums of squares: three demos fit, a fourth does not.
 const THIRD_OF_THE_LIMIT: f64 = 3.5e147;
+
+/// Other gaps found on the way: a band radius of `usize::MAX` overflowed the band's
+/// limits; a variance floor whose product with the data variance overflows made every
+/// Q infinite ("the learner produced an invalid prior"); a single-state demo or a state
+/// of zero steps can never give a prior without transitions.
+#[test]
+fn other_gaps_are_closed() {
+    use clamp_api::nalgebra::DMatrix;
+    use clamp_api::Trajectory;
+    use clamp_prior::{BatchParams, Floor, IncrementalLearnerPlugin};
+    let a = parse("t,x\n0,0\n1,1\n2,2\n3,3\n", "a.csv");
+    let b = parse("t,x\n0,0\n1,1\n2,3\n3,4\n4,4\n", "b.csv");
+    let opts = Preprocessing {
+        align: Align::Dtw,
+        band: Some(usize::MAX),
+        ..Default::default()
+    };
+    assert!(preprocess(&[a.clone(), b], &opts).is_ok());
+
+    let times: Vec<f64> = (0..4).map(|i| i as f64).collect();
+    let big = Trajectory::new(
+        vec!["x".into()],
+        times.clone(),
+        DMatrix::from_fn(2, 4, |r, c| (r + c) as f64 * 1e100),
+    )
+    .unwrap();
+    let learner = BatchLearner::new(BatchParams {
+        floor: Floor {
+            relative: 1e150,
+            absolute: 0.0,
+        },
+        ..Default::default()
+    });
+    let e = learner.learn(&[big], &[vec![1.0; 4]]).unwrap_err();
+    assert!(e.is_bad_input(), "{e}");
+    assert!(e.to_string().contains("variance_floor"), "{e}");
+
+    let one = Trajectory::new(vec!["x".into()], vec![0.0], DMatrix::zeros(2, 1)).unwrap();
+    for learner in [
+        Box::new(BatchLearner::default()) as Box<dyn PriorLearner>,
+        Box::new(IncrementalLearnerPlugin::default()),
+    ] {
+        let e = learner
+            .learn(std::slice::from_ref(&one), &[vec![1.0]])
+            .unwrap_err();
+        assert!(e.to_string().contains("at least 2 states"), "{e}");
+    }
+    let plugin = IncrementalLearnerPlugin::default();
+    let mut l = plugin.incremental().unwrap();
+    let demos = preprocess(&[a], &Preprocessing::default()).unwrap();
+    l.assimilate(&demos[0], &[1.0; 4]).unwrap();
+    let mut s = l.state();
+    s["posterior"]["times"] = serde_json::json!([0.0]);
+    s["posterior"]["steps"] = serde_json::json!([]);
+    let e = plugin.resume(&s, "s.json").unwrap().err().unwrap();
+    assert!(
+        e.to_string().starts_with("s.json: field `posterior`"),
+        "{e}"
+    );
+}
