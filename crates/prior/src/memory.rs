@@ -11,19 +11,25 @@
 
 use clamp_api::budget::f64s;
 
-/// Bytes of a prior of `steps` transitions of state dimension `dim`.
+/// What one number of a prior costs from learning to its file: the matrix entry (8
+/// bytes), its JSON value and its pretty-printed text while the file is formatted, and
+/// the per-row vectors of both (measured: a 300-column demo's prior peaked at 7.7×, a
+/// million steps of a 3-D prior at 12× the bare matrices).
+const PRIOR_NUMBER_BYTES: u128 = 96;
+
+/// Bytes a prior of `steps` transitions of state dimension `dim` needs while it is
+/// learned and written ([`PRIOR_NUMBER_BYTES`] per number).
 pub fn prior_bytes(steps: usize, dim: usize) -> u128 {
     let (steps, dim) = (steps as u128, dim as u128);
     let per_step = dim
         .saturating_mul(dim)
         .saturating_mul(2)
         .saturating_add(dim + 1);
-    f64s(
-        steps
-            .saturating_add(1)
-            .saturating_mul(per_step)
-            .saturating_add(dim * dim),
-    )
+    steps
+        .saturating_add(1)
+        .saturating_mul(per_step)
+        .saturating_add(dim * dim)
+        .saturating_mul(PRIOR_NUMBER_BYTES)
 }
 
 /// Bytes of `count` trajectories of `states` states of dimension `dim`.
@@ -36,7 +42,9 @@ pub fn trajectories_bytes(count: usize, states: usize, dim: usize) -> u128 {
 }
 
 /// Bytes of an incremental posterior over `steps` steps with blocks of the given output
-/// sizes `p`, counting a uniform-weight copy of every block.
+/// sizes `p`, counting a uniform-weight copy of every block, at [`PRIOR_NUMBER_BYTES`]
+/// per number: the posterior is written as the learner state (`--state`, `clamp update`)
+/// as a prior is.
 pub fn posterior_bytes(steps: usize, blocks: &[usize]) -> u128 {
     let per_step: u128 = blocks
         .iter()
@@ -45,7 +53,9 @@ pub fn posterior_bytes(steps: usize, blocks: &[usize]) -> u128 {
             2 * (q * q + p * q + p * p)
         })
         .sum();
-    f64s((steps as u128).saturating_mul(per_step))
+    (steps as u128)
+        .saturating_mul(per_step)
+        .saturating_mul(PRIOR_NUMBER_BYTES)
 }
 
 /// Bytes of the DTW of `n` reference samples against `m` demo samples with band radius
@@ -66,11 +76,11 @@ mod tests {
 
     #[test]
     fn estimates_grow_with_the_sizes_and_saturate() {
-        assert_eq!(prior_bytes(1, 2), 8 * (2 * (2 * 4 + 3) + 4));
+        assert_eq!(prior_bytes(1, 2), 96 * (2 * (2 * 4 + 3) + 4));
         assert!(prior_bytes(1_000_000, 6) > 600_000_000);
         assert!(prior_bytes(325, 600) > 1 << 30);
         assert_eq!(prior_bytes(usize::MAX, usize::MAX), u128::MAX);
-        assert_eq!(posterior_bytes(1, &[2]), 8 * 2 * (9 + 6 + 4));
+        assert_eq!(posterior_bytes(1, &[2]), 96 * 2 * (9 + 6 + 4));
         assert_eq!(dtw_bytes(10, 20, Some(2)), 50 + 8 * 40);
         assert_eq!(dtw_bytes(10, 20, None), 200 + 8 * 40);
         assert_eq!(trajectories_bytes(2, 3, 4), 8 * 2 * 3 * 5);

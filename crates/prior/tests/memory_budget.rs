@@ -104,13 +104,13 @@ fn learners_refuse_a_prior_above_the_budget() {
     assert!(s.contains("prior of 39 steps"), "{s}");
 }
 
-/// The full structure's posterior (`L`, `P`, `V` of 201 × 201 per step, twice) is about
+/// The full structure's posterior (`L`, `P`, `V` of 81 × 81 per step, twice) is about
 /// three times its prior: the prior fits, the posterior does not.
 #[test]
 fn the_incremental_posterior_is_counted_too() {
     use clamp_prior::{IncrementalParams, Structure};
     budget::set_limit_bytes(LIMIT);
-    let (d, n) = (100, 40);
+    let (d, n) = (40, 40);
     let traj = Trajectory::new(
         (0..d).map(|k| format!("x{k}")).collect(),
         (0..n).map(|i| i as f64).collect(),
