@@ -291,3 +291,72 @@ fn sigterm_leaves_no_temporary_file() {
         }
     }
 }
+
+#[test]
+fn the_memory_budget_refuses_before_allocating() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // 300 columns × 400 rows (about 0.7 MB of CSV): a prior of 399 blocks of 600 × 600.
+    let mut s = String::from("t");
+    for k in 0..300 {
+        s.push_str(&format!(",c{k}"));
+    }
+    s.push('\n');
+    for r in 0..400 {
+        s.push_str(&format!("{}", r as f64 * 0.01));
+        for k in 0..300 {
+            s.push_str(&format!(",{}", ((r * 7 + k * 13) % 100) as f64 * 0.01));
+        }
+        s.push('\n');
+    }
+    let wide = write(d, "wide.csv", &s);
+    let demo = write(
+        d,
+        "d.csv",
+        "t,x,y,z\n0,0,0,0\n0.1,0.1,0,0\n0.2,0.2,0.1,0\n0.3,0.3,0.1,0.1\n",
+    );
+    let prior = d.join("p.json").display().to_string();
+    for args in [
+        vec!["learn", wide.as_str(), "-o", prior.as_str()],
+        vec![
+            "learn",
+            demo.as_str(),
+            "--steps",
+            "1000000",
+            "-o",
+            prior.as_str(),
+        ],
+    ] {
+        let out = clamp(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("--memory-gb") && err.contains("budget"),
+            "{err}"
+        );
+        assert!(!Path::new(&prior).exists());
+    }
+    // The budget is the user's to set: a tiny one refuses even a small prior.
+    let out = clamp(&[
+        "--memory-gb",
+        "0.001",
+        "learn",
+        &demo,
+        "--steps",
+        "20000",
+        "-o",
+        &prior,
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = clamp(&["learn", &demo, "--steps", "20000", "-o", &prior]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
