@@ -182,4 +182,12 @@ fn an_unreachable_row_names_its_line() {
     let o = clamp(&["ik", &input, "-o", &out, "--initial", "1,2,3"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--initial"));
+    // A NaN angle is named as such, not as a count ("found 7 values, expected 7").
+    let o = clamp(&["ik", &input, "-o", &out, "--initial", "0,0,nan,0,0,0,0"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("field `q3`") && err.contains("finite"),
+        "{err}"
+    );
 }
