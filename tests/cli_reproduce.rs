@@ -193,7 +193,10 @@ fn bad_input_exits_2_naming_the_flag_and_writes_nothing() {
         (&["--radius", "-0.1"], "--radius"),
         (&["--radius", "1e300"], "--radius"),
         (&["--start", "1e300,0,0"], "overflow"),
-        (&["--event", "via-point:t=0.5,position=0;1e200;0"], "overflow"),
+        (
+            &["--event", "via-point:t=0.5,position=0;1e200;0"],
+            "overflow",
+        ),
         (&["--coarse", "0"], "--coarse"),
         (&["--coarse", "fine"], "expected `off`, `auto` or a stride"),
     ];
