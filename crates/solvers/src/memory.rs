@@ -6,23 +6,28 @@
 //!
 //! Per state of dimension `D`, [`PER_STATE_SQUARES`] `D × D` blocks (the prior's factor,
 //! its Jacobians, the block-tridiagonal normal equations with their pattern, the
-//! factorisation and the SQP's quadratic programs) and [`PER_STATE_VECTORS`] vectors of
+//! factorisation, the SQP's quadratic programs) and [`PER_STATE_VECTORS`] vectors of
 //! `D`; per residual row of the events, its residual and a Jacobian row per key, held
-//! [`PER_ROW_COPIES`] times (the factor, the linearisation, a QP constraint). Measured
-//! on a 3-D prior of 10⁵ steps the two solvers took about half and three quarters of
-//! this estimate.
+//! [`PER_ROW_COPIES`] times (the factor, the linearisation), or [`QP_ROW_COPIES`] times
+//! for a row the SQP holds as a constraint (Clarabel's KKT system). Measured (peak RSS,
+//! 3 iterations, `D = 6` and `D = 20`): per state `gauss-newton` about `12 D² + 44 D`
+//! and `clarabel-sqp` `13 D² + 160 D` values; per collision check between states (one
+//! sphere, two keys, `D = 6`) 31 and 287 values.
 
 use clamp_api::budget::{f64s, require};
 use clamp_api::{FactorGraph, Location, Result};
 
 /// `D × D` blocks per state.
-pub const PER_STATE_SQUARES: u128 = 20;
+pub const PER_STATE_SQUARES: u128 = 16;
 
 /// `D`-vectors per state.
-pub const PER_STATE_VECTORS: u128 = 20;
+pub const PER_STATE_VECTORS: u128 = 200;
 
 /// Copies of every residual row and its Jacobian rows.
 pub const PER_ROW_COPIES: u128 = 3;
+
+/// Copies of a row the SQP holds as a constraint.
+pub const QP_ROW_COPIES: u128 = 25;
 
 /// Bytes of a problem of `states` states of dimension `dim` whose factors (besides the
 /// prior's) have `rows` residual rows in all, each reading `keys` states.
@@ -59,23 +64,40 @@ pub fn require_problem(
 }
 
 /// Refuse a factor graph above the budget (every factor counted with its own rows and
-/// keys), before a solver allocates for it.
-pub fn require_graph(graph: &FactorGraph) -> Result<()> {
+/// keys; factor `k` as QP constraints when `constraint(k)`), before a solver allocates
+/// for it.
+pub fn require_graph(graph: &FactorGraph, constraint: &dyn Fn(usize) -> bool) -> Result<()> {
     let d = graph.state_dim as u128;
     let rows: u128 = graph
         .factors
         .iter()
-        .map(|f| {
-            (f.dim() as u128).saturating_mul(PER_ROW_COPIES * (1 + f.keys().len() as u128 * d))
+        .enumerate()
+        .map(|(k, f)| {
+            let copies = if constraint(k) {
+                QP_ROW_COPIES
+            } else {
+                PER_ROW_COPIES
+            };
+            let per_row = copies.saturating_mul(1 + f.keys().len() as u128 * d);
+            (f.dim() as u128).saturating_mul(per_row)
         })
         .fold(0, u128::saturating_add);
     let bytes = problem_bytes(graph.num_states, graph.state_dim, 0, 0).saturating_add(f64s(rows));
+    let constraint_rows: usize = (0..graph.factors.len())
+        .filter(|&k| constraint(k))
+        .map(|k| graph.factors[k].dim())
+        .sum();
+    let held = if constraint_rows > 0 {
+        format!(", {constraint_rows} rows of them held as QP constraints")
+    } else {
+        String::new()
+    };
     require(
         bytes,
         "MAP problem",
         Location::Whole,
         &format!(
-            "a MAP problem of {} states of dimension {} with {} factors",
+            "a MAP problem of {} states of dimension {} with {} factors{held}",
             graph.num_states,
             graph.state_dim,
             graph.factors.len()
@@ -89,7 +111,7 @@ mod tests {
 
     #[test]
     fn estimates_grow_and_saturate() {
-        assert_eq!(problem_bytes(1, 1, 0, 0), 8 * 40);
+        assert_eq!(problem_bytes(1, 1, 0, 0), 8 * 216);
         assert_eq!(problem_bytes(0, 2, 10, 2), 8 * 10 * 3 * 5);
         assert_eq!(
             problem_bytes(usize::MAX, usize::MAX, u128::MAX, 2),

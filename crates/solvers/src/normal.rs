@@ -98,7 +98,7 @@ impl NormalEquations {
     /// The pattern and symbolic analysis for the factors of `graph` selected by `mask`.
     /// A graph above the memory budget ([`crate::memory`]) is refused first.
     pub fn new(graph: &FactorGraph, mask: Vec<bool>) -> Result<Self> {
-        require_graph(graph)?;
+        require_graph(graph, &|_| false)?;
         let d = graph.state_dim;
         let n = d * graph.num_states;
         let cols = block_columns(graph, &mask);

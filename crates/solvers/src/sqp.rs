@@ -23,6 +23,7 @@ use crate::check::check_initial;
 use crate::gauss_newton::GaussNewton;
 use crate::lagrangian::{is_positive_definite, LagrangianModel};
 use crate::linearize::Linearization;
+use crate::memory::require_graph;
 use crate::normal::NormalEquations;
 use crate::qp::{Objective, QpModel};
 use crate::qp_pattern::QpPattern;
@@ -415,6 +416,8 @@ impl MapSolver for ClarabelSqp {
             .collect();
         let has_clearance = roles.contains(&Role::Clearance);
         let mask: Vec<bool> = roles.iter().map(|r| *r == Role::Cost).collect();
+        // The constraint rows cost far more than cost rows (Clarabel's KKT system).
+        require_graph(graph, &|k| roles[k] != Role::Cost)?;
         let mut ne = NormalEquations::new(graph, mask.clone())?;
         let mut lin = Linearization::new(graph);
         let mut cons = Constraints::new(graph, roles, p.epsilon);

@@ -83,3 +83,26 @@ fn a_graph_above_the_budget_is_refused_by_the_solvers() {
         "{s}"
     );
 }
+
+/// The SQP holds collision checks as constraints, which cost far more memory
+/// (Clarabel's KKT system): a graph that Gauss-Newton may solve can be refused by it.
+#[test]
+fn the_sqp_counts_its_constraints() {
+    budget::set_limit_bytes(LIMIT);
+    let prior = constant_velocity(3, 20, &[0.0; 3], &[1.0, 0.0, 0.0], 1.0);
+    let events = vec![
+        event("start:position=0;0;0"),
+        event("goal:position=1;0;0"),
+        event("collision-hinge:checks_between=2000"),
+    ];
+    let graph = assemble(
+        &prior,
+        Arc::new(Scene::empty()),
+        Arc::new(PointBody::new(3, 0.0)),
+        &events,
+    )
+    .unwrap();
+    let x0 = conditional_mean(&graph).unwrap();
+    let s = refused(solver("clarabel-sqp").solve(&graph, &x0).err().unwrap());
+    assert!(s.starts_with("MAP problem"), "{s}");
+}

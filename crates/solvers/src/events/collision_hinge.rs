@@ -10,7 +10,7 @@ use clamp_api::{ClearanceChecks, EventContext, Factor, InputKind, Likelihood, Lo
 use super::common::{check_scaled, param_error, sigma};
 use crate::factors::HingeFactor;
 use crate::memory::problem_bytes;
-use clamp_api::budget::require;
+use clamp_api::budget::{f64s, require};
 
 const PARAMS: &[ParamSpec] = &[
     ParamSpec::new(
@@ -97,16 +97,14 @@ impl CollisionHingeEvent {
     fn check_memory(&self, ctx: &EventContext<'_>) -> Result<()> {
         let (n, spheres) = (ctx.times.len() as u128, ctx.body.sphere_count() as u128);
         let checks = (n.saturating_sub(1)).saturating_mul(self.checks_between as u128);
-        let rows = n
-            .saturating_add(checks)
-            .saturating_mul(spheres)
-            .saturating_add(checks.saturating_mul(2));
+        let rows = n.saturating_add(checks).saturating_mul(spheres);
         let what = format!(
             "checks_between = {} ({checks} checks of {spheres} spheres over {} intervals)",
             self.checks_between,
             n.saturating_sub(1)
         );
-        let bytes = problem_bytes(0, ctx.state_dim, rows, 2);
+        // Every row's residual and Jacobians, and four curve weights per check.
+        let bytes = problem_bytes(0, ctx.state_dim, rows, 2).saturating_add(f64s(4 * checks));
         // The budget's message, at the parameter's field of the event's origin.
         require(bytes, self.params.origin(), Location::Whole, &what).map_err(|e| {
             let message = e.as_input().map_or(e.to_string(), |i| i.message.clone());
