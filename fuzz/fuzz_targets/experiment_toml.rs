@@ -75,11 +75,7 @@ fuzz_target!(|data: &[u8]| {
         assert_eq!(a.via, b.via);
         assert_eq!(a.events.len(), b.events.len());
     }
-    // Known: `resolved` leaves `[outputs]` out, so `plots = false` is lost
-    // (fuzz/artifacts-found/experiment_toml/resolved-drops-outputs.toml).
-    if common::strict() {
-        assert_eq!(again.outputs, exp.outputs);
-    }
+    assert_eq!(again.outputs, exp.outputs);
     assert_eq!(
         again.variants.iter().map(|v| &v.name).collect::<Vec<_>>(),
         exp.variants.iter().map(|v| &v.name).collect::<Vec<_>>()

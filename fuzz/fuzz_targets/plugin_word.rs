@@ -205,11 +205,6 @@ fuzz_target!(|data: &[u8]| {
                 }
             }
             PluginKind::Likelihood => {
-                // Known: a huge `checks_between` panics with a capacity overflow when the
-                // graph is assembled (fuzz/artifacts-found/plugin_word/checks-between-*).
-                if !common::strict() && params.i64("checks_between").is_ok_and(|n| n > 1000) {
-                    continue;
-                }
                 if let Ok(e) = registry.likelihood(&spec) {
                     let solver = registry
                         .solver(

@@ -69,3 +69,13 @@ pub fn finite_json(v: &serde_json::Value, at: &str) {
 pub fn strict() -> bool {
     std::env::var_os("CLAMP_FUZZ_STRICT").is_some_and(|v| v != "0")
 }
+
+/// Whether a JSON value holds a number of magnitude above `limit`.
+pub fn any_beyond(v: &serde_json::Value, limit: f64) -> bool {
+    match v {
+        serde_json::Value::Number(n) => n.as_f64().is_some_and(|f| f.abs() > limit),
+        serde_json::Value::Array(a) => a.iter().any(|x| any_beyond(x, limit)),
+        serde_json::Value::Object(o) => o.values().any(|x| any_beyond(x, limit)),
+        _ => false,
+    }
+}
