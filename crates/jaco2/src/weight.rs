@@ -125,7 +125,7 @@ fn build(p: &Params) -> Result<Box<dyn WeightFunction>> {
 inventory::submit! {
     Plugin::new(
         "body-hinge",
-        "hinge weight on the smallest clearance of any JACO2 body sphere (joint-space demos q1..q7 only)",
+        "hinge weight on the smallest clearance of any JACO2 body sphere (joint-space states q1..q7)",
         PARAMS,
         Builder::Weight(build),
     )
