@@ -360,3 +360,58 @@ fn the_memory_budget_refuses_before_allocating() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn a_solution_clamp_could_not_read_back_is_not_written() {
+    // Found by the learn_reproduce fuzzer: a prior learned from one demo of huge steps
+    // whose solution reaches −7.6e155, which the trajectory reader refuses.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let demo = write(
+        d,
+        "demo.csv",
+        "t,x,dx\n-13.875,15.0,1000000.0\n999986.125,1000000.0,1000000.0\n\
+         1999986.125,1000000.0,1000000.0\n2999986.125,1000000.0,1000000.0\n\
+         3999986.125,1000000.0,2.2250738585072014e-308\n",
+    );
+    let prior = d.join("p.json").display().to_string();
+    let out = clamp(&[
+        "learn",
+        &demo,
+        "--learner",
+        "incremental:alpha=1e150,variance_floor=11.5",
+        "--align",
+        "dtw",
+        "--band",
+        "6",
+        "--velocity",
+        "given",
+        "--steps",
+        "9",
+        "-o",
+        &prior,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let traj = d.join("out.csv");
+    let out = clamp(&[
+        "reproduce",
+        "--prior",
+        &prior,
+        "--solver",
+        "gauss-newton:max_iterations=1",
+        "--coarse",
+        "off",
+        "--refine-passes",
+        "0",
+        "-o",
+        traj.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("beyond what clamp reads back"), "{err}");
+    assert!(!traj.exists());
+}

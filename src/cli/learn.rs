@@ -339,6 +339,18 @@ fn files(args: &Args, output: &Path) -> io::FilePlan {
     plan
 }
 
+/// Refuse to write a learner state that `clamp update` could not read back (numbers that
+/// overflowed while assimilating): the learner resumes it first, as `update` will.
+pub fn reads_back(learner: &dyn clamp::api::PriorLearner, state: &serde_json::Value) -> Result<()> {
+    match learner.resume(state, "the new learner state") {
+        Some(Err(e)) => Err(Error::Numerical(format!(
+            "the learner state after assimilating the demos would not read back ({e}); \
+             nothing written"
+        ))),
+        _ => Ok(()),
+    }
+}
+
 /// A learner state as its file holds it: one line of JSON.
 pub fn state_text(state: &serde_json::Value) -> String {
     let mut text = serde_json::to_string(state).expect("state serialises");
@@ -430,6 +442,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
                 inc.assimilate(t, w)?;
             }
             let mut state = inc.state();
+            reads_back(learner.as_ref(), &state)?;
             let pipeline = Pipeline {
                 preprocessing: opts,
                 weight: weight_spec.name.clone(),

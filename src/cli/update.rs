@@ -14,8 +14,8 @@ use clamp::api::registry::{PluginKind, PluginSpec};
 use clamp::api::{Error, InputKind, Location, Result};
 
 use super::learn::{
-    print_report, read_demos, read_scene, state_text, used_plugin, used_preprocessing, weigh,
-    Pipeline,
+    print_report, read_demos, read_scene, reads_back, state_text, used_plugin, used_preprocessing,
+    weigh, Pipeline,
 };
 
 /// The learner as the state records it: its name and its `params` section, as a spec
@@ -136,6 +136,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
     }
     let learned = inc.prior()?;
     let mut state = inc.state();
+    reads_back(learner.as_ref(), &state)?;
     state["pipeline"] = serde_json::to_value(&pipeline).expect("pipeline serialises");
     // Both or neither: a failed write of the prior must not advance the state.
     let mut outputs = io::Transaction::new();
