@@ -197,19 +197,22 @@ impl Incremental {
 impl IncrementalLearner for Incremental {
     fn assimilate(&mut self, demo: &Trajectory, weights: &[f64]) -> Result<()> {
         check_inputs(std::slice::from_ref(demo), &[weights.to_vec()])?;
-        if self.posterior.is_none() {
-            self.posterior = Some(self.new_posterior(demo)?);
+        // Every check before anything changes: a refused demo leaves the learner as it was.
+        match &self.posterior {
+            Some(post) => {
+                Self::check_grid(post, demo)?;
+                // The sums of squares so far plus this demo's must stay within range.
+                check_learned_together(
+                    std::slice::from_ref(demo),
+                    &|_| "demonstration".to_string(),
+                    "state (with the demos assimilated before)",
+                    &mut post.scale.sq.clone(),
+                )?;
+            }
+            None => self.posterior = Some(self.new_posterior(demo)?),
         }
         let structure = self.params.structure;
         let post = self.posterior.as_mut().expect("set above");
-        Self::check_grid(post, demo)?;
-        // The sums of squares so far plus this demo's must stay within range.
-        check_learned_together(
-            std::slice::from_ref(demo),
-            &|_| "demonstration".to_string(),
-            "state (with the demos assimilated before)",
-            &mut post.scale.sq.clone(),
-        )?;
         for i in 0..demo.len() {
             post.scale.add(demo.state(i));
         }
