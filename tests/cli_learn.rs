@@ -159,11 +159,56 @@ fn bad_input_exits_2_and_writes_nothing() {
     let good = demo(dir.path(), "good.csv", 0.0);
     let bad = write(dir.path(), "bad.csv", "t,x\n0,0\n0.1,1\n0.2,NaN\n0.3,3\n");
     let other = write(dir.path(), "other.csv", "t,q\n0,0\n0.1,1\n0.2,2\n0.3,3\n");
+    // Numbers the incremental learner's running sums overflow on (fuzz finding
+    // artifacts-found/learn_reproduce/state-null-after-learn).
+    let huge = write(
+        dir.path(),
+        "huge.csv",
+        "t,x,y,dx,dy\n-4.643398383407494e-226,15.0,-12.375,0.403921568627451,0.6470588235294118\n\
+         0.40784313725490196,-6.899140975684784e85,-571442051.5137254,3.625,0.43529411764705883\n\
+         0.8431372549019608,0.43529411764705883,0.43529411764705883,0.45098039215686275,13.875\n\
+         4.4681372549019605,0.43529411764705883,3.625,0.43529411764705883,0.5647058823529412\n",
+    );
+    let room = write(dir.path(), "room.toml", ROOM);
     let out = dir.path().join("p.json");
     let o_s = out.display().to_string();
     let state = dir.path().join("s.json").display().to_string();
+    let full =
+        "incremental:structure=full,alpha=0.3333333333333333,variance_floor=0.43529411764705883";
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["learn", &good, &bad, "-o", &o_s], "bad.csv:4"),
+        (
+            vec![
+                "learn",
+                &good,
+                "--weight",
+                "body-hinge",
+                "--scene",
+                &room,
+                "-o",
+                &o_s,
+            ],
+            "good.csv: field `states[0]`",
+        ),
+        (
+            vec![
+                "learn",
+                &huge,
+                "--learner",
+                full,
+                "--align",
+                "dtw",
+                "--band",
+                "7",
+                "--steps",
+                "12",
+                "-o",
+                &o_s,
+                "--state",
+                &state,
+            ],
+            "huge.csv: invalid value: assimilating it",
+        ),
         (vec!["learn", &good, &other, "-o", &o_s], "other.csv"),
         (
             vec!["learn", &good, "--learner", "batch:lambda=-1", "-o", &o_s],

@@ -17,7 +17,7 @@ use std::sync::Arc;
 
 use clamp::reproduction::{obstacle_clearances, solve_task, Checks};
 use clamp_api::io::{
-    format_prior, format_trajectory, parse_demonstration, parse_prior, parse_scene,
+    check_readable, format_prior, format_trajectory, parse_demonstration, parse_prior, parse_scene,
     parse_trajectory,
 };
 use clamp_api::registry::PluginSpec;
@@ -315,11 +315,10 @@ fn run(input: &Input) -> clamp_api::Result<()> {
             inc.assimilate(t, w)?;
         }
         let state = inc.state();
+        // Every state the learner reaches reads back (a demo that would break it is
+        // refused: artifacts-found/learn_reproduce/state-*).
         match clamp_prior::state::from_json(&state, "state.json") {
             Ok(resumed) => assert_eq!(clamp_prior::state::to_json(&resumed), state),
-            // Known: the state of some extreme demos is written with `null` (overflow) or
-            // is refused on reading (V not SPD): artifacts-found/learn_reproduce/state-*.
-            Err(_) if !common::strict() => {}
             Err(e) => panic!("the learner's state does not read back: {e}\n{state:#}"),
         }
         if let Ok(l) = inc.prior() {
@@ -436,9 +435,9 @@ fn run(input: &Input) -> clamp_api::Result<()> {
         done.solution.states.clone(),
     )
     .expect("a finite solution on the prior's grid is a trajectory");
-    // Known: a reproduction may return Ok with states beyond ±1e150, which clamp writes
-    // but refuses to read back (fuzz/artifacts-found/learn_reproduce/beyond-1e150-*).
-    if !common::strict() && done.solution.states.iter().any(|x| x.abs() > 1e150) {
+    // A solution beyond ±1e150 (from an unstable prior) is refused, as `clamp reproduce`
+    // refuses to write it (artifacts-found/learn_reproduce/beyond-1e150-*).
+    if check_readable(&traj).is_err() {
         return Ok(());
     }
     let text = format_trajectory(&traj);

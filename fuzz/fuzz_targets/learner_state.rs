@@ -45,11 +45,6 @@ fuzz_target!(|data: &[u8]| {
     );
     assert_eq!(again.count(), inc.count());
     check_prior(&inc);
-    // Known: a state with numbers beyond ±1e150 is accepted, and an update may overflow
-    // it to a state written with `null` (artifacts-found/learner_state/huge-p-*).
-    if !common::strict() && common::any_beyond(&value, 1e150) {
-        return;
-    }
     // `clamp update`: one more demo on the state's grid.
     let post = &value["posterior"];
     let (Some(names), Some(times)) = (post["names"].as_array(), post["times"].as_array()) else {
@@ -74,11 +69,17 @@ fuzz_target!(|data: &[u8]| {
     let Ok(demo) = Trajectory::new(names, times, states) else {
         return;
     };
-    if inc.assimilate(&demo, &vec![1.0; n]).is_ok() {
+    let before = to_json(&inc);
+    if inc.assimilate(&demo, &vec![1.0; n]).is_err() {
+        assert_eq!(to_json(&inc), before, "a refused demo changed the state");
+    } else {
         check_prior(&inc);
         let after = to_json(&inc);
-        from_json(&after, ORIGIN).unwrap_or_else(|e| {
-            panic!("the state after an update does not read back: {e}\n{after:#}")
-        });
+        // An update that would break the state is refused instead (artifacts-found/
+        // learner_state/): every state the learner reaches reads back.
+        match from_json(&after, ORIGIN) {
+            Ok(_) => {}
+            Err(e) => panic!("the state after an update does not read back: {e}\n{after:#}"),
+        }
     }
 });

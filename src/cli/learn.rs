@@ -19,8 +19,8 @@ use std::process::ExitCode;
 use clamp::api::io::{self, matrix, rows};
 use clamp::api::registry::{spec_word, PluginKind, PluginSpec};
 use clamp::api::{
-    Demonstration, Error, InputKind, LearnReport, Location, Result, Scene, Trajectory,
-    WeightFunction,
+    Demonstration, Error, IncrementalLearner, InputKind, LearnReport, Location, Result, Scene,
+    Trajectory, WeightFunction,
 };
 use clamp::prior::{Align, Preprocessing, VelocitySource};
 use serde::{Deserialize, Serialize};
@@ -133,21 +133,41 @@ pub fn read_scene(path: Option<&Path>) -> Result<Scene> {
     }
 }
 
-/// Weights of every state of every preprocessed demo.
+/// Weights of every state of every preprocessed demo (`trajectories`, one per demo of
+/// `demos`, whose files a refused weight names).
 pub fn weigh(
     weight: &dyn WeightFunction,
-    demos: &[Trajectory],
+    demos: &[Demonstration],
+    trajectories: &[Trajectory],
     scene: &Scene,
 ) -> Result<Vec<Vec<f64>>> {
-    demos
+    trajectories
         .iter()
-        .map(|t| {
-            Ok(clamp::weights::weigh_trajectory(weight, t, scene)?
-                .iter()
-                .map(|w| w.weight)
-                .collect())
+        .zip(demos)
+        .map(|(t, demo)| {
+            let body = clamp::api::PointBody::new(t.position_dim(), 0.0);
+            Ok(
+                clamp::weights::weigh_trajectory_from(weight, t, demo.source(), scene, &body)?
+                    .iter()
+                    .map(|w| w.weight)
+                    .collect(),
+            )
         })
         .collect()
+}
+
+/// Assimilate every preprocessed demo into `inc`; a refused one is named by its file.
+pub fn assimilate(
+    inc: &mut dyn IncrementalLearner,
+    demos: &[Demonstration],
+    trajectories: &[Trajectory],
+    weights: &[Vec<f64>],
+) -> Result<()> {
+    for ((t, w), demo) in trajectories.iter().zip(weights).zip(demos) {
+        inc.assimilate(t, w)
+            .map_err(|e| e.with_origin(demo.source()))?;
+    }
+    Ok(())
 }
 
 /// The default learner.
@@ -426,7 +446,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
             opts.steps.is_none().then_some("the first demo's samples"),
         ),
     );
-    let weights = weigh(weight.as_ref(), &trajectories, &scene)?;
+    let weights = weigh(weight.as_ref(), &demos, &trajectories, &scene)?;
     let (learned, state) = match &args.state {
         None => (learner.learn(&trajectories, &weights)?, None),
         Some(_) => {
@@ -438,9 +458,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
                     format!("learner `{}` is not incremental and has no state; use --learner incremental", learner_spec.name),
                 ));
             };
-            for (t, w) in trajectories.iter().zip(&weights) {
-                inc.assimilate(t, w)?;
-            }
+            assimilate(inc.as_mut(), &demos, &trajectories, &weights)?;
             let mut state = inc.state();
             reads_back(learner.as_ref(), &state)?;
             let pipeline = Pipeline {

@@ -55,16 +55,7 @@ pub fn write_outputs(
 ) -> Result<()> {
     let mut outputs = io::Transaction::new();
     for (path, t) in trajectories {
-        if let Some(v) = t
-            .states()
-            .iter()
-            .find(|v| clamp::api::linalg::out_of_range(**v).is_some())
-        {
-            return Err(Error::Numerical(format!(
-                "the solution reaches {v:e}, beyond what clamp reads back (±{:e}); nothing written",
-                clamp::api::linalg::MAX_MAGNITUDE
-            )));
-        }
+        io::check_readable(t)?;
         outputs.stage(path, io::format_trajectory(t).as_bytes())?;
     }
     if let Some(path) = &args.report {

@@ -14,8 +14,8 @@ use clamp::api::registry::{PluginKind, PluginSpec};
 use clamp::api::{Error, InputKind, Location, Result};
 
 use super::learn::{
-    print_report, read_demos, read_scene, reads_back, state_text, used_plugin, used_preprocessing,
-    weigh, Pipeline,
+    assimilate, print_report, read_demos, read_scene, reads_back, state_text, used_plugin,
+    used_preprocessing, weigh, Pipeline,
 };
 
 /// The learner as the state records it: its name and its `params` section, as a spec
@@ -130,10 +130,8 @@ pub fn run(args: Args) -> Result<ExitCode> {
             Some("the state's grid"),
         ),
     );
-    let weights = weigh(weight.as_ref(), &trajectories, &scene)?;
-    for (t, w) in trajectories.iter().zip(&weights) {
-        inc.assimilate(t, w)?;
-    }
+    let weights = weigh(weight.as_ref(), &demos, &trajectories, &scene)?;
+    assimilate(inc.as_mut(), &demos, &trajectories, &weights)?;
     let learned = inc.prior()?;
     let mut state = inc.state();
     reads_back(learner.as_ref(), &state)?;

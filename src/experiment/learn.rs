@@ -66,12 +66,16 @@ pub(super) fn learn(
             let empty = Scene::empty();
             let scene = demo.scene().map_or(&empty, |s| s.as_ref());
             let body = PointBody::new(t.position_dim(), 0.0);
-            Ok(
-                crate::weights::weigh_trajectory_with(weight.as_ref(), t, scene, &body)?
-                    .into_iter()
-                    .map(|w| w.weight)
-                    .collect(),
-            )
+            Ok(crate::weights::weigh_trajectory_from(
+                weight.as_ref(),
+                t,
+                demo.source(),
+                scene,
+                &body,
+            )?
+            .into_iter()
+            .map(|w| w.weight)
+            .collect())
         })
         .collect::<Result<Vec<Vec<f64>>>>()?;
     let learner = registry.learner(&c.learner)?;
@@ -79,8 +83,9 @@ pub(super) fn learn(
         Some(mut inc) => {
             let mut priors = Vec::new();
             let mut report = LearnReport::default();
-            for (t, w) in trajectories.iter().zip(&weights) {
-                inc.assimilate(t, w)?;
+            for ((t, w), demo) in trajectories.iter().zip(&weights).zip(&data.demos) {
+                inc.assimilate(t, w)
+                    .map_err(|e| e.with_origin(demo.source()))?;
                 let l = inc.prior()?;
                 priors.push(l.prior);
                 report = l.report;

@@ -24,6 +24,14 @@ pub fn out_of_range(v: f64) -> Option<(InputKind, String)> {
     }
 }
 
+/// Smallest positive number whose square is a normal number, `√f64::MIN_POSITIVE`: the
+/// least standard deviation, width or time step clamp divides by its square.
+pub const MIN_SQUARABLE: f64 = 1.4916681462400413e-154;
+
+/// Largest number whose square is finite, `√f64::MAX`: the most a standard deviation,
+/// length or time span may be before its square overflows.
+pub const MAX_SQUARABLE: f64 = 1.3407807929942596e154;
+
 /// Relative tolerance on asymmetry: `|A − Aᵀ| ≤ tol · max(1, max|A|)`.
 pub const SYMMETRY_TOLERANCE: f64 = 1e-9;
 
@@ -144,5 +152,17 @@ mod tests {
         assert!(check_spd(&DMatrix::identity(2, 2), 2, "p", "q").is_ok());
         let e = check_spd(&DMatrix::identity(3, 3), 2, "p", "q").unwrap_err();
         assert_eq!(e.input_kind(), Some(InputKind::WrongShape));
+    }
+
+    #[test]
+    fn squarable_range_is_tight() {
+        let square = |v: f64| std::hint::black_box(v) * v;
+        assert!(square(MIN_SQUARABLE) >= f64::MIN_POSITIVE);
+        assert!(square(f64::MIN_POSITIVE.sqrt()) >= f64::MIN_POSITIVE);
+        let below = f64::from_bits(MIN_SQUARABLE.to_bits() - 1);
+        assert!(square(below) < f64::MIN_POSITIVE);
+        assert!(square(MAX_SQUARABLE).is_finite());
+        let above = f64::from_bits(MAX_SQUARABLE.to_bits() + 1);
+        assert!(square(above).is_infinite());
     }
 }

@@ -26,10 +26,10 @@ pub struct BodyHinge {
 }
 
 /// Smallest width σ (m) whose square is a normal number: `√f64::MIN_POSITIVE`.
-const MIN_SIGMA: f64 = 1.4916681462400413e-154;
+const MIN_SIGMA: f64 = clamp_api::linalg::MIN_SQUARABLE;
 
 /// Largest safety distance or width (m) whose square is finite: `√f64::MAX`.
-const MAX_LENGTH: f64 = 1.3407807929942596e154;
+const MAX_LENGTH: f64 = clamp_api::linalg::MAX_SQUARABLE;
 
 /// Why `value` is not a length of at least `min` (`0`, or [`MIN_SIGMA`] for a width)
 /// whose square is finite.

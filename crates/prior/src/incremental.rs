@@ -35,6 +35,7 @@ use crate::report::{
     Report,
 };
 use crate::scale::CoordinateScale;
+use crate::state_check::check_assimilated;
 use crate::structure::Structure;
 use clamp_api::budget::require;
 
@@ -197,8 +198,10 @@ impl Incremental {
 impl IncrementalLearner for Incremental {
     fn assimilate(&mut self, demo: &Trajectory, weights: &[f64]) -> Result<()> {
         check_inputs(std::slice::from_ref(demo), &[weights.to_vec()])?;
-        // Every check before anything changes: a refused demo leaves the learner as it was.
-        match &self.posterior {
+        // The demo goes into a copy, which must pass the checks a state file gets on
+        // reading: a refused demo leaves the learner as it was, and every state the
+        // learner holds (and writes) reads back.
+        let mut post = match &self.posterior {
             Some(post) => {
                 Self::check_grid(post, demo)?;
                 // The sums of squares so far plus this demo's must stay within range.
@@ -208,40 +211,18 @@ impl IncrementalLearner for Incremental {
                     "state (with the demos assimilated before)",
                     &mut post.scale.sq.clone(),
                 )?;
+                post.clone()
             }
-            None => self.posterior = Some(self.new_posterior(demo)?),
-        }
-        let structure = self.params.structure;
-        let post = self.posterior.as_mut().expect("set above");
-        for i in 0..demo.len() {
-            post.scale.add(demo.state(i));
-        }
-        post.initial.add(demo.state(0), weights[0]);
-        let blocks = structure.blocks(demo.position_dim());
-        let p = blocks[0].len();
-        let mut scratch = MniwScratch::new(p);
-        let mut xt = vec![0.0; p + 1];
-        let mut y = vec![0.0; p];
-        for (i, step) in post.steps.iter_mut().enumerate() {
-            let w = weights[i];
-            step.sum_w += w;
-            if step.uniform.is_none() && w != 1.0 {
-                step.uniform = Some(step.blocks.clone());
-            }
-            let (x, x1) = (demo.state(i), demo.state(i + 1));
-            for (b, idx) in blocks.iter().enumerate() {
-                xt[0] = 1.0;
-                for (j, &g) in idx.iter().enumerate() {
-                    xt[j + 1] = x[g];
-                    y[j] = x1[g];
-                }
-                step.blocks[b].assimilate(&xt, &y, w, &mut scratch);
-                if let Some(u) = step.uniform.as_mut() {
-                    u[b].assimilate(&xt, &y, 1.0, &mut scratch);
-                }
-            }
-        }
-        self.count += 1;
+            None => self.new_posterior(demo)?,
+        };
+        add_demo(&mut post, self.params.structure, demo, weights);
+        let candidate = Incremental {
+            params: self.params,
+            count: self.count + 1,
+            posterior: Some(post),
+        };
+        check_assimilated(&candidate)?;
+        *self = candidate;
         Ok(())
     }
 
@@ -304,6 +285,38 @@ impl IncrementalLearner for Incremental {
 
     fn state(&self) -> serde_json::Value {
         crate::state::to_json(self)
+    }
+}
+
+/// Assimilate `demo` with `weights` into `post` (on its grid, checked before).
+fn add_demo(post: &mut Posterior, structure: Structure, demo: &Trajectory, weights: &[f64]) {
+    for i in 0..demo.len() {
+        post.scale.add(demo.state(i));
+    }
+    post.initial.add(demo.state(0), weights[0]);
+    let blocks = structure.blocks(demo.position_dim());
+    let p = blocks[0].len();
+    let mut scratch = MniwScratch::new(p);
+    let mut xt = vec![0.0; p + 1];
+    let mut y = vec![0.0; p];
+    for (i, step) in post.steps.iter_mut().enumerate() {
+        let w = weights[i];
+        step.sum_w += w;
+        if step.uniform.is_none() && w != 1.0 {
+            step.uniform = Some(step.blocks.clone());
+        }
+        let (x, x1) = (demo.state(i), demo.state(i + 1));
+        for (b, idx) in blocks.iter().enumerate() {
+            xt[0] = 1.0;
+            for (j, &g) in idx.iter().enumerate() {
+                xt[j + 1] = x[g];
+                y[j] = x1[g];
+            }
+            step.blocks[b].assimilate(&xt, &y, w, &mut scratch);
+            if let Some(u) = step.uniform.as_mut() {
+                u[b].assimilate(&xt, &y, 1.0, &mut scratch);
+            }
+        }
     }
 }
 

@@ -20,10 +20,10 @@ use clamp_api::{Error, InputKind, Location, Result, Trajectory};
 pub const MAX_SUM_OF_SQUARES: f64 = f64::MAX / (1u64 << 40) as f64;
 
 /// Smallest time step (s): `√f64::MIN_POSITIVE`, so that its square is a normal number.
-pub const MIN_TIME_STEP: f64 = 1.4916681462400413e-154;
+pub const MIN_TIME_STEP: f64 = clamp_api::linalg::MIN_SQUARABLE;
 
 /// Largest time span (s): `√f64::MAX`, so that its square is finite.
-pub const MAX_TIME_SPAN: f64 = 1.3407807929942596e154;
+pub const MAX_TIME_SPAN: f64 = clamp_api::linalg::MAX_SQUARABLE;
 
 /// A number as people read it: plain when moderate, in scientific notation otherwise.
 fn num(v: f64) -> String {

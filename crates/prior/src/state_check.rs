@@ -15,9 +15,14 @@
 //!   uniform-weight posterior has seen only weights 1 (`Σw = count`);
 //! - every posterior block (`crate::mniw`): finite; `ν = 1/β + count`; `L` a Cholesky
 //!   factor with `L₀₀² = 1/α + Σw` (the bias entry of `R`; `1/α + count` for the
-//!   uniform posterior); `V` symmetric positive definite with `V_jj ≥ 1/β`;
+//!   uniform posterior); `V` symmetric positive definite (to rounding relative to its
+//!   largest entry) with `V_jj ≥ 1/β`; `P` no larger than the sums of squares of the
+//!   states seen allow (Cauchy–Schwarz);
 //! - running sums finite and non-negative where they are sums of squares, within the
 //!   range the learners can sum ([`crate::magnitude::MAX_SUM_OF_SQUARES`]).
+//!
+//! The incremental learner checks each state it would reach the same way before taking a
+//! demo ([`check_assimilated`]), so every state it writes reads back.
 
 use clamp_api::linalg::{asymmetry, check_times};
 use clamp_api::nalgebra::DMatrix;
@@ -81,6 +86,25 @@ pub(crate) fn check_state(l: &Incremental, origin: &str) -> Result<()> {
     }
 }
 
+/// Check the learner that assimilating one more demonstration would leave: the same
+/// checks as a state file gets on reading ([`check_state`]), so that every state the
+/// learner holds, and writes, reads back. A refusal is the demo's (origin
+/// `demonstration`; the command names the file).
+pub(crate) fn check_assimilated(candidate: &Incremental) -> Result<()> {
+    check_state(candidate, "state").map_err(|e| {
+        Error::input(
+            "demonstration",
+            Location::Whole,
+            InputKind::InvalidValue,
+            format!(
+                "assimilating it would leave the incremental learner's state unusable \
+                 ({e}); its coordinates span more orders of magnitude than the \
+                 running sums keep to rounding: rescale them, or learn with `batch`"
+            ),
+        )
+    })
+}
+
 fn check_posterior(l: &Incremental, post: &Posterior, origin: &str) -> Result<()> {
     check_names(&post.names, origin).map_err(|e| under(e, origin, "posterior", false))?;
     check_times(&post.times, origin).map_err(|e| under(e, origin, "posterior", false))?;
@@ -107,6 +131,7 @@ fn check_posterior(l: &Incremental, post: &Posterior, origin: &str) -> Result<()
     check_scale(post, origin)?;
     check_initial(post, count, origin)?;
     let (alpha, beta) = (l.params.alpha, l.params.beta);
+    let blocks = l.params.structure.blocks(post.names.len());
     for (i, step) in post.steps.iter().enumerate() {
         let field = format!("posterior.steps[{i}]");
         check_weight_sum(step.sum_w, count, origin, &format!("{field}.sum_w"))?;
@@ -125,10 +150,12 @@ fn check_posterior(l: &Incremental, post: &Posterior, origin: &str) -> Result<()
         for (b, m) in step.blocks.iter().enumerate() {
             let f = format!("{field}.blocks[{b}]");
             check_block(m, alpha, beta, step.sum_w, count, origin, &f)?;
+            check_sums(m, &blocks[b], &post.scale.sq, count, origin, &f)?;
         }
         for (b, m) in step.uniform.iter().flatten().enumerate() {
             let f = format!("{field}.uniform[{b}]");
             check_block(m, alpha, beta, count, count, origin, &f)?;
+            check_sums(m, &blocks[b], &post.scale.sq, count, origin, &f)?;
         }
     }
     Ok(())
@@ -274,12 +301,64 @@ fn check_block(
     check_scale_matrix(&m.v, beta, origin, &format!("{field}.v"))
 }
 
+/// `P = Σ w x⁺ x̃ᵀ` within what the data can make of it (Cauchy–Schwarz, `w ≤ 1`):
+/// `|P_rj| ≤ √(Σ x_r² · Σ x_j²)` with the sums of squares of every state (`sq`, of the
+/// block's coordinates `idx`), and `√(Σ x_r² · count)` in the bias column (`x̃₀ = 1`).
+fn check_sums(
+    m: &Mniw,
+    idx: &[usize],
+    sq: &[f64],
+    count: f64,
+    origin: &str,
+    field: &str,
+) -> Result<()> {
+    let (p, q) = (m.p.nrows(), m.p.ncols());
+    if p != idx.len() || q != p + 1 || idx.iter().any(|&g| g >= sq.len()) {
+        return Err(bad(
+            origin,
+            format!("{field}.p"),
+            InputKind::WrongShape,
+            format!(
+                "found {p} × {q}, expected {} × {} (the block's coordinates and a bias)",
+                idx.len(),
+                idx.len() + 1
+            ),
+        ));
+    }
+    for j in 0..q {
+        for r in 0..p {
+            let other = if j == 0 { count } else { sq[idx[j - 1]] };
+            let bound = (sq[idx[r]] * other).sqrt() * (1.0 + TOLERANCE);
+            let found = m.p[(r, j)];
+            if found.abs() > bound {
+                return Err(bad(
+                    origin,
+                    format!("{field}.p"),
+                    InputKind::InvalidValue,
+                    format!(
+                        "found {found:e} at [{r}][{j}], expected a weighted sum of products of \
+                         the states the state has seen: at most {bound:e} in magnitude (from \
+                         posterior.scale.sq)"
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// `V` symmetric positive definite with every diagonal entry ≥ `1/β` (it starts at
 /// `I/β` and only grows by positive semi-definite terms).
 fn check_scale_matrix(v: &DMatrix<f64>, beta: f64, origin: &str, field: &str) -> Result<()> {
     let floor = (1.0 / beta) * (1.0 - TOLERANCE);
+    // V is known to rounding relative to its largest entry: `V⁰ = I/β` next to the sums
+    // of `e eᵀ` of coordinates near 1e9 is below it, and such a V is positive definite
+    // only in exact arithmetic. A tampered V (−I, off-diagonals beyond the diagonal)
+    // fails by far more.
     let spd = asymmetry(v).is_none() && {
-        let mut l = v.clone();
+        let n = v.nrows();
+        let largest = (0..n).map(|j| v[(j, j)]).fold(0.0, f64::max);
+        let mut l = v + DMatrix::identity(n, n) * (4.0 * n as f64 * f64::EPSILON * largest);
         cholesky_in_place(&mut l)
     };
     if let Some(j) = (0..v.nrows()).find(|&j| v[(j, j)].is_nan() || v[(j, j)] < floor) {

@@ -138,7 +138,7 @@ fn derived_velocities_that_overflow_are_named() {
 fn learners_refuse_what_preprocessing_would_have() {
     use clamp_api::nalgebra::DMatrix;
     use clamp_api::Trajectory;
-    use clamp_prior::IncrementalLearnerPlugin;
+    use clamp_prior::{IncrementalLearnerPlugin, IncrementalParams};
     let times: Vec<f64> = (0..4).map(|i| i as f64).collect();
     let traj = |v: f64| {
         Trajectory::new(
@@ -159,7 +159,13 @@ fn learners_refuse_what_preprocessing_would_have() {
         e.to_string().starts_with("demonstrations[0]: field `x`"),
         "{e}"
     );
-    let plugin = IncrementalLearnerPlugin::default();
+    // α = β = 1: with the default α = 1e10, `α‖x̃‖²` of such values overflows V, and the
+    // learner refuses the first demo (`incremental_refuses_what_overflows_its_state`).
+    let plugin = IncrementalLearnerPlugin::new(IncrementalParams {
+        alpha: 1.0,
+        beta: 1.0,
+        ..IncrementalParams::default()
+    });
     let mut l = plugin.incremental().unwrap();
     let big = traj(THIRD_OF_THE_LIMIT);
     for _ in 0..3 {

@@ -65,6 +65,11 @@ fn every_tampered_field_is_refused_and_named() {
         ("posterior.steps[3].sum_w", |s| {
             s["posterior"]["steps"][3]["sum_w"] = json!(-1.0)
         }),
+        // Finite, but more than the states seen can sum to (it overflowed V to inf on the
+        // next update: fuzz/artifacts-found/learner_state/huge-p-*).
+        ("posterior.steps[0].blocks[0].p", |s| {
+            s["posterior"]["steps"][0]["blocks"][0]["p"][0][1] = json!(8.9e191)
+        }),
         ("posterior.steps[3].sum_w", |s| {
             s["posterior"]["steps"][3]["sum_w"] = json!(7.0)
         }),
@@ -130,4 +135,61 @@ fn the_full_structure_is_checked_too() {
         msg.starts_with("s.json: field `posterior.steps[0].blocks[0].nu`"),
         "{msg}"
     );
+}
+
+/// Every state the learner reaches reads back as it is, and a demo it refuses leaves it
+/// as it was: over random demos whose coordinates span 1e-3 .. 1e90 (the range where the
+/// running sums of the default `α = β = 1e10` lose V's positive definiteness to rounding,
+/// or overflow it: fuzz/artifacts-found/learn_reproduce/state-*), both structures.
+#[test]
+fn every_state_the_learner_reaches_reads_back() {
+    use clamp_api::nalgebra::DMatrix;
+    use clamp_api::Trajectory;
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand::rngs::StdRng::seed_from_u64(14);
+    let (mut taken, mut refused) = (0, 0);
+    for case in 0..200 {
+        let structure = [Structure::Full, Structure::PerAxis][case % 2];
+        let plugin = IncrementalLearnerPlugin::new(IncrementalParams {
+            structure,
+            ..Default::default()
+        });
+        let mut l = plugin.incremental().unwrap();
+        let (d, n) = (rng.random_range(1..=3), rng.random_range(2..=6));
+        let times: Vec<f64> = (0..n).map(|i| i as f64 * 0.5).collect();
+        for _ in 0..3 {
+            let states = DMatrix::from_fn(2 * d, n, |_, _| {
+                let scale = 10f64.powf(rng.random_range(-3.0..90.0));
+                rng.random_range(-1.0..1.0) * scale
+            });
+            let demo = Trajectory::new(names(d), times.clone(), states).unwrap();
+            let weights: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..=1.0)).collect();
+            let before = l.state();
+            match l.assimilate(&demo, &weights) {
+                Ok(()) => {
+                    taken += 1;
+                    let state = l.state();
+                    let text = serde_json::to_string(&state).unwrap();
+                    let value = clamp_api::io::parse_json(&text, "s.json").unwrap();
+                    let back = plugin
+                        .resume(&value, "s.json")
+                        .unwrap()
+                        .unwrap_or_else(|e| {
+                            panic!("case {case}: the state does not read back: {e}")
+                        });
+                    assert_eq!(back.state(), state, "case {case}");
+                }
+                Err(e) => {
+                    refused += 1;
+                    assert!(e.is_bad_input(), "case {case}: {e}");
+                    assert_eq!(
+                        l.state(),
+                        before,
+                        "case {case}: a refused demo changed the state"
+                    );
+                }
+            }
+        }
+    }
+    assert!(taken > 100, "only {taken} demos taken, {refused} refused");
 }

@@ -6,10 +6,10 @@
 //! hinge check their σ here, naming the parameter.
 
 /// Smallest σ whose square is a normal number: `√f64::MIN_POSITIVE ≈ 1.49e-154`.
-pub const MIN_SIGMA: f64 = 1.4916681462400413e-154;
+pub const MIN_SIGMA: f64 = clamp_api::linalg::MIN_SQUARABLE;
 
 /// Largest σ (or length) whose square is finite: `√f64::MAX ≈ 1.34e154`.
-pub const MAX_SIGMA: f64 = 1.3407807929942596e154;
+pub const MAX_SIGMA: f64 = clamp_api::linalg::MAX_SQUARABLE;
 
 /// What is wrong with `sigma` as a standard deviation, or `None` when it is a finite
 /// number in [`MIN_SIGMA`] ..= [`MAX_SIGMA`].

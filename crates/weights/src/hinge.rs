@@ -38,10 +38,10 @@ fn bad(field: &str, message: String) -> Error {
 }
 
 /// Smallest width σ (m) whose square is a normal number: `√f64::MIN_POSITIVE`.
-pub const MIN_SIGMA: f64 = 1.4916681462400413e-154;
+pub const MIN_SIGMA: f64 = clamp_api::linalg::MIN_SQUARABLE;
 
 /// Largest danger radius or width (m) whose square is finite: `√f64::MAX`.
-pub const MAX_LENGTH: f64 = 1.3407807929942596e154;
+pub const MAX_LENGTH: f64 = clamp_api::linalg::MAX_SQUARABLE;
 
 impl ObstacleHinge {
     /// The hinge with danger radius `epsilon ≥ 0` and width `sigma > 0` (both m, finite,

@@ -61,21 +61,3 @@ pub fn finite_json(v: &serde_json::Value, at: &str) {
         _ => {}
     }
 }
-
-/// Whether the targets also check what is known to fail and is reported (each such check
-/// names its reproducer in `fuzz/artifacts-found/`): `CLAMP_FUZZ_STRICT=1`. By default
-/// they step around it, so that fuzzing goes on past it and the smoke test stays green
-/// until the fix lands.
-pub fn strict() -> bool {
-    std::env::var_os("CLAMP_FUZZ_STRICT").is_some_and(|v| v != "0")
-}
-
-/// Whether a JSON value holds a number of magnitude above `limit`.
-pub fn any_beyond(v: &serde_json::Value, limit: f64) -> bool {
-    match v {
-        serde_json::Value::Number(n) => n.as_f64().is_some_and(|f| f.abs() > limit),
-        serde_json::Value::Array(a) => a.iter().any(|x| any_beyond(x, limit)),
-        serde_json::Value::Object(o) => o.values().any(|x| any_beyond(x, limit)),
-        _ => false,
-    }
-}

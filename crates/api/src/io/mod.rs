@@ -24,4 +24,6 @@ pub use prior_json::{
 };
 pub use scene_toml::{format_scene, parse_scene, read_scene, write_scene};
 pub use toml_text::{deny_unknown, float, float_list, floats, parse_toml, string, table};
-pub use trajectory_csv::{format_trajectory, parse_trajectory, read_trajectory, write_trajectory};
+pub use trajectory_csv::{
+    check_readable, format_trajectory, parse_trajectory, read_trajectory, write_trajectory,
+};

@@ -33,6 +33,23 @@ pub fn parse_trajectory(text: &str, origin: &str) -> Result<Trajectory> {
     Trajectory::new(names, table.times, states).map_err(|e| e.with_origin(origin))
 }
 
+/// `Ok` when every state of `t` is one [`parse_trajectory`] reads back (finite, at most
+/// [`MAX_MAGNITUDE`](crate::linalg::MAX_MAGNITUDE)); else a numerical failure (a solver's
+/// result from an unstable prior, say), so that nothing is written a reader refuses.
+pub fn check_readable(t: &Trajectory) -> Result<()> {
+    match t
+        .states()
+        .iter()
+        .find(|v| crate::linalg::out_of_range(**v).is_some())
+    {
+        None => Ok(()),
+        Some(v) => Err(Error::Numerical(format!(
+            "the trajectory reaches {v:e}, beyond what clamp reads back (±{:e}); nothing written",
+            crate::linalg::MAX_MAGNITUDE
+        ))),
+    }
+}
+
 /// Read a trajectory CSV file.
 pub fn read_trajectory(path: &Path) -> Result<Trajectory> {
     let origin = path.display().to_string();
