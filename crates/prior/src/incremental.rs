@@ -15,6 +15,7 @@
 //! state serialises to JSON ([`crate::state`]) so learning can stop and resume, with
 //! exactly the same result as learning in one go.
 
+use clamp_api::nalgebra::DMatrix;
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
 use clamp_api::{
     Error, IncrementalLearner, InputKind, Learned, Location, PriorLearner, Result, Trajectory,
@@ -35,7 +36,7 @@ use crate::report::{
     Report,
 };
 use crate::scale::CoordinateScale;
-use crate::state_check::check_assimilated;
+use crate::state_check::{numbers_problem, unassimilable};
 use crate::structure::Structure;
 use clamp_api::budget::require;
 
@@ -198,10 +199,8 @@ impl Incremental {
 impl IncrementalLearner for Incremental {
     fn assimilate(&mut self, demo: &Trajectory, weights: &[f64]) -> Result<()> {
         check_inputs(std::slice::from_ref(demo), &[weights.to_vec()])?;
-        // The demo goes into a copy, which must pass the checks a state file gets on
-        // reading: a refused demo leaves the learner as it was, and every state the
-        // learner holds (and writes) reads back.
-        let mut post = match &self.posterior {
+        // Every check before anything changes: a refused demo leaves the learner as it was.
+        let fresh = match &self.posterior {
             Some(post) => {
                 Self::check_grid(post, demo)?;
                 // The sums of squares so far plus this demo's must stay within range.
@@ -211,18 +210,21 @@ impl IncrementalLearner for Incremental {
                     "state (with the demos assimilated before)",
                     &mut post.scale.sq.clone(),
                 )?;
-                post.clone()
+                None
             }
-            None => self.new_posterior(demo)?,
+            None => Some(self.new_posterior(demo)?),
         };
-        add_demo(&mut post, self.params.structure, demo, weights);
-        let candidate = Incremental {
-            params: self.params,
-            count: self.count + 1,
-            posterior: Some(post),
-        };
-        check_assimilated(&candidate)?;
-        *self = candidate;
+        let post = fresh
+            .as_ref()
+            .or(self.posterior.as_ref())
+            .expect("one of both");
+        check_update(post, &self.params, self.count as f64 + 1.0, demo, weights)?;
+        if fresh.is_some() {
+            self.posterior = fresh;
+        }
+        let post = self.posterior.as_mut().expect("set above");
+        add_demo(post, self.params.structure, demo, weights);
+        self.count += 1;
         Ok(())
     }
 
@@ -288,6 +290,64 @@ impl IncrementalLearner for Incremental {
     }
 }
 
+/// The pair `(x̃, x⁺)` of block `idx` from states `x`, `x1`: `x̃ = [1, x_idx]`, `x⁺ = x1_idx`.
+fn block_pair(x: &[f64], x1: &[f64], idx: &[usize], xt: &mut [f64], y: &mut [f64]) {
+    xt[0] = 1.0;
+    for (j, &g) in idx.iter().enumerate() {
+        xt[j + 1] = x[g];
+        y[j] = x1[g];
+    }
+}
+
+/// Check that assimilating `demo` into `post` (on its grid, checked before) leaves every
+/// block with numbers a state file may hold ([`numbers_problem`]), `count` demos then:
+/// each block's update is tried on a scratch copy, so nothing changes and nothing is
+/// allocated per block.
+fn check_update(
+    post: &Posterior,
+    params: &IncrementalParams,
+    count: f64,
+    demo: &Trajectory,
+    weights: &[f64],
+) -> Result<()> {
+    let mut scale = post.scale.clone();
+    for i in 0..demo.len() {
+        scale.add(demo.state(i));
+    }
+    let blocks = params.structure.blocks(demo.position_dim());
+    let p = blocks[0].len();
+    let mut scratch = MniwScratch::new(p);
+    let mut trial = Mniw::prior(p, 1.0, 1.0);
+    let mut chol = DMatrix::zeros(p, p);
+    let (mut xt, mut y) = (vec![0.0; p + 1], vec![0.0; p]);
+    for (i, step) in post.steps.iter().enumerate() {
+        let w = weights[i];
+        for (b, idx) in blocks.iter().enumerate() {
+            block_pair(demo.state(i), demo.state(i + 1), idx, &mut xt, &mut y);
+            // The uniform-weight posterior starts as a copy of the weighted one.
+            let uniform = match &step.uniform {
+                Some(u) => Some(&u[b]),
+                None => (w != 1.0).then_some(&step.blocks[b]),
+            };
+            let tries = [
+                ("blocks", Some(&step.blocks[b]), w),
+                ("uniform", uniform, 1.0),
+            ];
+            for (part, before, w) in tries {
+                let Some(before) = before else { continue };
+                trial.copy_from(before);
+                trial.assimilate(&xt, &y, w, &mut scratch);
+                if let Some(problem) =
+                    numbers_problem(&trial, params.beta, idx, &scale.sq, count, &mut chol)
+                {
+                    return Err(unassimilable(i, part, b, problem));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Assimilate `demo` with `weights` into `post` (on its grid, checked before).
 fn add_demo(post: &mut Posterior, structure: Structure, demo: &Trajectory, weights: &[f64]) {
     for i in 0..demo.len() {
@@ -297,21 +357,15 @@ fn add_demo(post: &mut Posterior, structure: Structure, demo: &Trajectory, weigh
     let blocks = structure.blocks(demo.position_dim());
     let p = blocks[0].len();
     let mut scratch = MniwScratch::new(p);
-    let mut xt = vec![0.0; p + 1];
-    let mut y = vec![0.0; p];
+    let (mut xt, mut y) = (vec![0.0; p + 1], vec![0.0; p]);
     for (i, step) in post.steps.iter_mut().enumerate() {
         let w = weights[i];
         step.sum_w += w;
         if step.uniform.is_none() && w != 1.0 {
             step.uniform = Some(step.blocks.clone());
         }
-        let (x, x1) = (demo.state(i), demo.state(i + 1));
         for (b, idx) in blocks.iter().enumerate() {
-            xt[0] = 1.0;
-            for (j, &g) in idx.iter().enumerate() {
-                xt[j + 1] = x[g];
-                y[j] = x1[g];
-            }
+            block_pair(demo.state(i), demo.state(i + 1), idx, &mut xt, &mut y);
             step.blocks[b].assimilate(&xt, &y, w, &mut scratch);
             if let Some(u) = step.uniform.as_mut() {
                 u[b].assimilate(&xt, &y, 1.0, &mut scratch);

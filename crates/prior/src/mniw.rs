@@ -69,6 +69,14 @@ impl Mniw {
         }
     }
 
+    /// Become a copy of `other` (of the same shape) without allocating.
+    pub fn copy_from(&mut self, other: &Mniw) {
+        self.l.copy_from(&other.l);
+        self.p.copy_from(&other.p);
+        self.v.copy_from(&other.v);
+        self.nu = other.nu;
+    }
+
     /// Number of outputs `p`.
     pub fn outputs(&self) -> usize {
         self.v.nrows()

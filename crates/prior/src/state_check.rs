@@ -21,8 +21,8 @@
 //! - running sums finite and non-negative where they are sums of squares, within the
 //!   range the learners can sum ([`crate::magnitude::MAX_SUM_OF_SQUARES`]).
 //!
-//! The incremental learner checks each state it would reach the same way before taking a
-//! demo ([`check_assimilated`]), so every state it writes reads back.
+//! The incremental learner checks the numbers of every block it would reach the same way
+//! before taking a demo ([`numbers_problem`]), so every state it writes reads back.
 
 use clamp_api::linalg::{asymmetry, check_times};
 use clamp_api::nalgebra::DMatrix;
@@ -86,23 +86,22 @@ pub(crate) fn check_state(l: &Incremental, origin: &str) -> Result<()> {
     }
 }
 
-/// Check the learner that assimilating one more demonstration would leave: the same
-/// checks as a state file gets on reading ([`check_state`]), so that every state the
-/// learner holds, and writes, reads back. A refusal is the demo's (origin
-/// `demonstration`; the command names the file).
-pub(crate) fn check_assimilated(candidate: &Incremental) -> Result<()> {
-    check_state(candidate, "state").map_err(|e| {
-        Error::input(
-            "demonstration",
-            Location::Whole,
-            InputKind::InvalidValue,
-            format!(
-                "assimilating it would leave the incremental learner's state unusable \
-                 ({e}); its coordinates span more orders of magnitude than the \
-                 running sums keep to rounding: rescale them, or learn with `batch`"
-            ),
-        )
-    })
+/// The error of a demonstration whose assimilation would leave a block's numbers that
+/// a state file may not hold ([`numbers_problem`]): named `demonstration` (the command
+/// names the file), the block by its state field.
+pub(crate) fn unassimilable(step: usize, part: &str, block: usize, p: Problem) -> Error {
+    Error::input(
+        "demonstration",
+        Location::Whole,
+        InputKind::InvalidValue,
+        format!(
+            "assimilating it would leave the incremental learner's state unusable \
+             (posterior.steps[{step}].{part}[{block}].{}: {}: {}); its coordinates span more \
+             orders of magnitude than the running sums keep to rounding: rescale them, or \
+             learn with `batch`",
+            p.field, p.kind, p.message
+        ),
+    )
 }
 
 fn check_posterior(l: &Incremental, post: &Posterior, origin: &str) -> Result<()> {
@@ -132,6 +131,7 @@ fn check_posterior(l: &Incremental, post: &Posterior, origin: &str) -> Result<()
     check_initial(post, count, origin)?;
     let (alpha, beta) = (l.params.alpha, l.params.beta);
     let blocks = l.params.structure.blocks(post.names.len());
+    let mut chol = DMatrix::zeros(0, 0);
     for (i, step) in post.steps.iter().enumerate() {
         let field = format!("posterior.steps[{i}]");
         check_weight_sum(step.sum_w, count, origin, &format!("{field}.sum_w"))?;
@@ -147,15 +147,32 @@ fn check_posterior(l: &Incremental, post: &Posterior, origin: &str) -> Result<()
                 ),
             ));
         }
-        for (b, m) in step.blocks.iter().enumerate() {
-            let f = format!("{field}.blocks[{b}]");
-            check_block(m, alpha, beta, step.sum_w, count, origin, &f)?;
-            check_sums(m, &blocks[b], &post.scale.sq, count, origin, &f)?;
-        }
-        for (b, m) in step.uniform.iter().flatten().enumerate() {
-            let f = format!("{field}.uniform[{b}]");
-            check_block(m, alpha, beta, count, count, origin, &f)?;
-            check_sums(m, &blocks[b], &post.scale.sq, count, origin, &f)?;
+        let uniform = step.uniform.iter().flatten().enumerate();
+        let all = step
+            .blocks
+            .iter()
+            .enumerate()
+            .map(|(b, m)| ("blocks", b, m, step.sum_w));
+        for (part, b, m, sum_w) in all.chain(uniform.map(|(b, m)| ("uniform", b, m, count))) {
+            let f = || format!("{field}.{part}[{b}]");
+            let Some(idx) = blocks.get(b) else {
+                return Err(bad(
+                    origin,
+                    f(),
+                    InputKind::WrongShape,
+                    format!("found a block beyond the structure's {}", blocks.len()),
+                ));
+            };
+            let sums = (idx.as_slice(), post.scale.sq.as_slice());
+            check_block(
+                m,
+                (alpha, beta),
+                (sum_w, count),
+                sums,
+                &mut chol,
+                origin,
+                &f,
+            )?;
         }
     }
     Ok(())
@@ -261,24 +278,25 @@ fn check_initial(post: &Posterior, count: f64, origin: &str) -> Result<()> {
     Ok(())
 }
 
-/// One posterior block that has seen `count` demos whose weights sum to `sum_w`.
+/// One posterior block that has seen `count` demos whose weights sum to `sum_w`; its
+/// coordinates are `idx` of the scale's sums of squares `sq`. `field` names it (built
+/// only for an error); `chol` is scratch for V's Cholesky factor.
+#[allow(clippy::too_many_arguments)]
 fn check_block(
     m: &Mniw,
-    alpha: f64,
-    beta: f64,
-    sum_w: f64,
-    count: f64,
+    params: (f64, f64),
+    (sum_w, count): (f64, f64),
+    (idx, sq): (&[usize], &[f64]),
+    chol: &mut DMatrix<f64>,
     origin: &str,
-    field: &str,
+    field: &dyn Fn() -> String,
 ) -> Result<()> {
-    for (name, mat) in [("l", &m.l), ("p", &m.p), ("v", &m.v)] {
-        check_entries(mat.as_slice(), false, origin, &format!("{field}.{name}"))?;
-    }
+    let (alpha, beta) = params;
     let nu = 1.0 / beta + count;
     if !close(m.nu, nu) {
         return Err(bad(
             origin,
-            format!("{field}.nu"),
+            format!("{}.nu", field()),
             InputKind::InvalidValue,
             format!(
                 "found {}, expected ν = 1/β + count = {nu} (β = {beta:e}, {count} demos)",
@@ -290,7 +308,7 @@ fn check_block(
     if !close(r00, 1.0 / alpha + sum_w) {
         return Err(bad(
             origin,
-            format!("{field}.l"),
+            format!("{}.l", field()),
             InputKind::InvalidValue,
             format!(
                 "found R₀₀ = L₀₀² = {r00}, expected 1/α + Σw = {} (α = {alpha:e}, Σw = {sum_w})",
@@ -298,90 +316,125 @@ fn check_block(
             ),
         ));
     }
-    check_scale_matrix(&m.v, beta, origin, &format!("{field}.v"))
+    match numbers_problem(m, beta, idx, sq, count, chol) {
+        None => Ok(()),
+        Some(p) => Err(bad(
+            origin,
+            format!("{}.{}", field(), p.field),
+            p.kind,
+            p.message,
+        )),
+    }
+}
+
+/// What is wrong with the numbers of a posterior block: `field` below the block (`v`,
+/// `l[3]`), the kind and the message.
+pub(crate) struct Problem {
+    /// The matrix (and entry) below the block.
+    pub field: String,
+    /// The kind of bad input.
+    pub kind: InputKind,
+    /// "found …, expected …".
+    pub message: String,
+}
+
+/// The numbers of one posterior block, as a state file may hold them, or what is wrong
+/// with them: `L`, `P` and `V` finite, `P` within what the states seen can sum to
+/// ([`p_bound`]), `V` positive definite to rounding ([`v_problem`]). Allocates only for
+/// a problem; `chol` (scratch, resized when needed) takes V's Cholesky factor.
+pub(crate) fn numbers_problem(
+    m: &Mniw,
+    beta: f64,
+    idx: &[usize],
+    sq: &[f64],
+    count: f64,
+    chol: &mut DMatrix<f64>,
+) -> Option<Problem> {
+    for (name, mat) in [("l", &m.l), ("p", &m.p), ("v", &m.v)] {
+        if let Some(k) = mat.iter().position(|v| !v.is_finite()) {
+            return Some(Problem {
+                field: format!("{name}[{k}]"),
+                kind: InputKind::InvalidValue,
+                message: format!("found {}, expected a finite number", mat.as_slice()[k]),
+            });
+        }
+    }
+    p_problem(m, idx, sq, count).or_else(|| v_problem(&m.v, beta, chol))
 }
 
 /// `P = Σ w x⁺ x̃ᵀ` within what the data can make of it (Cauchy–Schwarz, `w ≤ 1`):
 /// `|P_rj| ≤ √(Σ x_r² · Σ x_j²)` with the sums of squares of every state (`sq`, of the
 /// block's coordinates `idx`), and `√(Σ x_r² · count)` in the bias column (`x̃₀ = 1`).
-fn check_sums(
-    m: &Mniw,
-    idx: &[usize],
-    sq: &[f64],
-    count: f64,
-    origin: &str,
-    field: &str,
-) -> Result<()> {
+fn p_problem(m: &Mniw, idx: &[usize], sq: &[f64], count: f64) -> Option<Problem> {
     let (p, q) = (m.p.nrows(), m.p.ncols());
     if p != idx.len() || q != p + 1 || idx.iter().any(|&g| g >= sq.len()) {
-        return Err(bad(
-            origin,
-            format!("{field}.p"),
-            InputKind::WrongShape,
-            format!(
+        return Some(Problem {
+            field: "p".into(),
+            kind: InputKind::WrongShape,
+            message: format!(
                 "found {p} × {q}, expected {} × {} (the block's coordinates and a bias)",
                 idx.len(),
                 idx.len() + 1
             ),
-        ));
+        });
     }
     for j in 0..q {
+        let other = if j == 0 { count } else { sq[idx[j - 1]] };
         for r in 0..p {
-            let other = if j == 0 { count } else { sq[idx[j - 1]] };
             let bound = (sq[idx[r]] * other).sqrt() * (1.0 + TOLERANCE);
             let found = m.p[(r, j)];
             if found.abs() > bound {
-                return Err(bad(
-                    origin,
-                    format!("{field}.p"),
-                    InputKind::InvalidValue,
-                    format!(
+                return Some(Problem {
+                    field: "p".into(),
+                    kind: InputKind::InvalidValue,
+                    message: format!(
                         "found {found:e} at [{r}][{j}], expected a weighted sum of products of \
                          the states the state has seen: at most {bound:e} in magnitude (from \
                          posterior.scale.sq)"
                     ),
-                ));
+                });
             }
         }
     }
-    Ok(())
+    None
 }
 
 /// `V` symmetric positive definite with every diagonal entry ≥ `1/β` (it starts at
 /// `I/β` and only grows by positive semi-definite terms).
-fn check_scale_matrix(v: &DMatrix<f64>, beta: f64, origin: &str, field: &str) -> Result<()> {
+fn v_problem(v: &DMatrix<f64>, beta: f64, chol: &mut DMatrix<f64>) -> Option<Problem> {
     let floor = (1.0 / beta) * (1.0 - TOLERANCE);
-    // V is known to rounding relative to its largest entry: `V⁰ = I/β` next to the sums
-    // of `e eᵀ` of coordinates near 1e9 is below it, and such a V is positive definite
-    // only in exact arithmetic. A tampered V (−I, off-diagonals beyond the diagonal)
-    // fails by far more.
-    let spd = asymmetry(v).is_none() && {
-        let n = v.nrows();
-        let largest = (0..n).map(|j| v[(j, j)]).fold(0.0, f64::max);
-        let mut l = v + DMatrix::identity(n, n) * (4.0 * n as f64 * f64::EPSILON * largest);
-        cholesky_in_place(&mut l)
-    };
-    if let Some(j) = (0..v.nrows()).find(|&j| v[(j, j)].is_nan() || v[(j, j)] < floor) {
-        return Err(bad(
-            origin,
-            field,
-            InputKind::NotPositiveDefinite,
-            format!(
+    let n = v.nrows();
+    if let Some(j) = (0..n).find(|&j| v[(j, j)].is_nan() || v[(j, j)] < floor) {
+        return Some(Problem {
+            field: "v".into(),
+            kind: InputKind::NotPositiveDefinite,
+            message: format!(
                 "found {} at [{j}][{j}], expected at least 1/β = {:e} (V starts at I/β and only grows)",
                 v[(j, j)],
                 1.0 / beta
             ),
-        ));
+        });
     }
-    if !spd {
-        return Err(bad(
-            origin,
-            field,
-            InputKind::NotPositiveDefinite,
-            "found a matrix that is not symmetric positive definite, expected the \
-             inverse-Wishart scale V"
-                .into(),
-        ));
-    }
-    Ok(())
+    // V is known to rounding relative to its largest entry: `V⁰ = I/β` next to the sums
+    // of `e eᵀ` of coordinates near 1e9 is below it, and such a V is positive definite
+    // only in exact arithmetic. A tampered V (−I, off-diagonals beyond the diagonal)
+    // fails by far more.
+    let spd = v.is_square() && asymmetry(v).is_none() && {
+        let largest = (0..n).map(|j| v[(j, j)]).fold(0.0, f64::max);
+        if chol.shape() != v.shape() {
+            *chol = DMatrix::zeros(n, n);
+        }
+        chol.copy_from(v);
+        for j in 0..n {
+            chol[(j, j)] += 4.0 * n as f64 * f64::EPSILON * largest;
+        }
+        cholesky_in_place(chol)
+    };
+    (!spd).then(|| Problem {
+        field: "v".into(),
+        kind: InputKind::NotPositiveDefinite,
+        message: "found a matrix that is not symmetric positive definite, expected the \
+                  inverse-Wishart scale V"
+            .into(),
+    })
 }
