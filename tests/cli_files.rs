@@ -292,6 +292,59 @@ fn sigterm_leaves_no_temporary_file() {
     }
 }
 
+/// A file whose text, or whose JSON value, would not fit the budget is refused as it is
+/// read: a JSON value takes up to ~90× its text (`[{"a":0},…]`), so a hostile file of
+/// tens of MB would take gigabytes.
+#[test]
+fn files_are_read_within_the_memory_budget() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // 2 MB of JSON objects: about 170 MB as a value; 3 MB of CSV (the least budget is 1 MiB).
+    let objects = format!("[{}]", vec![r#"{"a":0}"#; 250_000].join(","));
+    let json = write(d, "p.json", &objects);
+    let mut csv = String::from("t,x\n");
+    for r in 0..300_000 {
+        csv.push_str(&format!("{r},0.5\n"));
+    }
+    let demo = write(d, "d.csv", &csv);
+    let out_path = d.join("out.json").display().to_string();
+    for (args, want) in [
+        (
+            vec!["--memory-gb", "0.05", "inspect", &json],
+            "reading this JSON",
+        ),
+        (
+            vec![
+                "--memory-gb",
+                "0.05",
+                "reproduce",
+                "--prior",
+                &json,
+                "-o",
+                &out_path,
+            ],
+            "reading this JSON",
+        ),
+        (
+            vec!["--memory-gb", "0.001", "inspect", &demo],
+            "reading this file",
+        ),
+    ] {
+        let out = clamp(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(want) && err.contains("--memory-gb"),
+            "{args:?}: {err}"
+        );
+        assert!(err.contains("p.json") || err.contains("d.csv"), "{err}");
+    }
+    // Within the default budget the same JSON is read (and refused for what it is).
+    let out = clamp(&["inspect", &json]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("budget"), "{err}");
+}
+
 #[test]
 fn the_memory_budget_refuses_before_allocating() {
     let dir = tempfile::tempdir().unwrap();

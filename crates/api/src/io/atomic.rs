@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Location, Result};
 
 /// Temporary files written and not yet renamed or removed, for [`remove_temporaries`].
 static IN_FLIGHT: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
@@ -242,6 +242,18 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 
 /// Read a whole text file; a missing or unreadable file is a bad-input error naming it.
 pub fn read_text(path: &Path) -> Result<String> {
+    // A regular file's text must fit the memory budget (a FIFO or device is read as it
+    // comes: its size is not known).
+    if let Ok(meta) = fs::metadata(path) {
+        if meta.is_file() {
+            let origin = path.display().to_string();
+            let what = format!(
+                "reading this file of {}",
+                crate::budget::human(meta.len().into())
+            );
+            crate::budget::require(meta.len().into(), &origin, Location::Whole, &what)?;
+        }
+    }
     fs::read_to_string(path).map_err(|e| Error::unreadable(path, &e))
 }
 

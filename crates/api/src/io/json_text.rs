@@ -3,11 +3,34 @@
 
 use nalgebra::DMatrix;
 
+use super::json_budget::{Budget, Seed};
 use crate::error::{Error, InputKind, Location, Result};
 
-/// Parse JSON text; a syntax error names the line.
+/// Parse JSON text; a syntax error names the line. The value it builds must fit the
+/// memory budget ([`crate::budget`]; see `json_budget`), checked as it is built.
 pub fn parse_json(text: &str, origin: &str) -> Result<serde_json::Value> {
-    serde_json::from_str(text).map_err(|e| {
+    use serde::de::DeserializeSeed;
+    let budget = Budget::new(crate::budget::limit_bytes() as u128, text.len() as u128);
+    let mut d = serde_json::Deserializer::from_str(text);
+    let value = Seed(&budget)
+        .deserialize(&mut d)
+        .and_then(|v| d.end().map(|()| v));
+    value.map_err(|e| {
+        if budget.exceeded() {
+            return Error::input(
+                origin,
+                Location::Line(e.line()),
+                InputKind::InvalidSize,
+                format!(
+                    "reading this JSON ({} of text) needs more memory than the budget of {} \
+                     (its values take many times their text; stopped here); expected a \
+                     smaller file, or raise the budget with `--memory-gb` or {}",
+                    crate::budget::human(text.len() as u128),
+                    crate::budget::human(crate::budget::limit_bytes() as u128),
+                    crate::budget::ENV_VAR
+                ),
+            );
+        }
         Error::input(
             origin,
             Location::Line(e.line()),

@@ -5,6 +5,7 @@
 mod atomic;
 mod demo_csv;
 mod files;
+mod json_budget;
 mod json_text;
 mod prior_json;
 mod scene_toml;
