@@ -415,9 +415,11 @@ fn the_memory_budget_refuses_before_allocating() {
 }
 
 #[test]
-fn a_solution_clamp_could_not_read_back_is_not_written() {
+fn an_unstable_prior_is_refused_where_it_is_learned_and_read() {
     // Found by the learn_reproduce fuzzer: a prior learned from one demo of huge steps
     // whose solution reaches −7.6e155, which the trajectory reader refuses.
+    use clamp::api::nalgebra::{DMatrix, DVector};
+    use clamp::api::{GaussMarkovPrior, Transition};
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let demo = write(
@@ -444,11 +446,28 @@ fn a_solution_clamp_could_not_read_back_is_not_written() {
         "-o",
         &prior,
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    // Such a prior is refused where it is learned now (its rollout blows up) ...
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("the prior is unstable"), "{err}");
+    assert!(!Path::new(&prior).exists());
+    // ... and one written by hand is refused by `reproduce`, naming it (a solution beyond
+    // ±1e150 that gets through is not written either: `io::check_readable`).
+    let t = Transition {
+        phi: DMatrix::identity(2, 2) * 1e40,
+        u: DVector::zeros(2),
+        q: DMatrix::identity(2, 2),
+    };
+    let unstable = GaussMarkovPrior::new(
+        "p",
+        vec!["x".into()],
+        (0..6).map(f64::from).collect(),
+        DVector::from_element(2, 1.0),
+        DMatrix::identity(2, 2),
+        vec![t; 5],
+    )
+    .unwrap();
+    std::fs::write(&prior, clamp::api::io::format_prior(&unstable)).unwrap();
     let traj = d.join("out.csv");
     let out = clamp(&[
         "reproduce",
@@ -464,7 +483,10 @@ fn a_solution_clamp_could_not_read_back_is_not_written() {
         traj.to_str().unwrap(),
     ]);
     let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("beyond what clamp reads back"), "{err}");
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("p.json: invalid value: the prior is unstable"),
+        "{err}"
+    );
     assert!(!traj.exists());
 }

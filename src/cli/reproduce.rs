@@ -13,7 +13,8 @@ use std::sync::Arc;
 
 use clamp::api::registry::{spec_word, PluginKind, PluginSpec, Registry};
 use clamp::api::{
-    io, Body, Error, InputKind, Location, MapSolver, PointBody, Result, Scene, Trajectory,
+    io, Body, Error, GaussMarkovPrior, InputKind, Location, MapSolver, PointBody, Result, Scene,
+    Trajectory,
 };
 use clamp::reproduction::{obstacle_clearances, parse_thresholds, solve_task, Checks, Reproduced};
 use clamp::solvers::coarse::Coarsening;
@@ -45,6 +46,24 @@ pub fn files(args: &Args, ee_out: Option<&std::path::Path>) -> io::FilePlan {
         plan.output("--report", r);
     }
     plan
+}
+
+/// Read the prior of `--prior`: a prior whose rollout blows up (an unstable one, which a
+/// learner of today refuses to write) is bad input naming the file, not a solve that
+/// fails deep in the solver.
+pub fn read_prior(path: &std::path::Path) -> Result<GaussMarkovPrior> {
+    let prior = io::read_prior(path)?;
+    clamp::prior::check_rollout(&prior).map_err(|e| {
+        Error::input(
+            path.display().to_string(),
+            Location::Whole,
+            InputKind::InvalidValue,
+            e.to_string()
+                .trim_start_matches("numerical failure: ")
+                .to_string(),
+        )
+    })?;
+    Ok(prior)
 }
 
 /// Write the trajectories and the report (when asked for) together, or none of them.
@@ -215,7 +234,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         return arm::run(args, &robot);
     }
     let registry = Registry::global()?;
-    let prior = io::read_prior(&args.prior)?;
+    let prior = read_prior(&args.prior)?;
     let scene = match &args.scene {
         Some(p) => io::read_scene(p)?,
         None => Scene::empty(),

@@ -60,7 +60,7 @@ pub use incremental::{Incremental, IncrementalLearnerPlugin, IncrementalParams};
 pub use preprocess::{
     preprocess, preprocess_onto, with_velocities, Align, Preprocessing, VelocitySource,
 };
-pub use rollout::{rollout, rollout_from, sample, Rollout};
+pub use rollout::{check_rollout, rollout, rollout_from, sample, Rollout};
 pub use scale::CoordinateScale;
 pub use state::{STATE_FORMAT, STATE_VERSION};
 pub use structure::Structure;

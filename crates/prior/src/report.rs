@@ -159,6 +159,7 @@ pub fn finish(
         transitions,
     )
     .map_err(|e| Error::Numerical(format!("the learner produced an invalid prior: {e}")))?;
+    crate::rollout::check_rollout(&prior)?;
     Ok(Learned { prior, report })
 }
 

@@ -1,6 +1,7 @@
 //! Rollouts of a prior: the mean and covariance of every state
 //! (`μ_{i+1} = Φ μ_i + u`, `Σ_{i+1} = Φ Σ_i Φᵀ + Q`), and seeded random trajectories.
 
+use clamp_api::linalg::MAX_MAGNITUDE;
 use clamp_api::nalgebra::{DMatrix, DVector};
 use clamp_api::{Error, GaussMarkovPrior, InputKind, Location, Result, Trajectory};
 use rand::rngs::StdRng;
@@ -49,6 +50,53 @@ fn propagate(prior: &GaussMarkovPrior, mean: DVector<f64>, cov: DMatrix<f64>) ->
         covs.push(0.5 * (&c + c.transpose()));
     }
     Rollout { means, covs }
+}
+
+/// `Ok` when the prior's rollout from its initial Gaussian stays within what clamp
+/// reads and writes: every mean within ±[`MAX_MAGNITUDE`] and every variance finite and
+/// at most its square. Else the prior is unstable (`|Φ|` far above 1, from `α = 1e150`,
+/// say) and its samples, plots and metrics would be `inf`: a numerical failure naming
+/// the first state that leaves the range. `O(N D²)`: the covariances are bounded by
+/// `s_{i+1} = ‖Φ‖² s_i + ‖Q‖` (Frobenius norms) and rolled out only when that bound
+/// leaves the range.
+pub fn check_rollout(prior: &GaussMarkovPrior) -> Result<()> {
+    let limit = MAX_MAGNITUDE;
+    let unstable = |i: usize, what: String| {
+        Err(Error::Numerical(format!(
+            "the prior is unstable: its rollout reaches {what} at state {i} (t = {}); \
+             expected transitions Φ that do not blow up (a learner parameter such as α far \
+             too large?)",
+            prior.times()[i]
+        )))
+    };
+    let mut mean = prior.initial_mean().clone();
+    let mut bound = prior.initial_cov().norm();
+    let mut within = bound <= limit * limit;
+    for (i, t) in prior.transitions().iter().enumerate() {
+        mean = &t.phi * &mean + &t.u;
+        if let Some(v) = mean.iter().find(|v| !(-limit..=limit).contains(*v)) {
+            return unstable(i + 1, format!("a mean of {v:e}, beyond ±{limit:e}"));
+        }
+        bound = t.phi.norm_squared() * bound + t.q.norm();
+        within &= bound <= limit * limit;
+    }
+    if within {
+        return Ok(());
+    }
+    let r = rollout(prior);
+    for (i, c) in r.covs.iter().enumerate() {
+        if let Some(v) = c
+            .diagonal()
+            .iter()
+            .find(|v| !(-limit * limit..=limit * limit).contains(*v))
+        {
+            return unstable(
+                i,
+                format!("a variance of {v:e}, beyond {:.0e}", limit * limit),
+            );
+        }
+    }
+    Ok(())
 }
 
 /// Roll out from the prior's initial Gaussian.

@@ -239,3 +239,67 @@ fn other_gaps_are_closed() {
         "{e}"
     );
 }
+
+/// A prior whose rollout blows up (Φ far above 1) is refused where it is learned, and
+/// `check_rollout` finds both kinds of blow-up: of the mean, and of the covariance alone
+/// (a zero mean, which Φ keeps at zero). Fuzz finding artifacts-found/learn_reproduce/
+/// beyond-1e150-states: `α = 1e150` learned such a prior and its reproduction went to
+/// 7.6e155.
+#[test]
+fn unstable_priors_are_refused() {
+    use clamp_api::nalgebra::DVector;
+    use clamp_api::{GaussMarkovPrior, Transition};
+    use clamp_prior::{check_rollout, IncrementalLearnerPlugin, IncrementalParams};
+    let prior = |phi: f64, mean: f64| {
+        let t = Transition {
+            phi: DMatrix::identity(2, 2) * phi,
+            u: DVector::zeros(2),
+            q: DMatrix::identity(2, 2),
+        };
+        GaussMarkovPrior::new(
+            "p",
+            vec!["x".into()],
+            (0..6).map(|i| i as f64).collect(),
+            DVector::from_element(2, mean),
+            DMatrix::identity(2, 2),
+            vec![t; 5],
+        )
+        .unwrap()
+    };
+    assert!(check_rollout(&prior(0.9, 1.0)).is_ok());
+    assert!(check_rollout(&prior(1e10, 1.0)).is_ok());
+    let e = check_rollout(&prior(1e40, 1.0)).unwrap_err().to_string();
+    assert!(
+        e.contains("unstable") && e.contains("a mean of") && e.contains("state 4"),
+        "{e}"
+    );
+    let e = check_rollout(&prior(1e40, 0.0)).unwrap_err().to_string();
+    assert!(e.contains("a variance of") && e.contains("state 4"), "{e}");
+
+    let d = parse(
+        "t,x,dx\n-13.875,15.0,1000000.0\n999986.125,1000000.0,1000000.0\n\
+         1999986.125,1000000.0,1000000.0\n2999986.125,1000000.0,1000000.0\n\
+         3999986.125,1000000.0,2.2250738585072014e-308\n",
+        "demo.csv",
+    );
+    let opts = Preprocessing {
+        align: Align::Dtw,
+        velocity: clamp_prior::VelocitySource::Given,
+        steps: Some(9),
+        band: Some(6),
+    };
+    let traj = preprocess(&[d], &opts).unwrap();
+    let plugin = IncrementalLearnerPlugin::new(IncrementalParams {
+        alpha: 1e150,
+        floor: clamp_prior::Floor {
+            relative: 11.5,
+            absolute: 0.0,
+        },
+        ..IncrementalParams::default()
+    });
+    let e = plugin
+        .learn(&traj, &[vec![1.0; 10]])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("unstable"), "{e}");
+}

@@ -3,7 +3,7 @@
 
 use clamp::api::io;
 use clamp::api::{GaussMarkovPrior, Result};
-use clamp::prior::rollout::{rollout, Rollout};
+use clamp::prior::rollout::{check_rollout, rollout, Rollout};
 
 use super::numbers::{count, num, sampling, span, vector};
 
@@ -20,8 +20,12 @@ fn positions(r: &Rollout, i: usize, d: usize) -> (Vec<f64>, f64) {
 
 /// Two lines: the prior's mean start and mean end positions with their spread.
 pub(super) fn mean_ends(prior: &GaussMarkovPrior) -> [String; 2] {
-    let r = rollout(prior);
     let d = prior.position_dim();
+    if let Err(e) = check_rollout(prior) {
+        let start = &prior.initial_mean().as_slice()[..d];
+        return [format!("mean start {}", vector(start)), format!("{e}")];
+    }
+    let r = rollout(prior);
     let (start, start_sd) = positions(&r, 0, d);
     let (end, end_sd) = positions(&r, prior.steps(), d);
     [

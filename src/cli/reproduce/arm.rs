@@ -146,7 +146,7 @@ pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
     params.validate().map_err(|e| e.with_origin("--qc"))?;
     let initial = InitialGuess::parse(arm.initial.as_deref().unwrap_or("ik"), "--initial")?;
 
-    let prior = io::read_prior(&args.prior)?;
+    let prior = super::read_prior(&args.prior)?;
     let scene = Arc::new(match &args.scene {
         Some(p) => io::read_scene(p)?,
         None => Scene::empty(),

@@ -67,3 +67,31 @@ pub fn format_trajectory(traj: &Trajectory) -> String {
 pub fn write_trajectory(path: &Path, traj: &Trajectory) -> Result<()> {
     write_atomic(path, format_trajectory(traj).as_bytes())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DMatrix;
+
+    #[test]
+    fn what_the_reader_would_refuse_is_not_readable() {
+        let t = |v: f64| {
+            let states = DMatrix::from_row_slice(2, 2, &[0.0, v, 0.0, 0.0]);
+            Trajectory::new(vec!["x".into()], vec![0.0, 1.0], states).unwrap()
+        };
+        for v in [1.0, 1e150, -1e150] {
+            let ok = t(v);
+            assert!(check_readable(&ok).is_ok());
+            assert_eq!(
+                parse_trajectory(&format_trajectory(&ok), "t.csv").unwrap(),
+                ok
+            );
+        }
+        for v in [1.0000001e150, -7.6e155] {
+            let bad = t(v);
+            let e = check_readable(&bad).unwrap_err().to_string();
+            assert!(e.contains("beyond what clamp reads back"), "{e}");
+            assert!(parse_trajectory(&format_trajectory(&bad), "t.csv").is_err());
+        }
+    }
+}
