@@ -36,7 +36,7 @@ use crate::report::{
     Report,
 };
 use crate::scale::CoordinateScale;
-use crate::state_check::{numbers_problem, unassimilable};
+use crate::state_check::{computed_problem, unassimilable};
 use crate::structure::Structure;
 use clamp_api::budget::require;
 
@@ -105,6 +105,9 @@ pub struct Incremental {
     pub count: usize,
     /// `None` before the first demo.
     pub posterior: Option<Posterior>,
+    /// Scratch: the steps before the demo being assimilated, to restore them when the
+    /// demo is refused (kept between calls, so that saving them allocates nothing).
+    undo: Vec<StepPosterior>,
 }
 
 /// The incremental learner plugin (module docs).
@@ -121,15 +124,21 @@ impl IncrementalLearnerPlugin {
 
     /// A fresh learner.
     pub fn start(&self) -> Incremental {
-        Incremental {
-            params: self.params,
-            count: 0,
-            posterior: None,
-        }
+        Incremental::new(self.params, 0, None)
     }
 }
 
 impl Incremental {
+    /// A learner with `params` that has assimilated `count` demos into `posterior`.
+    pub fn new(params: IncrementalParams, count: usize, posterior: Option<Posterior>) -> Self {
+        Incremental {
+            params,
+            count,
+            posterior,
+            undo: Vec::new(),
+        }
+    }
+
     /// A fresh posterior on the grid of `demo`, once its size fits the memory budget.
     fn new_posterior(&self, demo: &Trajectory) -> Result<Posterior> {
         let dim = demo.state_dim();
@@ -199,7 +208,7 @@ impl Incremental {
 impl IncrementalLearner for Incremental {
     fn assimilate(&mut self, demo: &Trajectory, weights: &[f64]) -> Result<()> {
         check_inputs(std::slice::from_ref(demo), &[weights.to_vec()])?;
-        // Every check before anything changes: a refused demo leaves the learner as it was.
+        // A refused demo leaves the learner as it was.
         let fresh = match &self.posterior {
             Some(post) => {
                 Self::check_grid(post, demo)?;
@@ -214,16 +223,25 @@ impl IncrementalLearner for Incremental {
             }
             None => Some(self.new_posterior(demo)?),
         };
-        let post = fresh
-            .as_ref()
-            .or(self.posterior.as_ref())
-            .expect("one of both");
-        check_update(post, &self.params, self.count as f64 + 1.0, demo, weights)?;
-        if fresh.is_some() {
-            self.posterior = fresh;
-        }
+        let fresh = fresh.is_some_and(|f| {
+            self.posterior = Some(f);
+            true
+        });
         let post = self.posterior.as_mut().expect("set above");
+        // The demo goes in in place; its blocks must keep numbers a state file may hold
+        // (so that every state the learner writes reads back), or everything is restored.
+        let (scale, initial) = (post.scale.clone(), post.initial.clone());
+        save_steps(&post.steps, &mut self.undo);
         add_demo(post, self.params.structure, demo, weights);
+        if let Err(e) = check_blocks(post, &self.params) {
+            if fresh {
+                self.posterior = None;
+            } else {
+                (post.scale, post.initial) = (scale, initial);
+                save_steps(&self.undo, &mut post.steps);
+            }
+            return Err(e);
+        }
         self.count += 1;
         Ok(())
     }
@@ -299,53 +317,45 @@ fn block_pair(x: &[f64], x1: &[f64], idx: &[usize], xt: &mut [f64], y: &mut [f64
     }
 }
 
-/// Check that assimilating `demo` into `post` (on its grid, checked before) leaves every
-/// block with numbers a state file may hold ([`numbers_problem`]), `count` demos then:
-/// each block's update is tried on a scratch copy, so nothing changes and nothing is
-/// allocated per block.
-fn check_update(
-    post: &Posterior,
-    params: &IncrementalParams,
-    count: f64,
-    demo: &Trajectory,
-    weights: &[f64],
-) -> Result<()> {
-    let mut scale = post.scale.clone();
-    for i in 0..demo.len() {
-        scale.add(demo.state(i));
-    }
-    let blocks = params.structure.blocks(demo.position_dim());
-    let p = blocks[0].len();
-    let mut scratch = MniwScratch::new(p);
-    let mut trial = Mniw::prior(p, 1.0, 1.0);
+/// Check that every block of `post` holds numbers a state file may hold: after an update
+/// what can go wrong is what [`computed_problem`] checks (the rest of
+/// [`numbers_problem`](crate::state_check::numbers_problem) holds by construction).
+fn check_blocks(post: &Posterior, params: &IncrementalParams) -> Result<()> {
+    let p = post.steps[0].blocks[0].outputs();
     let mut chol = DMatrix::zeros(p, p);
-    let (mut xt, mut y) = (vec![0.0; p + 1], vec![0.0; p]);
     for (i, step) in post.steps.iter().enumerate() {
-        let w = weights[i];
-        for (b, idx) in blocks.iter().enumerate() {
-            block_pair(demo.state(i), demo.state(i + 1), idx, &mut xt, &mut y);
-            // The uniform-weight posterior starts as a copy of the weighted one.
-            let uniform = match &step.uniform {
-                Some(u) => Some(&u[b]),
-                None => (w != 1.0).then_some(&step.blocks[b]),
-            };
-            let tries = [
-                ("blocks", Some(&step.blocks[b]), w),
-                ("uniform", uniform, 1.0),
-            ];
-            for (part, before, w) in tries {
-                let Some(before) = before else { continue };
-                trial.copy_from(before);
-                trial.assimilate(&xt, &y, w, &mut scratch);
-                if let Some(problem) =
-                    numbers_problem(&trial, params.beta, idx, &scale.sq, count, &mut chol)
-                {
-                    return Err(unassimilable(i, part, b, problem));
-                }
+        let uniform = step.uniform.iter().flatten().enumerate();
+        let all = step
+            .blocks
+            .iter()
+            .enumerate()
+            .map(|(b, m)| ("blocks", b, m));
+        for (part, b, m) in all.chain(uniform.map(|(b, m)| ("uniform", b, m))) {
+            if let Some(problem) = computed_problem(m, params.beta, &mut chol) {
+                return Err(unassimilable(i, part, b, problem));
             }
         }
     }
     Ok(())
+}
+
+/// Make `to` a copy of the steps `from` (of the same grid and blocks), copying into the
+/// matrices it has rather than allocating new ones.
+fn save_steps(from: &[StepPosterior], to: &mut Vec<StepPosterior>) {
+    if to.len() != from.len() {
+        *to = from.to_vec();
+        return;
+    }
+    for (t, f) in to.iter_mut().zip(from) {
+        t.sum_w = f.sum_w;
+        for (tb, fb) in t.blocks.iter_mut().zip(&f.blocks) {
+            tb.copy_from(fb);
+        }
+        match (&mut t.uniform, &f.uniform) {
+            (Some(tu), Some(fu)) => tu.iter_mut().zip(fu).for_each(|(a, b)| a.copy_from(b)),
+            (tu, fu) => tu.clone_from(fu),
+        }
+    }
 }
 
 /// Assimilate `demo` with `weights` into `post` (on its grid, checked before).

@@ -344,11 +344,7 @@ pub fn from_json(value: &serde_json::Value, origin: &str) -> Result<Incremental>
             })
         }
     };
-    let learner = Incremental {
-        params,
-        count: file.count,
-        posterior,
-    };
+    let learner = Incremental::new(params, file.count, posterior);
     check_state(&learner, origin)?;
     Ok(learner)
 }

@@ -21,8 +21,9 @@
 //! - running sums finite and non-negative where they are sums of squares, within the
 //!   range the learners can sum ([`crate::magnitude::MAX_SUM_OF_SQUARES`]).
 //!
-//! The incremental learner checks the numbers of every block it would reach the same way
-//! before taking a demo ([`numbers_problem`]), so every state it writes reads back.
+//! The incremental learner checks, after each demo, the numbers that its computation can
+//! break ([`computed_problem`]: overflow, V's definiteness) and restores the state when
+//! they are broken, so every state it writes reads back.
 
 use clamp_api::linalg::{asymmetry, check_times};
 use clamp_api::nalgebra::DMatrix;
@@ -339,9 +340,9 @@ pub(crate) struct Problem {
 }
 
 /// The numbers of one posterior block, as a state file may hold them, or what is wrong
-/// with them: `L`, `P` and `V` finite, `P` within what the states seen can sum to
-/// ([`p_bound`]), `V` positive definite to rounding ([`v_problem`]). Allocates only for
-/// a problem; `chol` (scratch, resized when needed) takes V's Cholesky factor.
+/// with them: those of [`computed_problem`], `P` within what the states seen can sum to
+/// ([`p_problem`]) and `V` symmetric. Allocates only for a problem; `chol` (scratch,
+/// resized when needed) takes V's Cholesky factor.
 pub(crate) fn numbers_problem(
     m: &Mniw,
     beta: f64,
@@ -350,6 +351,26 @@ pub(crate) fn numbers_problem(
     count: f64,
     chol: &mut DMatrix<f64>,
 ) -> Option<Problem> {
+    let asymmetric = || {
+        (!m.v.is_square() || asymmetry(&m.v).is_some()).then(|| Problem {
+            field: "v".into(),
+            kind: InputKind::NotPositiveDefinite,
+            message: "found a matrix that is not symmetric, expected the inverse-Wishart \
+                      scale V"
+                .into(),
+        })
+    };
+    p_problem(m, idx, sq, count)
+        .or_else(asymmetric)
+        .or_else(|| computed_problem(m, beta, chol))
+}
+
+/// What can go wrong with the numbers of a block the learner computed itself: `L`, `P`
+/// and `V` finite (sums can overflow) and `V` positive definite to rounding
+/// ([`v_problem`]). `P`'s bound and `V`'s symmetry hold by construction there: `P` sums
+/// the products the scale's sums of squares bound, and `V` grows by `g e eᵀ`, the same
+/// product on both sides of its diagonal.
+pub(crate) fn computed_problem(m: &Mniw, beta: f64, chol: &mut DMatrix<f64>) -> Option<Problem> {
     for (name, mat) in [("l", &m.l), ("p", &m.p), ("v", &m.v)] {
         if let Some(k) = mat.iter().position(|v| !v.is_finite()) {
             return Some(Problem {
@@ -359,7 +380,7 @@ pub(crate) fn numbers_problem(
             });
         }
     }
-    p_problem(m, idx, sq, count).or_else(|| v_problem(&m.v, beta, chol))
+    v_problem(&m.v, beta, chol)
 }
 
 /// `P = Σ w x⁺ x̃ᵀ` within what the data can make of it (Cauchy–Schwarz, `w ≤ 1`):
@@ -399,8 +420,8 @@ fn p_problem(m: &Mniw, idx: &[usize], sq: &[f64], count: f64) -> Option<Problem>
     None
 }
 
-/// `V` symmetric positive definite with every diagonal entry ≥ `1/β` (it starts at
-/// `I/β` and only grows by positive semi-definite terms).
+/// `V` (square, symmetric) positive definite with every diagonal entry ≥ `1/β` (it
+/// starts at `I/β` and only grows by positive semi-definite terms).
 fn v_problem(v: &DMatrix<f64>, beta: f64, chol: &mut DMatrix<f64>) -> Option<Problem> {
     let floor = (1.0 / beta) * (1.0 - TOLERANCE);
     let n = v.nrows();
@@ -419,7 +440,7 @@ fn v_problem(v: &DMatrix<f64>, beta: f64, chol: &mut DMatrix<f64>) -> Option<Pro
     // of `e eᵀ` of coordinates near 1e9 is below it, and such a V is positive definite
     // only in exact arithmetic. A tampered V (−I, off-diagonals beyond the diagonal)
     // fails by far more.
-    let spd = v.is_square() && asymmetry(v).is_none() && {
+    let spd = {
         let largest = (0..n).map(|j| v[(j, j)]).fold(0.0, f64::max);
         if chol.shape() != v.shape() {
             *chol = DMatrix::zeros(n, n);
@@ -433,7 +454,7 @@ fn v_problem(v: &DMatrix<f64>, beta: f64, chol: &mut DMatrix<f64>) -> Option<Pro
     (!spd).then(|| Problem {
         field: "v".into(),
         kind: InputKind::NotPositiveDefinite,
-        message: "found a matrix that is not symmetric positive definite, expected the \
+        message: "found a matrix that is not positive definite, expected the \
                   inverse-Wishart scale V"
             .into(),
     })
