@@ -418,8 +418,6 @@ fn the_memory_budget_refuses_before_allocating() {
 fn an_unstable_prior_is_refused_where_it_is_learned_and_read() {
     // Found by the learn_reproduce fuzzer: a prior learned from one demo of huge steps
     // whose solution reaches −7.6e155, which the trajectory reader refuses.
-    use clamp::api::nalgebra::{DMatrix, DVector};
-    use clamp::api::{GaussMarkovPrior, Transition};
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let demo = write(
@@ -453,21 +451,7 @@ fn an_unstable_prior_is_refused_where_it_is_learned_and_read() {
     assert!(!Path::new(&prior).exists());
     // ... and one written by hand is refused by `reproduce`, naming it (a solution beyond
     // ±1e150 that gets through is not written either: `io::check_readable`).
-    let t = Transition {
-        phi: DMatrix::identity(2, 2) * 1e40,
-        u: DVector::zeros(2),
-        q: DMatrix::identity(2, 2),
-    };
-    let unstable = GaussMarkovPrior::new(
-        "p",
-        vec!["x".into()],
-        (0..6).map(f64::from).collect(),
-        DVector::from_element(2, 1.0),
-        DMatrix::identity(2, 2),
-        vec![t; 5],
-    )
-    .unwrap();
-    std::fs::write(&prior, clamp::api::io::format_prior(&unstable)).unwrap();
+    std::fs::write(&prior, common::unstable_prior_json(1e40)).unwrap();
     let traj = d.join("out.csv");
     let out = clamp(&[
         "reproduce",

@@ -800,24 +800,8 @@ fn plugins_json_is_valid_json_and_matches_the_text_listing() {
 /// as unstable, not with the `σ ≤ 0` its overflowed (NaN) covariance used to print.
 #[test]
 fn an_unstable_prior_is_said_to_be_unstable() {
-    use clamp::api::nalgebra::{DMatrix, DVector};
-    use clamp::api::{GaussMarkovPrior, Transition};
     let dir = tempfile::tempdir().unwrap();
-    let t = Transition {
-        phi: DMatrix::identity(2, 2) * 1e100,
-        u: DVector::zeros(2),
-        q: DMatrix::identity(2, 2),
-    };
-    let prior = GaussMarkovPrior::new(
-        "p",
-        vec!["x".into()],
-        (0..6).map(f64::from).collect(),
-        DVector::from_element(2, 1.0),
-        DMatrix::identity(2, 2),
-        vec![t; 5],
-    )
-    .unwrap();
-    let path = write(dir.path(), "p.json", &clamp::api::io::format_prior(&prior));
+    let path = write(dir.path(), "p.json", &common::unstable_prior_json(1e100));
     let text = inspect(&[&path]);
     assert!(text.contains("mean start [1]"), "{text}");
     assert!(

@@ -93,6 +93,29 @@ pub fn write_demo(dir: &Path, name: &str, offset: f64) -> String {
     write(dir, name, &s)
 }
 
+/// The JSON of a 1-D prior over 6 states whose transitions are `Φ = phi · I` (mean start
+/// 1, unit covariances): with `phi` far above 1 its rollout blows up, an unstable prior.
+#[allow(dead_code)]
+pub fn unstable_prior_json(phi: f64) -> String {
+    use clamp::api::nalgebra::{DMatrix, DVector};
+    use clamp::api::{GaussMarkovPrior, Transition};
+    let t = Transition {
+        phi: DMatrix::identity(2, 2) * phi,
+        u: DVector::zeros(2),
+        q: DMatrix::identity(2, 2),
+    };
+    let prior = GaussMarkovPrior::new(
+        "p",
+        vec!["x".into()],
+        (0..6).map(f64::from).collect(),
+        DVector::from_element(2, 1.0),
+        DMatrix::identity(2, 2),
+        vec![t; 5],
+    )
+    .unwrap();
+    clamp::api::io::format_prior(&prior)
+}
+
 /// A scene of one 10 cm sphere at (0.5, 0, 0), in the demos' way.
 pub const SPHERE_ROOM: &str =
     "[[obstacle]]\nshape = \"sphere\"\nradius = 0.1\nposition = [0.5, 0.0, 0.0]\n";
