@@ -209,6 +209,23 @@ fn bad_input_exits_2_and_writes_nothing() {
             ],
             "huge.csv: invalid value: assimilating it",
         ),
+        (
+            vec![
+                "learn",
+                &huge,
+                "--learner",
+                full,
+                "--align",
+                "dtw",
+                "--band",
+                "7",
+                "--steps",
+                "12",
+                "-o",
+                &o_s,
+            ],
+            "huge.csv: invalid value: assimilating it",
+        ),
         (vec!["learn", &good, &other, "-o", &o_s], "other.csv"),
         (
             vec!["learn", &good, "--learner", "batch:lambda=-1", "-o", &o_s],

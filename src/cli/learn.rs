@@ -448,7 +448,12 @@ pub fn run(args: Args) -> Result<ExitCode> {
     );
     let weights = weigh(weight.as_ref(), &demos, &trajectories, &scene)?;
     let (learned, state) = match &args.state {
-        None => (learner.learn(&trajectories, &weights)?, None),
+        None => (
+            learner
+                .learn(&trajectories, &weights)
+                .map_err(|e| clamp::prior::name_demo(e, &demos))?,
+            None,
+        ),
         Some(_) => {
             let Some(mut inc) = learner.incremental() else {
                 return Err(Error::input(

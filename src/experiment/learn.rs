@@ -93,7 +93,9 @@ pub(super) fn learn(
             (priors, report)
         }
         None => {
-            let l = learner.learn(&trajectories, &weights)?;
+            let l = learner
+                .learn(&trajectories, &weights)
+                .map_err(|e| crate::prior::name_demo(e, &data.demos))?;
             (vec![l.prior], l.report)
         }
     };

@@ -223,10 +223,10 @@ impl IncrementalLearner for Incremental {
             }
             None => Some(self.new_posterior(demo)?),
         };
-        let fresh = fresh.is_some_and(|f| {
+        let was_empty = fresh.is_some();
+        if let Some(f) = fresh {
             self.posterior = Some(f);
-            true
-        });
+        }
         let post = self.posterior.as_mut().expect("set above");
         // The demo goes in in place; its blocks must keep numbers a state file may hold
         // (so that every state the learner writes reads back), or everything is restored.
@@ -234,7 +234,7 @@ impl IncrementalLearner for Incremental {
         save_steps(&post.steps, &mut self.undo);
         add_demo(post, self.params.structure, demo, weights);
         if let Err(e) = check_blocks(post, &self.params) {
-            if fresh {
+            if was_empty {
                 self.posterior = None;
             } else {
                 (post.scale, post.initial) = (scale, initial);
@@ -388,8 +388,9 @@ impl PriorLearner for IncrementalLearnerPlugin {
     fn learn(&self, demos: &[Trajectory], weights: &[Vec<f64>]) -> Result<Learned> {
         check_inputs(demos, weights)?;
         let mut l = self.start();
-        for (d, w) in demos.iter().zip(weights) {
-            l.assimilate(d, w)?;
+        for (k, (d, w)) in demos.iter().zip(weights).enumerate() {
+            l.assimilate(d, w)
+                .map_err(|e| e.with_origin(format!("demonstrations[{k}]")))?;
         }
         l.prior()
     }

@@ -58,7 +58,7 @@ pub use dtw::{dtw, Warp};
 pub use floor::Floor;
 pub use incremental::{Incremental, IncrementalLearnerPlugin, IncrementalParams};
 pub use preprocess::{
-    preprocess, preprocess_onto, with_velocities, Align, Preprocessing, VelocitySource,
+    name_demo, preprocess, preprocess_onto, with_velocities, Align, Preprocessing, VelocitySource,
 };
 pub use rollout::{check_rollout, rollout, rollout_from, sample, Rollout};
 pub use scale::CoordinateScale;

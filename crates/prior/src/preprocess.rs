@@ -406,3 +406,20 @@ fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
     let f = (x - xs[k]) / (xs[k + 1] - xs[k]);
     ys[k] + f * (ys[k + 1] - ys[k])
 }
+
+/// An error a learner gave about `demonstrations[k]` (the k-th of the trajectories it was
+/// given), renamed after the file of `demos[k]`, whose preprocessed trajectory that was;
+/// any other error as it is.
+pub fn name_demo(e: Error, demos: &[Demonstration]) -> Error {
+    let k = e.as_input().and_then(|i| {
+        let index = i
+            .origin
+            .strip_prefix("demonstrations[")?
+            .strip_suffix(']')?;
+        index.parse::<usize>().ok()
+    });
+    match k.and_then(|k| demos.get(k)) {
+        Some(demo) => e.with_origin(demo.source()),
+        None => e,
+    }
+}
