@@ -70,10 +70,13 @@ pub fn check_rollout(prior: &GaussMarkovPrior) -> Result<()> {
         )))
     };
     let mut mean = prior.initial_mean().clone();
+    let mut next = mean.clone();
     let mut bound = prior.initial_cov().norm();
     let mut within = bound <= limit * limit;
     for (i, t) in prior.transitions().iter().enumerate() {
-        mean = &t.phi * &mean + &t.u;
+        next.copy_from(&t.u);
+        next.gemv(1.0, &t.phi, &mean, 1.0);
+        std::mem::swap(&mut mean, &mut next);
         if let Some(v) = mean.iter().find(|v| !(-limit..=limit).contains(*v)) {
             return unstable(i + 1, format!("a mean of {v:e}, beyond ±{limit:e}"));
         }
