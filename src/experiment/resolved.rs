@@ -182,6 +182,38 @@ pub fn resolved_toml(exp: &Experiment, registry: &Registry) -> Result<String> {
     let body = toml::to_string(&top).expect("a TOML table serialises");
     Ok(format!(
         "# The resolved configuration of `{}`: every variant with every parameter, defaults\n# included. Read from {}.\n{body}",
-        exp.name, exp.origin
+        comment_text(&exp.name),
+        comment_text(&exp.origin)
     ))
+}
+
+/// `text` as it may stand in a TOML comment: control characters (a `\r` or `\n` in an
+/// experiment's name or path would end the comment, or break the file) escaped as in
+/// Rust (`\r`); everything else as it is. Fuzz finding: a name with `\r` made a
+/// `config.toml` that clamp refused to read back.
+fn comment_text(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            if c.is_control() && c != '\t' {
+                c.escape_default().collect()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::comment_text;
+
+    #[test]
+    fn names_with_control_characters_stay_in_their_comment() {
+        let name = "ys7>\r=>>'''>\n[data]\u{7f}\tx";
+        let text = comment_text(name);
+        assert_eq!(text, "ys7>\\r=>>'''>\\n[data]\\u{7f}\tx");
+        let toml = format!("# The resolved configuration of `{text}`\nx = 1\n");
+        let table: toml::Table = toml::from_str(&toml).unwrap();
+        assert_eq!(table.len(), 1);
+    }
 }
