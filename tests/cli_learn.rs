@@ -175,6 +175,20 @@ fn bad_input_exits_2_and_writes_nothing() {
     let state = dir.path().join("s.json").display().to_string();
     let full =
         "incremental:structure=full,alpha=0.3333333333333333,variance_floor=0.43529411764705883";
+    let huge_learn = vec![
+        "learn",
+        &huge,
+        "--learner",
+        full,
+        "--align",
+        "dtw",
+        "--band",
+        "7",
+        "--steps",
+        "12",
+        "-o",
+        &o_s,
+    ];
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["learn", &good, &bad, "-o", &o_s], "bad.csv:4"),
         (
@@ -191,39 +205,11 @@ fn bad_input_exits_2_and_writes_nothing() {
             "good.csv: field `states[0]`",
         ),
         (
-            vec![
-                "learn",
-                &huge,
-                "--learner",
-                full,
-                "--align",
-                "dtw",
-                "--band",
-                "7",
-                "--steps",
-                "12",
-                "-o",
-                &o_s,
-                "--state",
-                &state,
-            ],
+            [huge_learn.as_slice(), &["--state", &state]].concat(),
             "huge.csv: invalid value: assimilating it",
         ),
         (
-            vec![
-                "learn",
-                &huge,
-                "--learner",
-                full,
-                "--align",
-                "dtw",
-                "--band",
-                "7",
-                "--steps",
-                "12",
-                "-o",
-                &o_s,
-            ],
+            huge_learn.clone(),
             "huge.csv: invalid value: assimilating it",
         ),
         (vec!["learn", &good, &other, "-o", &o_s], "other.csv"),
