@@ -1,6 +1,7 @@
 //! Command-line verbs. Each verb lives in its own file with its clap `Args` and `run`.
 
 mod fk;
+mod heldout;
 mod ik;
 mod inspect;
 mod learn;
@@ -45,6 +46,9 @@ enum Command {
     Fk(fk::Args),
     /// Inverse kinematics of a task-space path: joint angles, continuous along the path.
     Ik(ik::Args),
+    /// Leave-one-out benchmark on synthetic skills: learn from K−1 demos, reproduce the
+    /// held-out one's start and goal, score RMSE and DTW against it, beside two baselines.
+    Heldout(heldout::Args),
     /// Write the demonstrations and scenes of a built-in scenario (reaching, placing).
     Synth(synth::Args),
     /// Learn a prior from demonstrations (batch, or incremental with a resumable state).
@@ -98,6 +102,7 @@ pub fn main() -> ExitCode {
         Command::Fk(a) => fk::run(a),
         Command::Ik(a) => ik::run(a),
         Command::Synth(a) => synth::run(a),
+        Command::Heldout(a) => heldout::run(a),
         Command::Learn(a) => learn::run(a),
         Command::Update(a) => update::run(a),
         Command::Reproduce(a) => reproduce::run(*a),

@@ -8,7 +8,8 @@ use super::data::Data;
 use super::pipeline::preprocessing;
 use crate::api::registry::Registry;
 use crate::api::{
-    Error, GaussMarkovPrior, LearnReport, Location, PointBody, Result, Scene, Trajectory,
+    Demonstration, Error, GaussMarkovPrior, LearnReport, Location, PointBody, Result, Scene,
+    Trajectory, WeightFunction,
 };
 use crate::prior::preprocess;
 
@@ -49,6 +50,30 @@ pub(super) fn preprocessed(
     preprocess(&data.demos, &opts).map_err(|e| relocate(e, exp, variant))
 }
 
+/// The weight of every state of `trajectories` (preprocessed from `demos`, in order) in
+/// the room its demo was recorded in (an empty room when it has none), for a point body.
+pub fn weigh_in_rooms(
+    weight: &dyn WeightFunction,
+    trajectories: &[Trajectory],
+    demos: &[Demonstration],
+) -> Result<Vec<Vec<f64>>> {
+    trajectories
+        .iter()
+        .zip(demos)
+        .map(|(t, demo)| {
+            let empty = Scene::empty();
+            let scene = demo.scene().map_or(&empty, |s| s.as_ref());
+            let body = PointBody::new(t.position_dim(), 0.0);
+            Ok(
+                crate::weights::weigh_trajectory_from(weight, t, demo.source(), scene, &body)?
+                    .into_iter()
+                    .map(|w| w.weight)
+                    .collect(),
+            )
+        })
+        .collect()
+}
+
 /// Weigh the preprocessed demos `trajectories` in their rooms and learn the variant's
 /// prior(s).
 pub(super) fn learn(
@@ -59,25 +84,7 @@ pub(super) fn learn(
 ) -> Result<Learning> {
     let c = &variant.choices;
     let weight = registry.weight(&c.weight)?;
-    let weights = trajectories
-        .iter()
-        .zip(&data.demos)
-        .map(|(t, demo)| {
-            let empty = Scene::empty();
-            let scene = demo.scene().map_or(&empty, |s| s.as_ref());
-            let body = PointBody::new(t.position_dim(), 0.0);
-            Ok(crate::weights::weigh_trajectory_from(
-                weight.as_ref(),
-                t,
-                demo.source(),
-                scene,
-                &body,
-            )?
-            .into_iter()
-            .map(|w| w.weight)
-            .collect())
-        })
-        .collect::<Result<Vec<Vec<f64>>>>()?;
+    let weights = weigh_in_rooms(weight.as_ref(), &trajectories, &data.demos)?;
     let learner = registry.learner(&c.learner)?;
     let (priors, report) = match learner.incremental() {
         Some(mut inc) => {

@@ -29,6 +29,7 @@ pub use folder::{Folder, MARKER_FORMAT};
 pub use layout::{
     CaseFiles, Facts, Layout, PlotFiles, VariantFiles, VariantPlots, MARKER, NAME_MAX,
 };
+pub use learn::weigh_in_rooms;
 pub use merge::merge;
 pub use metrics::{path_metrics, PathMetrics};
 pub use outcome::{CaseOutcome, PriorMetrics, VariantOutcome};

@@ -3,10 +3,10 @@
 //! removed. Each yields demonstrations with the scene each was recorded in, and the rooms
 //! to reproduce the skill in.
 
-mod path;
+pub(crate) mod path;
 mod placing;
 mod reaching;
-mod timing;
+pub(crate) mod timing;
 
 use std::path::Path;
 use std::sync::Arc;

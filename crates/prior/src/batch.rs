@@ -28,13 +28,14 @@ use clamp_api::nalgebra::DMatrix;
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
 use clamp_api::{Error, Learned, PriorLearner, Result, Trajectory};
 
+use crate::conjugate::{cv_mean, cv_noise, predictive_factor, qc_from, strength, DynamicsPrior};
 use crate::dense::{cholesky_in_place, solve_in_place};
 use crate::floor::{apply_floor_with, Floor, FloorScratch};
 use crate::moments::{effective_count, Moments};
 use crate::options::{
-    floor_from, min_weight_from, structure_from, weak_weights, DEFAULT_MIN_WEIGHT,
-    DEFAULT_VARIANCE_FLOOR, MIN_WEIGHT_PARAM, STRUCTURE_PARAM, VARIANCE_FLOOR_ABS_PARAM,
-    VARIANCE_FLOOR_PARAM,
+    floor_from, min_weight_from, prior_from, structure_from, weak_weights, DEFAULT_MIN_WEIGHT,
+    DEFAULT_VARIANCE_FLOOR, KAPPA_PARAM, MIN_WEIGHT_PARAM, PRIOR_PARAM, STRUCTURE_PARAM,
+    VARIANCE_FLOOR_ABS_PARAM, VARIANCE_FLOOR_PARAM,
 };
 use crate::report::{
     check_inputs, finish, initial_gaussian, report_uniform, scatter_block, what, zero_transition,
@@ -58,6 +59,9 @@ pub struct BatchParams {
     pub floor: Floor,
     /// Steps whose weights sum to less are fitted with uniform weights; default `1e-6`.
     pub min_weight: f64,
+    /// The prior the fit shrinks toward: constant velocity (`κ` pseudo-demos; then
+    /// `lambda`, `ridge_on_bias` and `ridge_relative` are unused) or the paper's ridge.
+    pub prior: DynamicsPrior,
 }
 
 impl Default for BatchParams {
@@ -72,6 +76,7 @@ impl Default for BatchParams {
                 absolute: 0.0,
             },
             min_weight: DEFAULT_MIN_WEIGHT,
+            prior: DynamicsPrior::Paper,
         }
     }
 }
@@ -128,6 +133,37 @@ impl Work {
     }
 }
 
+/// What the constant-velocity fit of every block needs besides the step's data.
+struct CvContext<'a> {
+    /// Number of position coordinates.
+    d: usize,
+    /// `Q_c` per position coordinate.
+    qc: &'a [f64],
+    /// Variances of every state coordinate over the whole data.
+    scales: &'a [f64],
+    /// `κ`.
+    kappa: f64,
+}
+
+/// `Q_c` of the demos: per position coordinate `j`, the mean over demos and steps of
+/// `(v_{i+1,j} − v_{i,j})² / Δt_i` (unweighted).
+fn white_acceleration(demos: &[Trajectory]) -> Vec<f64> {
+    let d = demos[0].position_dim();
+    let mut sums = vec![0.0; d];
+    let mut count = 0.0;
+    for demo in demos {
+        let t = demo.times();
+        for i in 0..demo.len() - 1 {
+            let (v0, v1) = (demo.velocity(i), demo.velocity(i + 1));
+            for ((s, a), b) in sums.iter_mut().zip(v0).zip(v1) {
+                *s += (b - a) * (b - a) / (t[i + 1] - t[i]);
+            }
+            count += 1.0;
+        }
+    }
+    qc_from(&sums, count)
+}
+
 impl BatchLearner {
     /// A batch learner with the given parameters.
     pub fn new(params: BatchParams) -> Self {
@@ -139,19 +175,16 @@ impl BatchLearner {
         &self.params
     }
 
-    /// Fit one block at one step; returns `Q_b` in `w.s`, `Φ̃_b` in `w.phi_tilde`.
-    #[allow(clippy::too_many_arguments)]
-    fn fit_block(
-        &self,
+    /// Gather block `idx` of every demo at `step` into `w.x`, `w.y`, `w.wk` and accumulate
+    /// the normal equations `G = X̃ W X̃ᵀ` (lower triangle) and `X̃ W X₊ᵀ` (in `w.phit`).
+    fn normal_equations(
         demos: &[Trajectory],
         weights: &[Vec<f64>],
         uniform: bool,
         step: usize,
         idx: &[usize],
-        scales: &[f64],
         w: &mut Work,
-        report: &mut Report,
-    ) -> Result<()> {
+    ) {
         let p = idx.len();
         let q = p + 1;
         for (k, demo) in demos.iter().enumerate() {
@@ -166,38 +199,35 @@ impl BatchLearner {
         }
         w.g.fill(0.0);
         w.phit.fill(0.0);
-        {
-            let (g, ct) = (w.g.as_mut_slice(), w.phit.as_mut_slice());
-            let wx = &mut w.wx;
-            for ((xr, yr), &wk) in w.x.chunks_exact(q).zip(w.y.chunks_exact(p)).zip(&w.wk) {
-                if wk == 0.0 {
-                    continue;
+        let (g, ct) = (w.g.as_mut_slice(), w.phit.as_mut_slice());
+        let wx = &mut w.wx;
+        for ((xr, yr), &wk) in w.x.chunks_exact(q).zip(w.y.chunks_exact(p)).zip(&w.wk) {
+            if wk == 0.0 {
+                continue;
+            }
+            for (a, &xa) in wx.iter_mut().zip(xr) {
+                *a = wk * xa;
+            }
+            // The lower triangle of G, column by column.
+            for (a, col) in g.chunks_exact_mut(q).enumerate() {
+                let wa = wx[a];
+                for (gb, &xb) in col[a..].iter_mut().zip(&xr[a..]) {
+                    *gb += wa * xb;
                 }
-                for (a, &xa) in wx.iter_mut().zip(xr) {
-                    *a = wk * xa;
-                }
-                // The lower triangle of G, column by column.
-                for (a, col) in g.chunks_exact_mut(q).enumerate() {
-                    let wa = wx[a];
-                    for (gb, &xb) in col[a..].iter_mut().zip(&xr[a..]) {
-                        *gb += wa * xb;
-                    }
-                }
-                // X̃ W X₊ᵀ is q × p: column r is Σ w x̃ y_r.
-                for (col, &yv) in ct.chunks_exact_mut(q).zip(yr) {
-                    for (c, &wa) in col.iter_mut().zip(wx.iter()) {
-                        *c += wa * yv;
-                    }
+            }
+            // X̃ W X₊ᵀ is q × p: column r is Σ w x̃ y_r.
+            for (col, &yv) in ct.chunks_exact_mut(q).zip(yr) {
+                for (c, &wa) in col.iter_mut().zip(wx.iter()) {
+                    *c += wa * yv;
                 }
             }
         }
-        let p_ = &self.params;
-        if p_.ridge_on_bias {
-            w.g[(0, 0)] += p_.lambda;
-        }
-        for (j, &g) in idx.iter().enumerate() {
-            w.g[(j + 1, j + 1)] += p_.lambda * if p_.ridge_relative { scales[g] } else { 1.0 };
-        }
+    }
+
+    /// Factor `w.g` (its lower triangle) into `w.l`, raising a ridge when it does not
+    /// factor (reported), then solve `w.phit` in place to `Φ̃ᵀ` and copy it to `w.phi_tilde`.
+    fn solve_normal(step: usize, w: &mut Work, report: &mut Report) -> Result<()> {
+        let q = w.g.nrows();
         w.l.copy_from(&w.g);
         if !cholesky_in_place(&mut w.l) {
             let trace: f64 = (0..q).map(|a| w.g[(a, a)]).sum();
@@ -223,6 +253,34 @@ impl BatchLearner {
         }
         solve_in_place(&w.l, &mut w.phit);
         w.phi_tilde.tr_copy_from(&w.phit);
+        Ok(())
+    }
+
+    /// Fit one block at one step with the paper's ridge toward 0; returns `Q_b` in `w.s`,
+    /// `Φ̃_b` in `w.phi_tilde`.
+    #[allow(clippy::too_many_arguments)]
+    fn fit_block(
+        &self,
+        demos: &[Trajectory],
+        weights: &[Vec<f64>],
+        uniform: bool,
+        step: usize,
+        idx: &[usize],
+        scales: &[f64],
+        w: &mut Work,
+        report: &mut Report,
+    ) -> Result<()> {
+        let p = idx.len();
+        let q = p + 1;
+        Self::normal_equations(demos, weights, uniform, step, idx, w);
+        let p_ = &self.params;
+        if p_.ridge_on_bias {
+            w.g[(0, 0)] += p_.lambda;
+        }
+        for (j, &g) in idx.iter().enumerate() {
+            w.g[(j + 1, j + 1)] += p_.lambda * if p_.ridge_relative { scales[g] } else { 1.0 };
+        }
+        Self::solve_normal(step, w, report)?;
         // Residual scatter, weighted and plain (lower triangles).
         w.s.fill(0.0);
         w.s_plain.fill(0.0);
@@ -272,6 +330,65 @@ impl BatchLearner {
         }
         Ok(())
     }
+
+    /// Fit one block at one step toward constant velocity ([`crate::conjugate`]): the
+    /// weighted ridge `Φ̃ = (X₊WX̃ᵀ + M₀Λ)(X̃WX̃ᵀ + Λ)⁻¹` and the posterior predictive
+    /// noise; returns `Q_b` in `w.s`, `Φ̃_b` in `w.phi_tilde`.
+    #[allow(clippy::too_many_arguments)]
+    fn fit_block_cv(
+        demos: &[Trajectory],
+        weights: &[Vec<f64>],
+        uniform: bool,
+        step: usize,
+        idx: &[usize],
+        cv: &CvContext<'_>,
+        w: &mut Work,
+        report: &mut Report,
+    ) -> Result<()> {
+        let p = idx.len();
+        let q = p + 1;
+        Self::normal_equations(demos, weights, uniform, step, idx, w);
+        let dt = demos[0].times()[step + 1] - demos[0].times()[step];
+        let m0 = cv_mean(idx, cv.d, dt);
+        let q_cv = cv_noise(idx, cv.d, dt, cv.qc);
+        let kk = demos.len() as f64;
+        let mut c_hat = DMatrix::zeros(q, q);
+        for xr in w.x.chunks_exact(q) {
+            for b in 0..q {
+                for a in 0..q {
+                    c_hat[(a, b)] += xr[a] * xr[b] / kk;
+                }
+            }
+        }
+        let s2: Vec<f64> = idx.iter().map(|&g| cv.scales[g]).collect();
+        let lam = strength(&c_hat, &s2, cv.kappa);
+        for b in 0..q {
+            for a in b..q {
+                w.g[(a, b)] += lam[(a, b)];
+            }
+        }
+        w.phit += &lam * m0.transpose();
+        Self::solve_normal(step, w, report)?;
+        // V = κ Q_cv + Σ w e eᵀ + (Φ̃ − M₀) Λ (Φ̃ − M₀)ᵀ, ν = κ + Σw.
+        let dm = &w.phi_tilde - &m0;
+        let mut v = q_cv * cv.kappa + &dm * &lam * dm.transpose();
+        let mut sw = 0.0;
+        for ((xr, yr), &wk) in w.x.chunks_exact(q).zip(w.y.chunks_exact(p)).zip(&w.wk) {
+            sw += wk;
+            for (r, er) in w.e.iter_mut().enumerate() {
+                *er = yr[r] - (0..q).map(|a| w.phi_tilde[(r, a)] * xr[a]).sum::<f64>();
+            }
+            for b in 0..p {
+                for a in 0..p {
+                    v[(a, b)] += wk * w.e[a] * w.e[b];
+                }
+            }
+        }
+        let xbar: Vec<f64> = c_hat.column(0).iter().copied().collect();
+        let factor = predictive_factor(&w.l, &xbar) / (cv.kappa + sw);
+        w.s.copy_from(&((&v + v.transpose()) * (0.5 * factor)));
+        Ok(())
+    }
 }
 
 impl PriorLearner for BatchLearner {
@@ -301,6 +418,19 @@ impl PriorLearner for BatchLearner {
             .map(|b| b.iter().map(|&g| floor[g]).collect())
             .collect();
         let steps = first.len() - 1;
+        let qc = match self.params.prior {
+            DynamicsPrior::Paper => Vec::new(),
+            DynamicsPrior::ConstantVelocity { .. } => white_acceleration(demos),
+        };
+        let cv = match self.params.prior {
+            DynamicsPrior::Paper => None,
+            DynamicsPrior::ConstantVelocity { kappa } => Some(CvContext {
+                d: first.position_dim(),
+                qc: &qc,
+                scales: &scales,
+                kappa,
+            }),
+        };
         let mut transitions = Vec::with_capacity(steps);
         for i in 0..steps {
             let sum_w: f64 = weights.iter().map(|w| w[i]).sum();
@@ -310,7 +440,14 @@ impl PriorLearner for BatchLearner {
             }
             let mut tr = zero_transition(dim);
             for ((idx, w), f) in blocks.iter().zip(&mut work).zip(&block_floors) {
-                self.fit_block(demos, weights, uniform, i, idx, &scales, w, &mut report)?;
+                match &cv {
+                    Some(c) => {
+                        Self::fit_block_cv(demos, weights, uniform, i, idx, c, w, &mut report)?
+                    }
+                    None => {
+                        self.fit_block(demos, weights, uniform, i, idx, &scales, w, &mut report)?
+                    }
+                }
                 if let Some(a) = apply_floor_with(&mut w.s, f, &mut w.floor) {
                     report.add(Some(i), what::FLOOR_Q, a);
                 }
@@ -351,6 +488,8 @@ const PARAMS: &[ParamSpec] = &[
     VARIANCE_FLOOR_PARAM,
     VARIANCE_FLOOR_ABS_PARAM,
     MIN_WEIGHT_PARAM,
+    PRIOR_PARAM,
+    KAPPA_PARAM,
 ];
 
 fn build(params: &Params) -> Result<Box<dyn PriorLearner>> {
@@ -361,6 +500,7 @@ fn build(params: &Params) -> Result<Box<dyn PriorLearner>> {
         ridge_relative: params.bool("ridge_relative")?,
         floor: floor_from(params)?,
         min_weight: min_weight_from(params)?,
+        prior: prior_from(params)?,
     })))
 }
 

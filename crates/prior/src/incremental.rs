@@ -21,15 +21,18 @@ use clamp_api::{
     Error, IncrementalLearner, InputKind, Learned, Location, PriorLearner, Result, Trajectory,
 };
 
+use crate::conjugate::{
+    combine, cv_mean, cv_noise, qc_from, scatter_about, second_moment, Combine, DynamicsPrior,
+};
 use crate::floor::{apply_floor_with, Floor, FloorScratch};
 use crate::magnitude::check_learned_together;
 use crate::memory::posterior_bytes;
 use crate::mniw::{Mniw, MniwScratch};
 use crate::moments::Moments;
 use crate::options::{
-    floor_from, min_weight_from, strength_problem, structure_from, weak_weights,
-    DEFAULT_MIN_WEIGHT, DEFAULT_VARIANCE_FLOOR, MIN_WEIGHT_PARAM, STRUCTURE_PARAM,
-    VARIANCE_FLOOR_ABS_PARAM, VARIANCE_FLOOR_PARAM,
+    floor_from, min_weight_from, prior_from, strength_problem, structure_from, weak_weights,
+    DEFAULT_MIN_WEIGHT, DEFAULT_VARIANCE_FLOOR, KAPPA_PARAM, MIN_WEIGHT_PARAM, PRIOR_PARAM,
+    STRUCTURE_PARAM, VARIANCE_FLOOR_ABS_PARAM, VARIANCE_FLOOR_PARAM,
 };
 use crate::report::{
     check_inputs, finish, initial_gaussian, report_uniform, scatter_block, what, zero_transition,
@@ -53,6 +56,9 @@ pub struct IncrementalParams {
     pub floor: Floor,
     /// Steps whose weights sum to less use the uniform posterior; default `1e-6`.
     pub min_weight: f64,
+    /// The prior combined with the posterior when the prior is built: the paper's (`α`,
+    /// `β` alone) or constant velocity ([`crate::conjugate`]).
+    pub prior: DynamicsPrior,
 }
 
 impl Default for IncrementalParams {
@@ -66,6 +72,7 @@ impl Default for IncrementalParams {
                 absolute: 0.0,
             },
             min_weight: DEFAULT_MIN_WEIGHT,
+            prior: DynamicsPrior::Paper,
         }
     }
 }
@@ -270,6 +277,15 @@ impl IncrementalLearner for Incremental {
             .map(|b| b.iter().map(|&g| floor[g]).collect())
             .collect();
         let mut scratch = FloorScratch::new(blocks[0].len());
+        let scales = post.scale.variances();
+        let cv = match self.params.prior {
+            DynamicsPrior::Paper => None,
+            DynamicsPrior::ConstantVelocity { kappa } => Some(CvBuild {
+                qc: self.white_acceleration(post, &blocks),
+                scales: &scales,
+                kappa,
+            }),
+        };
         let mut transitions = Vec::with_capacity(post.steps.len());
         for (i, step) in post.steps.iter().enumerate() {
             let chosen = if weak_weights(step.sum_w, min_weight) {
@@ -280,12 +296,22 @@ impl IncrementalLearner for Incremental {
                 &step.blocks
             };
             let mut tr = zero_transition(dim);
-            for ((idx, post_b), f) in blocks.iter().zip(chosen).zip(&block_floors) {
-                let mut q = post_b.q();
+            let sum_w = if std::ptr::eq(chosen, &step.blocks) {
+                step.sum_w
+            } else {
+                self.count as f64
+            };
+            let uniform = step.uniform.as_ref().unwrap_or(&step.blocks);
+            for (b, ((idx, post_b), f)) in blocks.iter().zip(chosen).zip(&block_floors).enumerate()
+            {
+                let (m, mut q) = match &cv {
+                    None => (post_b.mean(), post_b.q()),
+                    Some(c) => self.cv_block(post, i, idx, post_b, sum_w, &uniform[b], c)?,
+                };
                 if let Some(a) = apply_floor_with(&mut q, f, &mut scratch) {
                     report.add(Some(i), what::FLOOR_Q, a);
                 }
-                scatter_block(&mut tr, idx, &post_b.mean(), &q);
+                scatter_block(&mut tr, idx, &m, &q);
             }
             transitions.push(tr);
         }
@@ -305,6 +331,73 @@ impl IncrementalLearner for Incremental {
 
     fn state(&self) -> serde_json::Value {
         crate::state::to_json(self)
+    }
+}
+
+/// What building a constant-velocity prior needs at every step.
+struct CvBuild<'a> {
+    /// `Q_c` per position coordinate.
+    qc: Vec<f64>,
+    /// Variances of every state coordinate over the whole data.
+    scales: &'a [f64],
+    /// `κ`.
+    kappa: f64,
+}
+
+impl Incremental {
+    /// `Q_c` from the uniform posteriors: per position coordinate, the mean over demos and
+    /// steps of `(Δv)²/Δt` ([`scatter_about`] of each velocity output about `M₀`).
+    fn white_acceleration(&self, post: &Posterior, blocks: &[Vec<usize>]) -> Vec<f64> {
+        let d = post.names.len();
+        let mut sums = vec![0.0; d];
+        for (i, step) in post.steps.iter().enumerate() {
+            let dt = post.times[i + 1] - post.times[i];
+            let uniform = step.uniform.as_ref().unwrap_or(&step.blocks);
+            for (idx, m) in blocks.iter().zip(uniform) {
+                let m0 = cv_mean(idx, d, dt);
+                let scatter = scatter_about(m, &m0, self.params.alpha, self.params.beta);
+                for (&g, s) in idx.iter().zip(scatter) {
+                    if g >= d {
+                        sums[g - d] += s / dt;
+                    }
+                }
+            }
+        }
+        qc_from(&sums, (self.count * post.steps.len()) as f64)
+    }
+
+    /// The constant-velocity posterior `(M, Q)` of block `idx` at step `i` from its
+    /// chosen posterior `chosen` (weights summing to `sum_w`) and its uniform one.
+    #[allow(clippy::too_many_arguments)]
+    fn cv_block(
+        &self,
+        post: &Posterior,
+        i: usize,
+        idx: &[usize],
+        chosen: &Mniw,
+        sum_w: f64,
+        uniform: &Mniw,
+        cv: &CvBuild<'_>,
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+        let d = post.names.len();
+        let dt = post.times[i + 1] - post.times[i];
+        let m0 = cv_mean(idx, d, dt);
+        let q_cv = cv_noise(idx, d, dt, &cv.qc);
+        let s2: Vec<f64> = idx.iter().map(|&g| cv.scales[g]).collect();
+        let c_hat = second_moment(uniform, self.count as f64, self.params.alpha);
+        let c = Combine {
+            m0: &m0,
+            q_cv: &q_cv,
+            s2: &s2,
+            kappa: cv.kappa,
+            alpha: self.params.alpha,
+            beta: self.params.beta,
+        };
+        combine(chosen, sum_w, &c_hat, &c).ok_or_else(|| {
+            Error::Numerical(format!(
+                "step {i}: the constant-velocity posterior's precision does not factor"
+            ))
+        })
     }
 }
 
@@ -429,6 +522,8 @@ pub const PARAMS: &[ParamSpec] = &[
     VARIANCE_FLOOR_PARAM,
     VARIANCE_FLOOR_ABS_PARAM,
     MIN_WEIGHT_PARAM,
+    PRIOR_PARAM,
+    KAPPA_PARAM,
 ];
 
 /// Read and check the parameters of the `incremental` plugin.
@@ -446,6 +541,7 @@ pub fn params_from(params: &Params) -> Result<IncrementalParams> {
         structure: structure_from(params)?,
         floor: floor_from(params)?,
         min_weight: min_weight_from(params)?,
+        prior: prior_from(params)?,
     })
 }
 

@@ -33,6 +33,7 @@
 #![warn(missing_docs)]
 
 pub mod batch;
+pub mod conjugate;
 pub mod dense;
 pub mod dtw;
 pub mod eigen;

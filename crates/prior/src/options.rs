@@ -4,6 +4,7 @@
 use clamp_api::registry::{ParamDefault, ParamSpec, ParamType, Params};
 use clamp_api::Result;
 
+use crate::conjugate::DynamicsPrior;
 use crate::floor::Floor;
 use crate::structure::Structure;
 
@@ -44,6 +45,35 @@ pub const MIN_WEIGHT_PARAM: ParamSpec = ParamSpec::new(
     ParamDefault::Float(DEFAULT_MIN_WEIGHT),
     "a step whose weights sum (over the demos so far) to less than this is learned with uniform weights, as if all were 0 (reported); keeps the ridge from dominating near obstacles, where hinge weights are ~e^-200; 0: only all-zero steps",
 );
+
+/// The `prior` parameter.
+pub const PRIOR_PARAM: ParamSpec = ParamSpec::new(
+    "prior",
+    ParamType::Choice(DynamicsPrior::NAMES),
+    ParamDefault::Str("paper"),
+    "what the dynamics shrink toward: constant-velocity (Φ toward [[I, Δt I], [0, I]], Q toward the constant-velocity noise of the demos' accelerations, κ pseudo-demos) or paper (toward 0 with the ridge)",
+);
+
+/// Default `κ` of the constant-velocity prior: the best of 0.1, 0.3 and 1 in the held-out
+/// benchmark (`clamp heldout`) over three seeds.
+pub const DEFAULT_KAPPA: f64 = 0.3;
+
+/// The `kappa` parameter.
+pub const KAPPA_PARAM: ParamSpec = ParamSpec::new(
+    "kappa",
+    ParamType::Float,
+    ParamDefault::Float(DEFAULT_KAPPA),
+    "strength κ > 0 of the constant-velocity prior, in pseudo-demonstrations (unused by the paper prior)",
+);
+
+/// Read and check the `prior` and `kappa` parameters (`κ` finite, > 0).
+pub fn prior_from(params: &Params) -> Result<DynamicsPrior> {
+    let kappa = params.positive("kappa")?;
+    if !kappa.is_finite() || kappa > 1e12 {
+        return Err(params.invalid("kappa", "expected a finite number in (0, 1e12]"));
+    }
+    Ok(DynamicsPrior::from_name(params.str("prior")?, kappa))
+}
 
 /// Whether a step (or the first state) whose weights sum to `sum_w` is learned with
 /// uniform weights: every weight is zero, or their sum is below `min_weight`.

@@ -16,6 +16,10 @@
 //! fallback needs, so it resumes; its priors may then fall back at steps whose weights are
 //! tiny but not all zero, where the learner that wrote it did not).
 //!
+//! `params.prior` and `params.kappa` were added within version 1 too: a state without
+//! them reads as the paper's prior it was written with. The prior only enters when the
+//! prior is built, so the posterior a state holds is the same for either.
+//!
 //! Every field is validated on reading (`state_check.rs` lists what): a state the
 //! learner could not have written is refused naming the file and the field.
 //!
@@ -26,6 +30,7 @@
 //! saved one stopped. `pipeline` is opaque to the learner: the command line keeps its
 //! preprocessing, weight and reference demo there.
 
+use crate::conjugate::DynamicsPrior;
 use clamp_api::io::{check_format, from_value, matrix, rows};
 use clamp_api::nalgebra::DMatrix;
 use clamp_api::{Error, InputKind, Location, Result};
@@ -55,6 +60,18 @@ struct ParamsFile {
     variance_floor_abs: f64,
     #[serde(default = "default_min_weight")]
     min_weight: f64,
+    #[serde(default = "default_prior")]
+    prior: String,
+    #[serde(default = "default_kappa")]
+    kappa: f64,
+}
+
+fn default_prior() -> String {
+    "paper".into()
+}
+
+fn default_kappa() -> f64 {
+    crate::options::DEFAULT_KAPPA
 }
 
 fn default_min_weight() -> f64 {
@@ -126,6 +143,11 @@ pub fn to_json(l: &Incremental) -> serde_json::Value {
             variance_floor: p.floor.relative,
             variance_floor_abs: p.floor.absolute,
             min_weight: p.min_weight,
+            prior: p.prior.name().into(),
+            kappa: match p.prior {
+                DynamicsPrior::Paper => crate::options::DEFAULT_KAPPA,
+                DynamicsPrior::ConstantVelocity { kappa } => kappa,
+            },
         },
         count: l.count,
         posterior: l.posterior.as_ref().map(|post| PosteriorFile {
@@ -262,7 +284,28 @@ pub fn from_json(value: &serde_json::Value, origin: &str) -> Result<Incremental>
             format!("found {}, expected a finite number ≥ 0", pf.min_weight),
         ));
     }
+    if !DynamicsPrior::NAMES.contains(&pf.prior.as_str()) {
+        return Err(invalid(
+            origin,
+            "params.prior".into(),
+            InputKind::InvalidValue,
+            format!(
+                "found {:?}, expected one of {}",
+                pf.prior,
+                DynamicsPrior::NAMES.join(", ")
+            ),
+        ));
+    }
+    if !(pf.kappa > 0.0 && pf.kappa <= 1e12) {
+        return Err(invalid(
+            origin,
+            "params.kappa".into(),
+            InputKind::InvalidValue,
+            format!("found {}, expected a finite number in (0, 1e12]", pf.kappa),
+        ));
+    }
     let params = IncrementalParams {
+        prior: DynamicsPrior::from_name(&pf.prior, pf.kappa),
         alpha: pf.alpha,
         beta: pf.beta,
         structure: pf.structure,

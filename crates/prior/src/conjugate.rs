@@ -1,0 +1,301 @@
+//! The informative conjugate prior of both learners (`prior = "constant-velocity"`): the
+//! dynamics of every step shrink toward constant velocity, and its noise toward the
+//! constant-velocity process noise, with a strength counted in pseudo-demonstrations `κ`.
+//!
+//! For a block of `p` coordinates with inputs `x̃ = [1; x_b]` at step `i` (`Δt = t_{i+1} −
+//! t_i`), the matrix-normal inverse-Wishart prior is
+//!
+//! - `M₀ = [0, Φ_cv]`, `Φ_cv = [[I, Δt I], [0, I]]` restricted to the block: no bias, the
+//!   position carried forward by the velocity, the velocity kept;
+//! - `Λ = κ (Ĉ + diag(0, s²))`: `κ` pseudo-demos at the step's own states (`Ĉ = (1/K) Σ_k
+//!   x̃_k x̃_kᵀ` over every demo, unweighted), spread in each coordinate by its variance over
+//!   the whole data (`s²`), so that `Λ` is positive definite and no direction is left to
+//!   a ridge toward zero;
+//! - `V₀ = κ Q_cv(Δt; Q_c)`, `ν₀ = κ`: `Q_cv = Q_c ⊗ [[Δt³/3, Δt²/2], [Δt²/2, Δt]]`, with
+//!   the white-acceleration density `Q_c,j = mean over demos and steps of (Δv_j)²/Δt`
+//!   estimated from the demos' own velocity changes (unweighted).
+//!
+//! With the weighted data (`S = Σ w x̃x̃ᵀ`, `P = Σ w x⁺x̃ᵀ`) the posterior is `R = Λ + S`,
+//! `M = (M₀Λ + P) R⁻¹`, `V = V₀ + Σ w e eᵀ + (M − M₀) Λ (M − M₀)ᵀ` (`e = x⁺ − M x̃`),
+//! `ν = κ + Σw`: each demo counts its weight, so where the weights leave few effective
+//! demos the prior speaks. The noise the prior is built with is the posterior
+//! predictive's at the step's mean input `x̄`: `Q = V/ν · (1 + x̄ᵀ R⁻¹ x̄)`, larger where
+//! the dynamics are uncertain, so a reproduction far from the data may bend.
+//!
+//! The batch learner solves this as a weighted ridge regression toward `M₀`; the
+//! incremental learner keeps the paper's posterior (`R⁰ = I/α`, `V⁰ = I/β`) and combines
+//! it with this prior when the prior is built ([`combine`]), so that its state does not
+//! depend on the prior and both learners agree to within `1/α`.
+
+use clamp_api::nalgebra::DMatrix;
+
+use crate::dense::{cholesky_in_place, forward_in_place, solve_in_place};
+use crate::mniw::Mniw;
+
+/// Which prior the learners shrink toward.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DynamicsPrior {
+    /// The paper's: `M₀ = 0` with the learner's ridge (`λ`, or `α`, `β`).
+    Paper,
+    /// Constant velocity with `κ > 0` pseudo-demonstrations (module docs).
+    ConstantVelocity {
+        /// Strength in pseudo-demonstrations.
+        kappa: f64,
+    },
+}
+
+impl DynamicsPrior {
+    /// The choice names of the `prior` parameter.
+    pub const NAMES: &'static [&'static str] = &["constant-velocity", "paper"];
+
+    /// The prior of the choice `name` with strength `kappa`.
+    pub fn from_name(name: &str, kappa: f64) -> Self {
+        if name == "paper" {
+            DynamicsPrior::Paper
+        } else {
+            DynamicsPrior::ConstantVelocity { kappa }
+        }
+    }
+
+    /// The choice name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            DynamicsPrior::Paper => "paper",
+            DynamicsPrior::ConstantVelocity { .. } => "constant-velocity",
+        }
+    }
+
+    /// `κ`, or 0 for the paper's prior.
+    pub fn kappa(&self) -> f64 {
+        match self {
+            DynamicsPrior::Paper => 0.0,
+            DynamicsPrior::ConstantVelocity { kappa } => *kappa,
+        }
+    }
+}
+
+/// `M₀ = [0, Φ_cv]` of the block `idx` (state indices; `d` positions), `p × (p+1)`.
+pub fn cv_mean(idx: &[usize], d: usize, dt: f64) -> DMatrix<f64> {
+    let p = idx.len();
+    DMatrix::from_fn(p, p + 1, |a, b| {
+        if b == 0 {
+            return 0.0;
+        }
+        let (ga, gb) = (idx[a], idx[b - 1]);
+        if ga == gb {
+            1.0
+        } else if ga < d && gb == ga + d {
+            dt
+        } else {
+            0.0
+        }
+    })
+}
+
+/// `Q_cv(Δt; Q_c)` of the block `idx`, `p × p` (`qc` per position coordinate).
+pub fn cv_noise(idx: &[usize], d: usize, dt: f64, qc: &[f64]) -> DMatrix<f64> {
+    let p = idx.len();
+    DMatrix::from_fn(p, p, |a, b| {
+        let (ga, gb) = (idx[a], idx[b]);
+        if ga % d != gb % d {
+            return 0.0;
+        }
+        let q = qc[ga % d];
+        match (ga < d, gb < d) {
+            (true, true) => q * dt * dt * dt / 3.0,
+            (false, false) => q * dt,
+            _ => q * dt * dt / 2.0,
+        }
+    })
+}
+
+/// `Λ = κ (Ĉ + diag(0, s²))` from the step's uniform second moment `c_hat` (`q × q`) and
+/// the variances `s2` of the block's coordinates.
+pub fn strength(c_hat: &DMatrix<f64>, s2: &[f64], kappa: f64) -> DMatrix<f64> {
+    let mut lam = c_hat.clone();
+    for (j, s) in s2.iter().enumerate() {
+        lam[(j + 1, j + 1)] += s;
+    }
+    lam * kappa
+}
+
+/// `Q_c,j` from the sums of `(Δv_j)²/Δt` over `count` pairs (0 without pairs).
+pub fn qc_from(sums: &[f64], count: f64) -> Vec<f64> {
+    sums.iter()
+        .map(|s| if count > 0.0 { s.max(0.0) / count } else { 0.0 })
+        .collect()
+}
+
+/// `1 + x̄ᵀ R⁻¹ x̄` with `R = L Lᵀ`.
+pub fn predictive_factor(l: &DMatrix<f64>, xbar: &[f64]) -> f64 {
+    let mut z = xbar.to_vec();
+    forward_in_place(l.as_slice(), l.nrows(), &mut z);
+    1.0 + z.iter().map(|v| v * v).sum::<f64>()
+}
+
+/// What [`combine`] needs besides the two posteriors.
+pub struct Combine<'a> {
+    /// `M₀`.
+    pub m0: &'a DMatrix<f64>,
+    /// `V₀ / κ = Q_cv`.
+    pub q_cv: &'a DMatrix<f64>,
+    /// Variances of the block's coordinates over the whole data.
+    pub s2: &'a [f64],
+    /// `κ`.
+    pub kappa: f64,
+    /// `α`, `β` of the paper's posterior (its `R⁰ = I/α`, `V⁰ = I/β`).
+    pub alpha: f64,
+    /// See `alpha`.
+    pub beta: f64,
+}
+
+/// The uniform second moment `Ĉ = (R_u − I/α)/count` of an unweighted paper posterior.
+pub fn second_moment(uniform: &Mniw, count: f64, alpha: f64) -> DMatrix<f64> {
+    let mut c = &uniform.l * uniform.l.transpose();
+    for a in 0..c.nrows() {
+        c[(a, a)] -= 1.0 / alpha;
+    }
+    c / count.max(1.0)
+}
+
+/// Per output of a paper posterior, `Σ w (x⁺ − M₀x̃)²` (clamped at 0): from `V − V⁰ =
+/// Σ w e eᵀ` of its own fit and `(M − M₀) R (M − M₀)ᵀ`, less the `M₀ R⁰ M₀ᵀ` of its ridge.
+pub fn scatter_about(post: &Mniw, m0: &DMatrix<f64>, alpha: f64, beta: f64) -> Vec<f64> {
+    let dm = post.mean() - m0;
+    let dl = &dm * &post.l;
+    (0..post.outputs())
+        .map(|a| {
+            let ridge: f64 = m0.row(a).iter().map(|v| v * v).sum::<f64>() / alpha;
+            let s = post.v[(a, a)] - 1.0 / beta + dl.row(a).norm_squared() - ridge;
+            s.max(0.0)
+        })
+        .collect()
+}
+
+/// The constant-velocity posterior `(M, Q)` of one block from the paper posterior `post`
+/// of its weighted data (`sum_w` its weights' sum) and `c_hat`, the step's uniform second
+/// moment: `R = Λ + R_post`, `M = (M₀Λ + P) R⁻¹`, `V = V₀ + (V_post − V⁰) + (M_post − M₀)
+/// (Λ − Λ R⁻¹ Λ) (M_post − M₀)ᵀ`, `Q = V/(κ + Σw) · (1 + x̄ᵀR⁻¹x̄)`. `None` when `R` does
+/// not factor.
+pub fn combine(
+    post: &Mniw,
+    sum_w: f64,
+    c_hat: &DMatrix<f64>,
+    c: &Combine<'_>,
+) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
+    let lam = strength(c_hat, c.s2, c.kappa);
+    let mut l = &lam + &post.l * post.l.transpose();
+    if !cholesky_in_place(&mut l) {
+        return None;
+    }
+    // Mᵀ = R⁻¹ (Λ M₀ᵀ + Pᵀ).
+    let mut mt = &lam * c.m0.transpose() + post.p.transpose();
+    solve_in_place(&l, &mut mt);
+    // Λ − Λ R⁻¹ Λ, symmetrised.
+    let mut rl = lam.clone();
+    solve_in_place(&l, &mut rl);
+    let shrink = &lam - &lam * &rl;
+    let dm = post.mean() - c.m0;
+    let mut v = c.q_cv * c.kappa + &post.v + &dm * &shrink * dm.transpose();
+    for a in 0..v.nrows() {
+        v[(a, a)] -= 1.0 / c.beta;
+    }
+    let v = (&v + v.transpose()) * 0.5;
+    let xbar: Vec<f64> = c_hat.column(0).iter().copied().collect();
+    let q = v * (predictive_factor(&l, &xbar) / (c.kappa + sum_w));
+    Some((mt.transpose(), q))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mniw::MniwScratch;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn the_constant_velocity_model_moves_a_state_on_by_its_velocity() {
+        // Per-axis block of axis 1 of 2: state indices [1, 3].
+        let m0 = cv_mean(&[1, 3], 2, 0.1);
+        let x = [1.0, 0.5, 2.0]; // [1; p; v]
+        let next = &m0 * DMatrix::from_column_slice(3, 1, &x);
+        assert!((next[0] - 0.7).abs() < 1e-15 && (next[1] - 2.0).abs() < 1e-15);
+        let q = cv_noise(&[0, 1, 2, 3], 2, 0.1, &[2.0, 3.0]);
+        assert!((q[(0, 0)] - 2.0 * 1e-3 / 3.0).abs() < 1e-15);
+        assert!((q[(1, 3)] - 3.0 * 0.01 / 2.0).abs() < 1e-15);
+        assert_eq!(q[(0, 1)], 0.0);
+        assert!(q.clone().cholesky().is_some());
+    }
+
+    /// The combination of a paper posterior with the prior equals the closed-form
+    /// posterior of the prior and the data, computed densely.
+    #[test]
+    fn combining_equals_the_closed_form_posterior() {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+        let (p, q, alpha, beta) = (2, 3, 1e10, 1e10);
+        let mut post = Mniw::prior(p, alpha, beta);
+        let mut s = MniwScratch::new(p);
+        let (mut sxx, mut pxy, mut syy) = (
+            DMatrix::<f64>::zeros(q, q),
+            DMatrix::<f64>::zeros(p, q),
+            DMatrix::<f64>::zeros(p, p),
+        );
+        let mut c_hat = DMatrix::<f64>::zeros(q, q);
+        let mut sum_w = 0.0;
+        for _ in 0..4 {
+            let xt = [
+                1.0,
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            ];
+            let y = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
+            let w: f64 = rng.random_range(0.1..1.0);
+            post.assimilate(&xt, &y, w, &mut s);
+            let (xv, yv) = (
+                DMatrix::from_column_slice(q, 1, &xt),
+                DMatrix::from_column_slice(p, 1, &y),
+            );
+            sxx += &xv * xv.transpose() * w;
+            pxy += &yv * xv.transpose() * w;
+            syy += &yv * yv.transpose() * w;
+            c_hat += &xv * xv.transpose() / 4.0;
+            sum_w += w;
+        }
+        let m0 = cv_mean(&[0, 1], 1, 0.05);
+        let q_cv = cv_noise(&[0, 1], 1, 0.05, &[0.7]);
+        let s2 = [0.3, 0.2];
+        let kappa = 1.5;
+        let c = Combine {
+            m0: &m0,
+            q_cv: &q_cv,
+            s2: &s2,
+            kappa,
+            alpha,
+            beta,
+        };
+        let (m, qq) = combine(&post, sum_w, &c_hat, &c).unwrap();
+        let lam = strength(&c_hat, &s2, kappa);
+        let r = &lam + &sxx;
+        let ri = r.clone().try_inverse().unwrap();
+        let m_ref = (&m0 * &lam + &pxy) * &ri;
+        let v_ref =
+            &q_cv * kappa + &syy + &m0 * &lam * m0.transpose() - &m_ref * &r * m_ref.transpose();
+        let xbar = c_hat.column(0).into_owned();
+        let factor = 1.0 + (xbar.transpose() * &ri * &xbar)[0];
+        let q_ref = v_ref * (factor / (kappa + sum_w));
+        assert!((&m - &m_ref).amax() < 1e-8, "{m} vs {m_ref}");
+        assert!(
+            (&qq - &q_ref).amax() < 1e-8 * q_ref.amax(),
+            "{qq} vs {q_ref}"
+        );
+        // The scatter about M₀ from the posterior equals the direct sum.
+        let scatter = scatter_about(&post, &m0, alpha, beta);
+        let direct =
+            &syy - &m0 * pxy.transpose() - &pxy * m0.transpose() + &m0 * &sxx * m0.transpose();
+        for a in 0..p {
+            assert!(
+                (scatter[a] - direct[(a, a)]).abs() < 1e-8,
+                "{scatter:?} vs {direct}"
+            );
+        }
+    }
+}
