@@ -13,8 +13,8 @@ use clamp_api::nalgebra::DMatrix;
 use clamp_api::{IncrementalLearner, PriorLearner, Trajectory};
 use clamp_prior::floor::{apply_floor_with, FloorScratch};
 use clamp_prior::{
-    dtw, BatchLearner, BatchParams, Incremental, IncrementalLearnerPlugin, IncrementalParams,
-    Structure,
+    conjugate::DynamicsPrior, dtw, BatchLearner, BatchParams, Incremental,
+    IncrementalLearnerPlugin, IncrementalParams, Structure,
 };
 use criterion::measurement::Measurement;
 use criterion::{criterion_group, BatchSize, Criterion};
@@ -47,15 +47,21 @@ fn demos(k: usize, d: usize, n: usize, seed: u64) -> Vec<Trajectory> {
 fn batch<M: Measurement + 'static>(c: &mut Criterion<M>) {
     let ds = demos(10, 3, 250, 1);
     let w = vec![vec![1.0; 251]; 10];
+    let cv = DynamicsPrior::ConstantVelocity {
+        kappa: clamp_prior::options::DEFAULT_KAPPA,
+    };
     for structure in [Structure::PerAxis, Structure::Full] {
-        let l = BatchLearner::new(BatchParams {
-            structure,
-            ..Default::default()
-        });
-        c.bench_function(
-            &named(format!("batch_k10_n250_d6_{}", structure.name())),
-            |b| b.iter(|| black_box(l.learn(black_box(&ds), &w).unwrap())),
-        );
+        for (suffix, prior) in [("", DynamicsPrior::Paper), ("_cv", cv)] {
+            let l = BatchLearner::new(BatchParams {
+                structure,
+                prior,
+                ..Default::default()
+            });
+            c.bench_function(
+                &named(format!("batch_k10_n250_d6_{}{suffix}", structure.name())),
+                |b| b.iter(|| black_box(l.learn(black_box(&ds), &w).unwrap())),
+            );
+        }
     }
     for k in [10, 100, 1000] {
         let ds = demos(k, 3, 250, 2);

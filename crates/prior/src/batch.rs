@@ -28,7 +28,9 @@ use clamp_api::nalgebra::DMatrix;
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
 use clamp_api::{Error, Learned, PriorLearner, Result, Trajectory};
 
-use crate::conjugate::{cv_mean, cv_noise, predictive_factor, qc_from, strength, DynamicsPrior};
+use crate::conjugate::{
+    cv_mean_into, cv_noise_into, predictive_factor, qc_from, strength_into, DynamicsPrior,
+};
 use crate::dense::{cholesky_in_place, solve_in_place};
 use crate::floor::{apply_floor_with, Floor, FloorScratch};
 use crate::moments::{effective_count, Moments};
@@ -111,6 +113,20 @@ struct Work {
     s: DMatrix<f64>,
     s_plain: DMatrix<f64>,
     floor: FloorScratch,
+    cv: CvWork,
+}
+
+/// The constant-velocity fit's buffers of one block.
+struct CvWork {
+    m0: DMatrix<f64>,
+    m0t: DMatrix<f64>,
+    q_cv: DMatrix<f64>,
+    c_hat: DMatrix<f64>,
+    lam: DMatrix<f64>,
+    dm: DMatrix<f64>,
+    dml: DMatrix<f64>,
+    s2: Vec<f64>,
+    xbar: Vec<f64>,
 }
 
 impl Work {
@@ -129,6 +145,17 @@ impl Work {
             s: DMatrix::zeros(p, p),
             s_plain: DMatrix::zeros(p, p),
             floor: FloorScratch::new(p),
+            cv: CvWork {
+                m0: DMatrix::zeros(p, q),
+                m0t: DMatrix::zeros(q, p),
+                q_cv: DMatrix::zeros(p, p),
+                c_hat: DMatrix::zeros(q, q),
+                lam: DMatrix::zeros(q, q),
+                dm: DMatrix::zeros(p, q),
+                dml: DMatrix::zeros(p, q),
+                s2: vec![0.0; p],
+                xbar: vec![0.0; q],
+            },
         }
     }
 }
@@ -349,29 +376,38 @@ impl BatchLearner {
         let q = p + 1;
         Self::normal_equations(demos, weights, uniform, step, idx, w);
         let dt = demos[0].times()[step + 1] - demos[0].times()[step];
-        let m0 = cv_mean(idx, cv.d, dt);
-        let q_cv = cv_noise(idx, cv.d, dt, cv.qc);
+        let c = &mut w.cv;
+        cv_mean_into(&mut c.m0, idx, cv.d, dt);
+        cv_noise_into(&mut c.q_cv, idx, cv.d, dt, cv.qc);
         let kk = demos.len() as f64;
-        let mut c_hat = DMatrix::zeros(q, q);
+        c.c_hat.fill(0.0);
         for xr in w.x.chunks_exact(q) {
             for b in 0..q {
                 for a in 0..q {
-                    c_hat[(a, b)] += xr[a] * xr[b] / kk;
+                    c.c_hat[(a, b)] += xr[a] * xr[b] / kk;
                 }
             }
         }
-        let s2: Vec<f64> = idx.iter().map(|&g| cv.scales[g]).collect();
-        let lam = strength(&c_hat, &s2, cv.kappa);
+        for (s, &g) in c.s2.iter_mut().zip(idx) {
+            *s = cv.scales[g];
+        }
+        strength_into(&mut c.lam, &c.c_hat, &c.s2, cv.kappa);
         for b in 0..q {
             for a in b..q {
-                w.g[(a, b)] += lam[(a, b)];
+                w.g[(a, b)] += c.lam[(a, b)];
             }
         }
-        w.phit += &lam * m0.transpose();
+        // X̃ W X₊ᵀ + Λ M₀ᵀ.
+        c.m0.transpose_to(&mut c.m0t);
+        w.phit.gemm(1.0, &c.lam, &c.m0t, 1.0);
         Self::solve_normal(step, w, report)?;
         // V = κ Q_cv + Σ w e eᵀ + (Φ̃ − M₀) Λ (Φ̃ − M₀)ᵀ, ν = κ + Σw.
-        let dm = &w.phi_tilde - &m0;
-        let mut v = q_cv * cv.kappa + &dm * &lam * dm.transpose();
+        let c = &mut w.cv;
+        c.dm.copy_from(&w.phi_tilde);
+        c.dm -= &c.m0;
+        c.dml.gemm(1.0, &c.dm, &c.lam, 0.0);
+        w.s.copy_from(&c.q_cv);
+        w.s.gemm(1.0, &c.dml, &c.dm.transpose(), cv.kappa);
         let mut sw = 0.0;
         for ((xr, yr), &wk) in w.x.chunks_exact(q).zip(w.y.chunks_exact(p)).zip(&w.wk) {
             sw += wk;
@@ -380,13 +416,22 @@ impl BatchLearner {
             }
             for b in 0..p {
                 for a in 0..p {
-                    v[(a, b)] += wk * w.e[a] * w.e[b];
+                    w.s[(a, b)] += wk * w.e[a] * w.e[b];
                 }
             }
         }
-        let xbar: Vec<f64> = c_hat.column(0).iter().copied().collect();
-        let factor = predictive_factor(&w.l, &xbar) / (cv.kappa + sw);
-        w.s.copy_from(&((&v + v.transpose()) * (0.5 * factor)));
+        for (x, &v) in c.xbar.iter_mut().zip(c.c_hat.column(0).iter()) {
+            *x = v;
+        }
+        let factor = predictive_factor(&w.l, &mut c.xbar) / (cv.kappa + sw);
+        for b in 0..p {
+            for a in 0..b {
+                let m = 0.5 * (w.s[(a, b)] + w.s[(b, a)]);
+                w.s[(a, b)] = m;
+                w.s[(b, a)] = m;
+            }
+        }
+        w.s *= factor;
         Ok(())
     }
 }

@@ -76,47 +76,68 @@ impl DynamicsPrior {
 
 /// `M₀ = [0, Φ_cv]` of the block `idx` (state indices; `d` positions), `p × (p+1)`.
 pub fn cv_mean(idx: &[usize], d: usize, dt: f64) -> DMatrix<f64> {
-    let p = idx.len();
-    DMatrix::from_fn(p, p + 1, |a, b| {
-        if b == 0 {
-            return 0.0;
+    let mut m0 = DMatrix::zeros(idx.len(), idx.len() + 1);
+    cv_mean_into(&mut m0, idx, d, dt);
+    m0
+}
+
+/// [`cv_mean`] into `m0` (of its shape), without allocating.
+pub fn cv_mean_into(m0: &mut DMatrix<f64>, idx: &[usize], d: usize, dt: f64) {
+    for b in 0..m0.ncols() {
+        for (a, &ga) in idx.iter().enumerate() {
+            m0[(a, b)] = if b == 0 {
+                0.0
+            } else if ga == idx[b - 1] {
+                1.0
+            } else if ga < d && idx[b - 1] == ga + d {
+                dt
+            } else {
+                0.0
+            };
         }
-        let (ga, gb) = (idx[a], idx[b - 1]);
-        if ga == gb {
-            1.0
-        } else if ga < d && gb == ga + d {
-            dt
-        } else {
-            0.0
-        }
-    })
+    }
 }
 
 /// `Q_cv(Δt; Q_c)` of the block `idx`, `p × p` (`qc` per position coordinate).
 pub fn cv_noise(idx: &[usize], d: usize, dt: f64, qc: &[f64]) -> DMatrix<f64> {
-    let p = idx.len();
-    DMatrix::from_fn(p, p, |a, b| {
-        let (ga, gb) = (idx[a], idx[b]);
-        if ga % d != gb % d {
-            return 0.0;
+    let mut q = DMatrix::zeros(idx.len(), idx.len());
+    cv_noise_into(&mut q, idx, d, dt, qc);
+    q
+}
+
+/// [`cv_noise`] into `q` (of its shape), without allocating.
+pub fn cv_noise_into(q: &mut DMatrix<f64>, idx: &[usize], d: usize, dt: f64, qc: &[f64]) {
+    for (b, &gb) in idx.iter().enumerate() {
+        for (a, &ga) in idx.iter().enumerate() {
+            q[(a, b)] = if ga % d != gb % d {
+                0.0
+            } else {
+                let c = qc[ga % d];
+                match (ga < d, gb < d) {
+                    (true, true) => c * dt * dt * dt / 3.0,
+                    (false, false) => c * dt,
+                    _ => c * dt * dt / 2.0,
+                }
+            };
         }
-        let q = qc[ga % d];
-        match (ga < d, gb < d) {
-            (true, true) => q * dt * dt * dt / 3.0,
-            (false, false) => q * dt,
-            _ => q * dt * dt / 2.0,
-        }
-    })
+    }
 }
 
 /// `Λ = κ (Ĉ + diag(0, s²))` from the step's uniform second moment `c_hat` (`q × q`) and
 /// the variances `s2` of the block's coordinates.
 pub fn strength(c_hat: &DMatrix<f64>, s2: &[f64], kappa: f64) -> DMatrix<f64> {
     let mut lam = c_hat.clone();
+    strength_into(&mut lam, c_hat, s2, kappa);
+    lam
+}
+
+/// [`strength`] into `lam` (of its shape), without allocating.
+pub fn strength_into(lam: &mut DMatrix<f64>, c_hat: &DMatrix<f64>, s2: &[f64], kappa: f64) {
+    lam.copy_from(c_hat);
     for (j, s) in s2.iter().enumerate() {
         lam[(j + 1, j + 1)] += s;
     }
-    lam * kappa
+    *lam *= kappa;
 }
 
 /// `Q_c,j` from the sums of `(Δv_j)²/Δt` over `count` pairs (0 without pairs).
@@ -126,11 +147,10 @@ pub fn qc_from(sums: &[f64], count: f64) -> Vec<f64> {
         .collect()
 }
 
-/// `1 + x̄ᵀ R⁻¹ x̄` with `R = L Lᵀ`.
-pub fn predictive_factor(l: &DMatrix<f64>, xbar: &[f64]) -> f64 {
-    let mut z = xbar.to_vec();
-    forward_in_place(l.as_slice(), l.nrows(), &mut z);
-    1.0 + z.iter().map(|v| v * v).sum::<f64>()
+/// `1 + x̄ᵀ R⁻¹ x̄` with `R = L Lᵀ`; `xbar` is overwritten.
+pub fn predictive_factor(l: &DMatrix<f64>, xbar: &mut [f64]) -> f64 {
+    forward_in_place(l.as_slice(), l.nrows(), xbar);
+    1.0 + xbar.iter().map(|v| v * v).sum::<f64>()
 }
 
 /// What [`combine`] needs besides the two posteriors.
@@ -201,8 +221,8 @@ pub fn combine(
         v[(a, a)] -= 1.0 / c.beta;
     }
     let v = (&v + v.transpose()) * 0.5;
-    let xbar: Vec<f64> = c_hat.column(0).iter().copied().collect();
-    let q = v * (predictive_factor(&l, &xbar) / (c.kappa + sum_w));
+    let mut xbar: Vec<f64> = c_hat.column(0).iter().copied().collect();
+    let q = v * (predictive_factor(&l, &mut xbar) / (c.kappa + sum_w));
     Some((mt.transpose(), q))
 }
 
