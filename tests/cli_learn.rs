@@ -367,3 +367,53 @@ fn without_a_scene_the_default_weight_is_uniform() {
     assert!(err.contains("; weight uniform;"), "{err}");
     assert_eq!(from_cfg, uniform);
 }
+
+#[test]
+fn learn_smooths_velocities_and_normalises_time_as_asked_and_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let d: Vec<String> = (0..3)
+        .map(|k| demo(dir.path(), &format!("d{k}.csv"), 0.2 + 0.05 * k as f64))
+        .collect();
+    let out = dir.path().join("prior.json").display().to_string();
+    let mut args = vec!["learn"];
+    args.extend(d.iter().map(String::as_str));
+    args.extend([
+        "--learner",
+        "batch:prior=constant-velocity",
+        "--velocity",
+        "smooth",
+        "--smooth-window",
+        "0.3",
+        "--duration",
+        "2.5",
+        "-o",
+        &out,
+    ]);
+    let o = clamp(&args);
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr),
+    );
+    assert_eq!(o.status.code(), Some(0), "{stderr}");
+    assert!(
+        stderr.contains("velocity smooth (window 0.3 s)") && stderr.contains("duration 2.5"),
+        "{stderr}"
+    );
+    assert!(
+        stdout.contains("preprocessing: velocity smooth (window 0.3 s)"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("onto 2.500 s (2.5)"), "{stdout}");
+    let prior = clamp::api::io::read_prior(Path::new(&out)).unwrap();
+    assert!((prior.times()[prior.times().len() - 1] - prior.times()[0] - 2.5).abs() < 1e-9);
+    for (flag, value) in [("--duration", "soon"), ("--smooth-window", "-1")] {
+        let mut bad = vec!["learn", d[0].as_str(), "--velocity", "smooth", flag, value];
+        let o2 = dir.path().join("p2.json").display().to_string();
+        bad.extend(["-o", o2.as_str()]);
+        let o = clamp(&bad);
+        assert_eq!(o.status.code(), Some(2), "{flag} {value}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("expected"), "{err}");
+        assert!(!dir.path().join("p2.json").exists());
+    }
+}

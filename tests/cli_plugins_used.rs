@@ -15,10 +15,10 @@ const ROOM: &str = common::SPHERE_ROOM;
 
 const BATCH: &str = "batch:lambda=1e-6,structure=per-axis,ridge_on_bias=true,\
                      ridge_relative=true,variance_floor=1e-8,variance_floor_abs=0,min_weight=1e-6,\
-                     prior=paper,kappa=0.3";
+                     prior=paper,kappa=0.5";
 const INCREMENTAL: &str = "incremental:alpha=1e10,beta=1e10,structure=per-axis,\
                            variance_floor=1e-8,variance_floor_abs=0,min_weight=1e-6,\
-                           prior=paper,kappa=0.3";
+                           prior=paper,kappa=0.5";
 
 /// Run `clamp` and return its stderr; it must succeed.
 fn stderr_of(args: &[&str]) -> String {

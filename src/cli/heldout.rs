@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use clamp::api::{io, Error, InputKind, Location, Result};
 use clamp::heldout::skills::{skill, SKILLS};
 use clamp::heldout::{leave_one_out, medians, Method, Row};
-use clamp::prior::Preprocessing;
+use clamp::prior::{Duration, Preprocessing, VelocitySource};
 
 /// The methods compared when no `--method` is given.
 const DEFAULT_METHODS: &[(&str, &str, &str)] = &[
@@ -60,6 +60,15 @@ pub struct Args {
     /// Write every score (`skill,method,held_out,rmse,dtw`) to this CSV.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Velocities of the demos: auto (default), spline or smooth.
+    #[arg(long)]
+    velocity: Option<String>,
+    /// Window (s) of `--velocity smooth`.
+    #[arg(long, value_name = "SECONDS")]
+    smooth_window: Option<f64>,
+    /// Duration of the common grid: first (default), mean or seconds.
+    #[arg(long)]
+    duration: Option<String>,
 }
 
 fn parse_method(text: &str) -> Result<Method> {
@@ -160,6 +169,12 @@ pub fn run(args: Args) -> Result<ExitCode> {
         ));
     }
     let methods = methods(&args)?;
+    let preprocessing = Preprocessing {
+        velocity: VelocitySource::parse_or_auto(args.velocity.as_deref(), "--velocity")?,
+        smooth_window: args.smooth_window,
+        duration: Duration::parse_or_first(args.duration.as_deref(), "--duration")?,
+        ..Default::default()
+    };
     let registry = clamp::registry()?;
     let mut rows = Vec::new();
     for name in &skills {
@@ -168,7 +183,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
             name,
             &demos,
             &methods,
-            &Preprocessing::default(),
+            &preprocessing,
             registry,
         )?);
         eprintln!("heldout: {name} done ({} demos held out)", demos.len());
@@ -177,8 +192,11 @@ pub fn run(args: Args) -> Result<ExitCode> {
         io::write_atomic(path, rows_csv(&rows).as_bytes())?;
     }
     println!(
-        "Median distance (mm) of the reproduction to the held-out demo, {} demos per skill, seed {}:\n",
-        args.demos, args.seed
+        "Median distance (mm) of the reproduction to the held-out demo, {} demos per skill, seed {}, velocity {}, duration {}:\n",
+        args.demos,
+        args.seed,
+        preprocessing.velocity_word(),
+        preprocessing.duration.word()
     );
     print!("{}", table(&rows, &methods, &skills));
     Ok(ExitCode::SUCCESS)

@@ -1,5 +1,6 @@
 //! `clamp learn DEMO.csv... --scene ROOM.toml --learner NAME:params --weight NAME:params
-//! --align none|dtw --velocity auto|given|spline --steps N -o prior.json [--state learner.json]`,
+//! --align none|dtw --velocity auto|given|spline|smooth [--smooth-window S] --steps N
+//! [--duration first|mean|S] -o prior.json [--state learner.json]`,
 //! or the same keys from `--config learn.toml` (flags override the file).
 //!
 //! Everything is read, checked, preprocessed, weighed and learned before anything is
@@ -22,7 +23,7 @@ use clamp::api::{
     Demonstration, Error, IncrementalLearner, InputKind, LearnReport, Location, Result, Scene,
     Trajectory, WeightFunction,
 };
-use clamp::prior::{Align, Preprocessing, VelocitySource};
+use clamp::prior::{Align, Duration, Preprocessing, VelocitySource};
 use serde::{Deserialize, Serialize};
 
 /// Arguments of `clamp learn`.
@@ -52,6 +53,13 @@ pub struct Args {
     /// Number of steps N of the common grid (default: the first demo's samples).
     #[arg(long)]
     steps: Option<usize>,
+    /// Window (s) of `--velocity smooth` (default 0.25).
+    #[arg(long, value_name = "SECONDS")]
+    smooth_window: Option<f64>,
+    /// Duration of the common grid: first (default; the first demo's), mean (of the
+    /// demos) or a number of seconds. Every demo is mapped onto it.
+    #[arg(long)]
+    duration: Option<String>,
     /// Read demos, scene, learner, weight, align, band, velocity, steps, output and state
     /// from a TOML file (paths relative to it); flags override it.
     #[arg(long)]
@@ -201,16 +209,16 @@ pub fn used_preprocessing(opts: &Preprocessing, steps: usize, why: Option<&str>)
         (Align::Dtw, None) => "dtw (no band)".to_string(),
         (Align::Dtw, Some(b)) => format!("dtw (band {b})"),
     };
-    let velocity = match opts.velocity {
-        VelocitySource::Auto => "auto",
-        VelocitySource::Given => "given",
-        VelocitySource::Spline => "spline",
-    };
+    let velocity = opts.velocity_word();
     let steps = match why {
         Some(why) => format!("{steps} ({why})"),
         None => steps.to_string(),
     };
-    format!("align {align}; velocity {velocity}; steps {steps}")
+    let duration = match opts.duration {
+        Duration::First => String::new(),
+        d => format!("; duration {}", d.word()),
+    };
+    format!("align {align}; velocity {velocity}; steps {steps}{duration}")
 }
 
 /// Print the short report.
@@ -261,7 +269,17 @@ fn resolve(args: Args) -> Result<(Args, Option<toml::Value>, Option<toml::Value>
     let table = io::parse_toml(&io::read_text(&cfg)?, &origin)?;
     let base = cfg.parent().map(Path::to_path_buf).unwrap_or_default();
     let known = [
-        "demos", "scene", "learner", "weight", "align", "band", "velocity", "steps", "output",
+        "demos",
+        "scene",
+        "learner",
+        "weight",
+        "align",
+        "band",
+        "velocity",
+        "steps",
+        "smooth_window",
+        "duration",
+        "output",
         "state",
     ];
     if let Some(k) = table.keys().find(|k| !known.contains(&k.as_str())) {
@@ -301,6 +319,21 @@ fn resolve(args: Args) -> Result<(Args, Option<toml::Value>, Option<toml::Value>
             Some(_) => Err(bad(k, "a non-negative integer")),
         }
     };
+    let number = |k: &str| -> Result<Option<f64>> {
+        match table.get(k) {
+            None => Ok(None),
+            Some(toml::Value::Float(f)) => Ok(Some(*f)),
+            Some(toml::Value::Integer(i)) => Ok(Some(*i as f64)),
+            Some(_) => Err(bad(k, "a number")),
+        }
+    };
+    let duration = match table.get("duration") {
+        None => None,
+        Some(toml::Value::String(s)) => Some(s.clone()),
+        Some(toml::Value::Float(f)) => Some(f.to_string()),
+        Some(toml::Value::Integer(i)) => Some(i.to_string()),
+        Some(_) => return Err(bad("duration", "first, mean or a number of seconds")),
+    };
     let mut demos = args.demos.clone();
     if demos.is_empty() {
         if let Some(v) = table.get("demos") {
@@ -334,6 +367,8 @@ fn resolve(args: Args) -> Result<(Args, Option<toml::Value>, Option<toml::Value>
         band: flag(args.band, count("band")?),
         velocity: flag(args.velocity, text("velocity")?),
         steps: flag(args.steps, count("steps")?),
+        smooth_window: flag(args.smooth_window, number("smooth_window")?),
+        duration: flag(args.duration, duration),
         config: args.config,
         output: flag(args.output, path("output")?),
         state: flag(args.state, path("state")?),
@@ -404,14 +439,11 @@ pub fn run(args: Args) -> Result<ExitCode> {
             .align
             .as_deref()
             .map_or(Ok(Align::None), |s| Align::parse(s, "--align"))?,
-        velocity: args
-            .velocity
-            .as_deref()
-            .map_or(Ok(VelocitySource::Auto), |s| {
-                VelocitySource::parse(s, "--velocity")
-            })?,
+        velocity: VelocitySource::parse_or_auto(args.velocity.as_deref(), "--velocity")?,
         steps: args.steps,
         band: args.band,
+        smooth_window: args.smooth_window,
+        duration: Duration::parse_or_first(args.duration.as_deref(), "--duration")?,
     };
     let Some(output) = args.output.clone() else {
         return Err(Error::input(
@@ -486,6 +518,12 @@ pub fn run(args: Args) -> Result<ExitCode> {
         written.push(path.as_path());
     }
     outputs.commit()?;
-    print_report(&learned.report, prior.steps(), prior.state_dim(), &written);
+    let mut report = learned.report.clone();
+    report.notes.push(clamp::prior::preprocess::note(
+        &opts,
+        &demos,
+        &trajectories[0],
+    ));
+    print_report(&report, prior.steps(), prior.state_dim(), &written);
     Ok(ExitCode::SUCCESS)
 }

@@ -106,6 +106,15 @@ pub(super) fn learn(
             (vec![l.prior], l.report)
         }
     };
+    let mut report = report;
+    // Parsed without error before the demos were preprocessed (`preprocessed`).
+    if let Ok(opts) = preprocessing(&c.preprocess, "experiment") {
+        report.notes.push(crate::prior::preprocess::note(
+            &opts,
+            &data.demos,
+            &trajectories[0],
+        ));
+    }
     Ok(Learning {
         trajectories,
         weights,

@@ -383,9 +383,16 @@ impl BatchLearner {
         c.c_hat.fill(0.0);
         for xr in w.x.chunks_exact(q) {
             for b in 0..q {
-                for a in 0..q {
-                    c.c_hat[(a, b)] += xr[a] * xr[b] / kk;
+                for a in b..q {
+                    c.c_hat[(a, b)] += xr[a] * xr[b];
                 }
+            }
+        }
+        for b in 0..q {
+            for a in b..q {
+                let v = c.c_hat[(a, b)] / kk;
+                c.c_hat[(a, b)] = v;
+                c.c_hat[(b, a)] = v;
             }
         }
         for (s, &g) in c.s2.iter_mut().zip(idx) {
@@ -406,13 +413,22 @@ impl BatchLearner {
         c.dm.copy_from(&w.phi_tilde);
         c.dm -= &c.m0;
         c.dml.gemm(1.0, &c.dm, &c.lam, 0.0);
-        w.s.copy_from(&c.q_cv);
-        w.s.gemm(1.0, &c.dml, &c.dm.transpose(), cv.kappa);
+        for b in 0..p {
+            for a in 0..p {
+                let cross: f64 = (0..q).map(|j| c.dml[(a, j)] * c.dm[(b, j)]).sum();
+                w.s[(a, b)] = cv.kappa * c.q_cv[(a, b)] + cross;
+            }
+        }
         let mut sw = 0.0;
         for ((xr, yr), &wk) in w.x.chunks_exact(q).zip(w.y.chunks_exact(p)).zip(&w.wk) {
             sw += wk;
-            for (r, er) in w.e.iter_mut().enumerate() {
-                *er = yr[r] - (0..q).map(|a| w.phi_tilde[(r, a)] * xr[a]).sum::<f64>();
+            // e = y − Φ̃ x̃, with Φ̃ᵀ (q × p) column by column.
+            for ((er, &yv), col) in
+                w.e.iter_mut()
+                    .zip(yr)
+                    .zip(w.phit.as_slice().chunks_exact(q))
+            {
+                *er = yv - col.iter().zip(xr).map(|(a, b)| a * b).sum::<f64>();
             }
             for b in 0..p {
                 for a in 0..p {

@@ -49,6 +49,7 @@ pub mod report;
 pub mod resample;
 pub mod rollout;
 pub mod scale;
+pub mod smooth;
 pub mod spline;
 pub mod state;
 mod state_check;
@@ -59,7 +60,8 @@ pub use dtw::{dtw, Warp};
 pub use floor::Floor;
 pub use incremental::{Incremental, IncrementalLearnerPlugin, IncrementalParams};
 pub use preprocess::{
-    name_demo, preprocess, preprocess_onto, with_velocities, Align, Preprocessing, VelocitySource,
+    name_demo, preprocess, preprocess_onto, with_velocities, with_velocities_from, Align, Duration,
+    Preprocessing, VelocitySource,
 };
 pub use rollout::{check_rollout, rollout, rollout_from, sample, Rollout};
 pub use scale::CoordinateScale;

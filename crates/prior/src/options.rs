@@ -54,9 +54,10 @@ pub const PRIOR_PARAM: ParamSpec = ParamSpec::new(
     "what the dynamics shrink toward: constant-velocity (Φ toward [[I, Δt I], [0, I]], Q toward the constant-velocity noise of the demos' accelerations, κ pseudo-demos) or paper (toward 0 with the ridge)",
 );
 
-/// Default `κ` of the constant-velocity prior: the best of 0.1, 0.3 and 1 in the held-out
-/// benchmark (`clamp heldout`) over three seeds.
-pub const DEFAULT_KAPPA: f64 = 0.3;
+/// Default `κ` of the constant-velocity prior: the weakest of 0.1, 0.3, 0.5 and 1 that
+/// keeps the built-in experiment's weighted reproductions from behind the boxes within
+/// twice the unweighted jerk, and still beats both baselines of `clamp heldout`.
+pub const DEFAULT_KAPPA: f64 = 0.5;
 
 /// The `kappa` parameter.
 pub const KAPPA_PARAM: ParamSpec = ParamSpec::new(

@@ -33,6 +33,7 @@ use crate::dtw::{dtw, matched_times};
 use crate::magnitude::{check_learned_together, check_square_sums, check_time_steps};
 use crate::memory::{dtw_bytes, prior_bytes, trajectories_bytes};
 use crate::resample::state_at;
+use crate::smooth::smooth_slopes;
 use crate::spline::SplineSlopes;
 use clamp_api::budget::require;
 use clamp_api::nalgebra::DMatrix;
@@ -60,6 +61,112 @@ pub enum VelocitySource {
     Given,
     /// Cubic spline slopes through the positions (not-a-knot ends).
     Spline,
+    /// Slopes of local quadratic fits over `smooth_window` seconds ([`crate::smooth`]):
+    /// for noisy recordings; a demo at rest stays (nearly) at rest.
+    Smooth,
+}
+
+/// Default `smooth_window` (s) of `velocity = smooth`.
+pub const DEFAULT_SMOOTH_WINDOW: f64 = 0.25;
+
+/// The duration of the common grid: every demo is mapped onto it (time normalisation).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "DurationRepr", into = "DurationRepr")]
+pub enum Duration {
+    /// The first demo's (the reference's) duration (default).
+    #[default]
+    First,
+    /// The mean duration of the demos.
+    Mean,
+    /// A chosen duration (s, > 0).
+    Seconds(f64),
+}
+
+/// How a [`Duration`] is written: `"first"`, `"mean"` or a number of seconds.
+#[derive(Serialize, Deserialize)]
+#[serde(untagged)]
+enum DurationRepr {
+    Name(String),
+    Seconds(f64),
+}
+
+impl TryFrom<DurationRepr> for Duration {
+    type Error = String;
+    fn try_from(r: DurationRepr) -> std::result::Result<Self, String> {
+        match r {
+            DurationRepr::Name(n) => Duration::parse_name(&n),
+            DurationRepr::Seconds(s) => Duration::seconds(s),
+        }
+    }
+}
+
+impl From<Duration> for DurationRepr {
+    fn from(d: Duration) -> Self {
+        match d {
+            Duration::First => DurationRepr::Name("first".into()),
+            Duration::Mean => DurationRepr::Name("mean".into()),
+            Duration::Seconds(s) => DurationRepr::Seconds(s),
+        }
+    }
+}
+
+impl Duration {
+    const EXPECTED: &'static str = "expected first, mean or a duration in seconds (finite, > 0)";
+
+    fn seconds(s: f64) -> std::result::Result<Self, String> {
+        if s.is_finite() && s > 0.0 && (1.0 / s).is_finite() {
+            Ok(Duration::Seconds(s))
+        } else {
+            Err(format!("found {s}, {}", Self::EXPECTED))
+        }
+    }
+
+    fn parse_name(n: &str) -> std::result::Result<Self, String> {
+        match n {
+            "first" => Ok(Duration::First),
+            "mean" => Ok(Duration::Mean),
+            _ => match n.parse::<f64>() {
+                Ok(s) => Duration::seconds(s),
+                Err(_) => Err(format!("found `{n}`, {}", Self::EXPECTED)),
+            },
+        }
+    }
+
+    /// [`Duration::parse`] of a word when given, `first` without one.
+    pub fn parse_or_first(word: Option<&str>, origin: &str) -> Result<Self> {
+        word.map_or(Ok(Duration::First), |s| Duration::parse(s, origin))
+    }
+
+    /// Parse `first`, `mean` or a number of seconds; `origin` names the flag or file.
+    pub fn parse(s: &str, origin: &str) -> Result<Self> {
+        Duration::parse_name(s).map_err(|m| {
+            Error::input(
+                origin,
+                Location::Field("duration".into()),
+                InputKind::InvalidValue,
+                m,
+            )
+        })
+    }
+
+    /// The grid duration for demos of durations `spans` (the first is the reference's).
+    pub fn of(&self, spans: impl Iterator<Item = f64>) -> f64 {
+        let spans: Vec<f64> = spans.collect();
+        match self {
+            Duration::First => spans[0],
+            Duration::Mean => spans.iter().sum::<f64>() / spans.len() as f64,
+            Duration::Seconds(s) => *s,
+        }
+    }
+
+    /// How it is written in a report: `first`, `mean` or the seconds.
+    pub fn word(&self) -> String {
+        match self {
+            Duration::First => "first".into(),
+            Duration::Mean => "mean".into(),
+            Duration::Seconds(s) => format!("{s}"),
+        }
+    }
 }
 
 impl Align {
@@ -79,24 +186,32 @@ impl Align {
 }
 
 impl VelocitySource {
-    /// Parse `auto`, `given` or `spline`; `origin` names the flag or file in errors.
+    /// [`VelocitySource::parse`] of a word when given, `auto` without one.
+    pub fn parse_or_auto(word: Option<&str>, origin: &str) -> Result<Self> {
+        word.map_or(Ok(VelocitySource::Auto), |s| {
+            VelocitySource::parse(s, origin)
+        })
+    }
+
+    /// Parse `auto`, `given`, `spline` or `smooth`; `origin` names the flag or file.
     pub fn parse(s: &str, origin: &str) -> Result<Self> {
         match s {
             "auto" => Ok(VelocitySource::Auto),
             "given" => Ok(VelocitySource::Given),
             "spline" => Ok(VelocitySource::Spline),
+            "smooth" => Ok(VelocitySource::Smooth),
             _ => Err(Error::input(
                 origin,
                 Location::Field("velocity".into()),
                 InputKind::InvalidValue,
-                format!("found `{s}`, expected auto, given or spline"),
+                format!("found `{s}`, expected auto, given, spline or smooth"),
             )),
         }
     }
 }
 
 /// The preprocessing options (module docs for what each does).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Preprocessing {
     /// Time alignment; default `none`.
@@ -112,10 +227,49 @@ pub struct Preprocessing {
     /// Sakoe-Chiba band radius of `dtw`, in samples; default: no band.
     #[serde(default)]
     pub band: Option<usize>,
+    /// Window (s) of `velocity = smooth`; default [`DEFAULT_SMOOTH_WINDOW`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub smooth_window: Option<f64>,
+    /// Duration of the common grid; default `first`.
+    #[serde(default, skip_serializing_if = "is_first")]
+    pub duration: Duration,
 }
 
-/// The demo as a trajectory in its own time, with velocities from `source`.
+impl Preprocessing {
+    /// The velocity source as a report says it: `auto`, `given`, `spline` or `smooth
+    /// (window 0.25 s)`.
+    pub fn velocity_word(&self) -> String {
+        match self.velocity {
+            VelocitySource::Auto => "auto".into(),
+            VelocitySource::Given => "given".into(),
+            VelocitySource::Spline => "spline".into(),
+            VelocitySource::Smooth => format!(
+                "smooth (window {} s)",
+                self.smooth_window.unwrap_or(DEFAULT_SMOOTH_WINDOW)
+            ),
+        }
+    }
+}
+
+fn is_first(d: &Duration) -> bool {
+    *d == Duration::First
+}
+
+/// The demo as a trajectory in its own time, with velocities from `source` (`smooth`
+/// with the default window; [`with_velocities_from`] takes the options).
 pub fn with_velocities(demo: &Demonstration, source: VelocitySource) -> Result<Trajectory> {
+    with_velocities_from(
+        demo,
+        &Preprocessing {
+            velocity: source,
+            ..Default::default()
+        },
+    )
+}
+
+/// The demo as a trajectory in its own time, with velocities as `opts` say.
+pub fn with_velocities_from(demo: &Demonstration, opts: &Preprocessing) -> Result<Trajectory> {
+    let source = opts.velocity;
     let d = demo.position_dim();
     let n = demo.len();
     let mut states = DMatrix::zeros(2 * d, n);
@@ -138,6 +292,17 @@ pub fn with_velocities(demo: &Demonstration, source: VelocitySource) -> Result<T
                     .join(", ")
             ),
             ))
+        }
+        (VelocitySource::Smooth, _) => {
+            let window = opts.smooth_window.unwrap_or(DEFAULT_SMOOTH_WINDOW);
+            let mut s = vec![0.0; n];
+            for j in 0..d {
+                let y: Vec<f64> = demo.positions().row(j).iter().copied().collect();
+                smooth_slopes(demo.times(), &y, window, &mut s);
+                for (i, si) in s.iter().enumerate() {
+                    states[(d + j, i)] = *si;
+                }
+            }
         }
         _ => {
             let spline = SplineSlopes::new(demo.times());
@@ -168,12 +333,18 @@ pub fn preprocess(demos: &[Demonstration], opts: &Preprocessing) -> Result<Vec<T
     check_memory(demos, opts, grid_states, true)?;
     let own = demos
         .iter()
-        .map(|d| with_velocities(d, opts.velocity))
+        .map(|d| with_velocities_from(d, opts))
         .collect::<Result<Vec<_>>>()?;
     let reference = &own[0];
-    let (t0, span) = (reference.times()[0], reference.duration());
+    let (t0, first) = (reference.times()[0], reference.duration());
+    let span = opts.duration.of(own.iter().map(Trajectory::duration));
     let grid: Vec<f64> = match opts.steps {
-        None => reference.times().to_vec(),
+        None if opts.duration == Duration::First => reference.times().to_vec(),
+        None => reference
+            .times()
+            .iter()
+            .map(|t| t0 + (t - t0) * (span / first))
+            .collect(),
         Some(n) => (0..=n)
             .map(|i| {
                 if i == n {
@@ -228,7 +399,7 @@ pub fn preprocess_onto(
     let out = demos
         .iter()
         .map(|d| {
-            let traj = with_velocities(d, opts.velocity)?;
+            let traj = with_velocities_from(d, opts)?;
             align_one(reference, reference.times(), &traj, opts)
                 .map_err(|e| e.with_origin(d.source()))
         })
@@ -317,6 +488,14 @@ fn check_preprocessed(demos: &[Demonstration], out: &[Trajectory]) -> Result<()>
 }
 
 fn check_steps(opts: &Preprocessing) -> Result<()> {
+    if let Some(w) = opts.smooth_window.filter(|w| !(w.is_finite() && *w > 0.0)) {
+        return Err(Error::input(
+            "preprocessing",
+            Location::Field("smooth_window".into()),
+            InputKind::InvalidValue,
+            format!("found {w}, expected a window in seconds (finite, > 0)"),
+        ));
+    }
     if opts.steps == Some(0) {
         return Err(Error::input(
             "preprocessing",
@@ -335,10 +514,13 @@ fn align_one(
     traj: &Trajectory,
     opts: &Preprocessing,
 ) -> Result<Trajectory> {
-    if opts.steps.is_none() && traj.len() == grid.len() && opts.align == Align::None {
+    let same_grid = opts.steps.is_none() && opts.duration == Duration::First;
+    if same_grid && traj.len() == grid.len() && opts.align == Align::None {
         return Trajectory::new(traj.names().to_vec(), grid.to_vec(), traj.states().clone());
     }
-    let (t0, span) = (reference.times()[0], reference.duration());
+    let (t0, span) = (grid[0], grid[grid.len() - 1] - grid[0]);
+    // Grid time to the reference's own time (the DTW match is in the latter).
+    let to_reference = reference.duration() / span;
     let warp: Vec<f64> = if opts.align == Align::Dtw {
         let d = reference.position_dim();
         let band = opts.band.map_or(String::new(), |b| format!(" (band {b})"));
@@ -368,8 +550,9 @@ fn align_one(
             ));
         }
         let matched = matched_times(&w.path, traj.times(), reference.len());
+        let r0 = reference.times()[0];
         grid.iter()
-            .map(|&t| interpolate(reference.times(), &matched, t))
+            .map(|&t| interpolate(reference.times(), &matched, r0 + (t - t0) * to_reference))
             .collect()
     } else {
         let (s0, ratio) = (traj.times()[0], traj.duration() / span);
@@ -388,6 +571,20 @@ fn align_one(
         states.column_mut(i).copy_from_slice(&x);
     }
     Trajectory::new(traj.names().to_vec(), grid.to_vec(), states)
+}
+
+/// What the preprocessing did to the time base and the velocities, for the learner's
+/// report: `velocity smooth (window 0.25 s); durations 2.01–3.98 s onto 3.02 s (mean)`.
+pub fn note(opts: &Preprocessing, demos: &[Demonstration], grid: &Trajectory) -> String {
+    let spans = demos.iter().map(|d| d.times()[d.len() - 1] - d.times()[0]);
+    let (lo, hi) = spans.fold((f64::INFINITY, 0.0f64), |(a, b), s| (a.min(s), b.max(s)));
+    format!(
+        "preprocessing: velocity {}; durations {lo:.3}–{hi:.3} s onto {:.3} s ({}), {} states",
+        opts.velocity_word(),
+        grid.duration(),
+        opts.duration.word(),
+        grid.len()
+    )
 }
 
 /// Piecewise-linear interpolation of `(xs, ys)` at `x`, clamped to the ends.

@@ -287,6 +287,7 @@ fn unstable_priors_are_refused() {
         velocity: clamp_prior::VelocitySource::Given,
         steps: Some(9),
         band: Some(6),
+        ..Default::default()
     };
     let traj = preprocess(&[d], &opts).unwrap();
     let plugin = IncrementalLearnerPlugin::new(IncrementalParams {

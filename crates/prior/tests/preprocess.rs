@@ -27,6 +27,7 @@ fn align_none_velocity_given_uses_the_file_numbers_bit_for_bit() {
         velocity: VelocitySource::Given,
         steps: None,
         band: None,
+        ..Default::default()
     };
     let out = preprocess(&[a.clone(), b.clone()], &opts).unwrap();
     for (t, d) in out.iter().zip([&a, &b]) {
@@ -152,4 +153,104 @@ fn zero_steps_and_mismatched_coordinates_are_refused() {
     .unwrap();
     let e = preprocess(&[d, other], &Preprocessing::default()).unwrap_err();
     assert!(e.to_string().starts_with("b.csv"), "{e}");
+}
+
+/// A reach of 0.4 m between two rests of 0.6 s, sampled at 50 Hz with 2 mm of white noise.
+fn resting_demo(seed: u64) -> Demonstration {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+    let times: Vec<f64> = (0..150).map(|i| i as f64 * 0.02).collect();
+    let reach = |t: f64| {
+        let tau = ((t - 0.6) / 1.8).clamp(0.0, 1.0);
+        0.4 * tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau)
+    };
+    let pos = DMatrix::from_fn(1, times.len(), |_, i| {
+        reach(times[i]) + 0.002 * rng.random_range(-1.0..1.0) * 3f64.sqrt()
+    });
+    Demonstration::new("rest.csv", vec!["x".into()], times, pos, None).unwrap()
+}
+
+#[test]
+fn smoothed_velocities_keep_a_noisy_demo_at_rest_where_it_rests() {
+    let demo = resting_demo(4);
+    let spline = clamp_prior::with_velocities(&demo, VelocitySource::Spline).unwrap();
+    let smooth = clamp_prior::with_velocities(&demo, VelocitySource::Smooth).unwrap();
+    let at_rest = |t: &clamp_api::Trajectory| {
+        (0..150)
+            .filter(|&i| t.times()[i] < 0.5 || t.times()[i] > 2.5)
+            .map(|i| t.velocity(i)[0].abs())
+            .fold(0.0, f64::max)
+    };
+    let (vs, vm) = (at_rest(&spline), at_rest(&smooth));
+    assert!(vs > 0.15, "the spline follows the noise: {vs}");
+    assert!(
+        vm < 0.3 * vs && vm < 0.05,
+        "smoothed {vm} against spline {vs}"
+    );
+    // In the middle of the reach it keeps the speed: peak 0.4 · 1.875 / 1.8 m/s.
+    let peak = (0..150).map(|i| smooth.velocity(i)[0]).fold(0.0, f64::max);
+    assert!((peak - 0.4 * 1.875 / 1.8).abs() < 0.03, "peak {peak}");
+}
+
+#[test]
+fn demos_are_mapped_onto_the_mean_or_a_chosen_duration() {
+    // x = v t over 2 s and over 4 s, 21 samples each: on a 3-s grid both keep their path
+    // and their velocity is v · T_k / 3.
+    let line = |src: &str, span: f64, v: f64| {
+        let times: Vec<f64> = (0..21).map(|i| span * i as f64 / 20.0).collect();
+        demo(src, &times, |t| v * t, Some(&|_| v))
+    };
+    let demos = [line("a.csv", 2.0, 1.0), line("b.csv", 4.0, 0.5)];
+    for (duration, span) in [
+        (clamp_prior::Duration::Mean, 3.0),
+        (clamp_prior::Duration::Seconds(5.0), 5.0),
+    ] {
+        let opts = Preprocessing {
+            velocity: VelocitySource::Given,
+            duration,
+            ..Default::default()
+        };
+        let out = preprocess(&demos, &opts).unwrap();
+        for (t, (k_span, v)) in out.iter().zip([(2.0, 1.0), (4.0, 0.5)]) {
+            assert!((t.duration() - span).abs() < 1e-12);
+            for i in 0..t.len() {
+                let tau = t.times()[i] / span;
+                assert!((t.position(i)[0] - 2.0 * tau).abs() < 1e-12);
+                assert!((t.velocity(i)[0] - v * k_span / span).abs() < 1e-12);
+            }
+        }
+    }
+    // The default keeps the first demo's duration (and its samples as they are).
+    let out = preprocess(&demos, &Preprocessing::default()).unwrap();
+    assert_eq!(out[0].times(), demos[0].times());
+}
+
+#[test]
+fn the_duration_reads_from_words_and_toml() {
+    use clamp_prior::Duration;
+    assert_eq!(
+        Duration::parse("mean", "--duration").unwrap(),
+        Duration::Mean
+    );
+    assert_eq!(
+        Duration::parse("2.5", "--duration").unwrap(),
+        Duration::Seconds(2.5)
+    );
+    for bad in ["fast", "0", "-1", "inf", "nan"] {
+        let e = Duration::parse(bad, "--duration").unwrap_err().to_string();
+        assert!(
+            e.contains("--duration") && e.contains("expected first, mean"),
+            "{e}"
+        );
+    }
+    let t: Preprocessing =
+        toml::from_str("duration = 3\nvelocity = \"smooth\"\nsmooth_window = 0.1").unwrap();
+    assert_eq!(t.duration, Duration::Seconds(3.0));
+    assert_eq!(t.smooth_window, Some(0.1));
+    let t: Preprocessing = toml::from_str("duration = \"mean\"").unwrap();
+    assert_eq!(t.duration, Duration::Mean);
+    let e = toml::from_str::<Preprocessing>("duration = \"soon\"")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("expected first, mean"), "{e}");
 }
