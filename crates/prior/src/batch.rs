@@ -119,7 +119,6 @@ struct Work {
 /// The constant-velocity fit's buffers of one block.
 struct CvWork {
     m0: DMatrix<f64>,
-    m0t: DMatrix<f64>,
     q_cv: DMatrix<f64>,
     c_hat: DMatrix<f64>,
     lam: DMatrix<f64>,
@@ -147,7 +146,6 @@ impl Work {
             floor: FloorScratch::new(p),
             cv: CvWork {
                 m0: DMatrix::zeros(p, q),
-                m0t: DMatrix::zeros(q, p),
                 q_cv: DMatrix::zeros(p, p),
                 c_hat: DMatrix::zeros(q, q),
                 lam: DMatrix::zeros(q, q),
@@ -404,15 +402,26 @@ impl BatchLearner {
                 w.g[(a, b)] += c.lam[(a, b)];
             }
         }
-        // X̃ W X₊ᵀ + Λ M₀ᵀ.
-        c.m0.transpose_to(&mut c.m0t);
-        w.phit.gemm(1.0, &c.lam, &c.m0t, 1.0);
+        // X̃ W X₊ᵀ + Λ M₀ᵀ (plain loops: these blocks are 3 × 3 in per-axis, where a
+        // general matrix product costs more in calls than in arithmetic).
+        for r in 0..p {
+            for a in 0..q {
+                w.phit[(a, r)] += (0..q).map(|b| c.lam[(a, b)] * c.m0[(r, b)]).sum::<f64>();
+            }
+        }
         Self::solve_normal(step, w, report)?;
         // V = κ Q_cv + Σ w e eᵀ + (Φ̃ − M₀) Λ (Φ̃ − M₀)ᵀ, ν = κ + Σw.
         let c = &mut w.cv;
-        c.dm.copy_from(&w.phi_tilde);
-        c.dm -= &c.m0;
-        c.dml.gemm(1.0, &c.dm, &c.lam, 0.0);
+        for b in 0..q {
+            for r in 0..p {
+                c.dm[(r, b)] = w.phi_tilde[(r, b)] - c.m0[(r, b)];
+            }
+        }
+        for j in 0..q {
+            for r in 0..p {
+                c.dml[(r, j)] = (0..q).map(|b| c.dm[(r, b)] * c.lam[(b, j)]).sum::<f64>();
+            }
+        }
         for b in 0..p {
             for a in 0..p {
                 let cross: f64 = (0..q).map(|j| c.dml[(a, j)] * c.dm[(b, j)]).sum();

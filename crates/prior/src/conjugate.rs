@@ -107,17 +107,23 @@ pub fn cv_noise(idx: &[usize], d: usize, dt: f64, qc: &[f64]) -> DMatrix<f64> {
 
 /// [`cv_noise`] into `q` (of its shape), without allocating.
 pub fn cv_noise_into(q: &mut DMatrix<f64>, idx: &[usize], d: usize, dt: f64, qc: &[f64]) {
+    // The axis of state index g, and whether it is a position (no integer division: this
+    // runs for every block of every step).
+    let axis = |g: usize| if g < d { (g, true) } else { (g - d, false) };
+    let (dt2, dt3) = (dt * dt / 2.0, dt * dt * dt / 3.0);
     for (b, &gb) in idx.iter().enumerate() {
+        let (jb, pb) = axis(gb);
         for (a, &ga) in idx.iter().enumerate() {
-            q[(a, b)] = if ga % d != gb % d {
+            let (ja, pa) = axis(ga);
+            q[(a, b)] = if ja != jb {
                 0.0
             } else {
-                let c = qc[ga % d];
-                match (ga < d, gb < d) {
-                    (true, true) => c * dt * dt * dt / 3.0,
-                    (false, false) => c * dt,
-                    _ => c * dt * dt / 2.0,
-                }
+                qc[ja]
+                    * match (pa, pb) {
+                        (true, true) => dt3,
+                        (false, false) => dt,
+                        _ => dt2,
+                    }
             };
         }
     }
@@ -133,11 +139,12 @@ pub fn strength(c_hat: &DMatrix<f64>, s2: &[f64], kappa: f64) -> DMatrix<f64> {
 
 /// [`strength`] into `lam` (of its shape), without allocating.
 pub fn strength_into(lam: &mut DMatrix<f64>, c_hat: &DMatrix<f64>, s2: &[f64], kappa: f64) {
-    lam.copy_from(c_hat);
-    for (j, s) in s2.iter().enumerate() {
-        lam[(j + 1, j + 1)] += s;
+    for (l, c) in lam.as_mut_slice().iter_mut().zip(c_hat.as_slice()) {
+        *l = kappa * c;
     }
-    *lam *= kappa;
+    for (j, s) in s2.iter().enumerate() {
+        lam[(j + 1, j + 1)] += kappa * s;
+    }
 }
 
 /// `Q_c,j` from the sums of `(Δv_j)²/Δt` over `count` pairs (0 without pairs).
