@@ -253,6 +253,7 @@ fn run(input: &Input) -> clamp_api::Result<()> {
         },
         steps: input.steps.map(|s| s as usize % 17),
         band: input.band.map(|b| b as usize % 8),
+        ..Default::default()
     };
     let trajectories = clamp_prior::preprocess(&demos, &opts)?;
     for t in &trajectories {
