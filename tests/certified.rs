@@ -83,13 +83,37 @@ fn check_case(variant: &str, c: &CaseOutcome, scene: &Scene) {
 
 #[test]
 fn the_built_in_experiment_reports_certified_clearances() {
-    let text = BUILTIN_REACHING.to_string()
-        + "\n[[variant]]\nname = \"weighted-sqp\"\nsolver = \"clarabel-sqp\"\n";
-    let (exp, out) = run_text(&text, "reaching.toml");
+    let sqp = "\n[[variant]]\nname = \"weighted-sqp\"\nsolver = \"clarabel-sqp\"\n";
+    // The default (constant-velocity) prior: both solvers are certified clear from
+    // behind the boxes.
+    let (exp, out) = run_text(&(BUILTIN_REACHING.to_string() + sqp), "reaching.toml");
     check_all(&exp, &out);
-    // The first case, as the README states it: weighted, from behind the boxes
-    // in the recording room, gauss-newton ends inside box 3 and says so; clarabel-sqp is
-    // certified clear.
+    for v in ["weighted", "weighted-sqp"] {
+        let c = out.variants.iter().find(|x| x.name == v).unwrap();
+        let c = c
+            .cases
+            .iter()
+            .find(|c| c.case == "same-room-behind")
+            .unwrap();
+        assert!(
+            c.assessment.verdict.valid,
+            "{v}: {:?}",
+            c.assessment.verdict
+        );
+        assert!(c.assessment.collision_free(), "{v}");
+    }
+    // The paper's prior (the case the certificate was built for).
+    let paper = BUILTIN_REACHING.replacen(
+        "learner = \"batch\"",
+        "learner = { name = \"batch\", prior = \"paper\" }",
+        1,
+    );
+    assert_ne!(paper, BUILTIN_REACHING);
+    let (exp, out) = run_text(&(paper + sqp), "reaching.toml");
+    check_all(&exp, &out);
+    // The first case, as the README states it: weighted with the paper's prior,
+    // from behind the boxes in the recording room, gauss-newton ends inside box 3 and
+    // says so; clarabel-sqp is certified clear.
     let case = |v: &str| {
         out.variants
             .iter()

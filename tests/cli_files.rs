@@ -432,7 +432,7 @@ fn an_unstable_prior_is_refused_where_it_is_learned_and_read() {
         "learn",
         &demo,
         "--learner",
-        "incremental:alpha=1e150,variance_floor=11.5",
+        "incremental:alpha=1e150,variance_floor=11.5,prior=paper",
         "--align",
         "dtw",
         "--band",

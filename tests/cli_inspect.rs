@@ -257,7 +257,7 @@ fn prior_and_learner_state_of_learn_and_update() {
     args.extend(demos.iter().map(String::as_str));
     args.extend([
         "--learner",
-        "incremental",
+        "incremental:prior=paper",
         "--weight",
         "uniform",
         "-o",

@@ -28,7 +28,7 @@ fn learn_writes_a_prior_and_reports() {
         "--weight",
         "obstacle-hinge:epsilon=0.3,sigma=0.01",
         "--learner",
-        "batch:structure=full,lambda=1e-4",
+        "batch:structure=full,lambda=1e-4,prior=paper",
         "-o",
         &out,
     ]);

@@ -15,10 +15,10 @@ const ROOM: &str = common::SPHERE_ROOM;
 
 const BATCH: &str = "batch:lambda=1e-6,structure=per-axis,ridge_on_bias=true,\
                      ridge_relative=true,variance_floor=1e-8,variance_floor_abs=0,min_weight=1e-6,\
-                     prior=paper,kappa=0.5";
+                     prior=constant-velocity,kappa=0.5";
 const INCREMENTAL: &str = "incremental:alpha=1e10,beta=1e10,structure=per-axis,\
                            variance_floor=1e-8,variance_floor_abs=0,min_weight=1e-6,\
-                           prior=paper,kappa=0.5";
+                           prior=constant-velocity,kappa=0.5";
 
 /// Run `clamp` and return its stderr; it must succeed.
 fn stderr_of(args: &[&str]) -> String {
@@ -67,7 +67,7 @@ fn learn_says_every_plugin_and_parameter_and_the_words_choose_them_again() {
         format!(
             "learn: learner {BATCH} (default); weight obstacle-hinge:epsilon=0.3,sigma=0.01 \
              (default with a scene); align dtw (band 3); velocity spline; steps 11 (the first \
-             demo's samples)"
+             demo's samples); duration mean"
         )
     );
     let (learner, weight) = (word_of(&line, "learner"), word_of(&line, "weight"));
@@ -80,7 +80,7 @@ fn learn_says_every_plugin_and_parameter_and_the_words_choose_them_again() {
         line,
         format!(
             "learn: learner {BATCH}; weight obstacle-hinge:epsilon=0.3,sigma=0.01; align dtw \
-             (band 3); velocity spline; steps 11 (the first demo's samples)"
+             (band 3); velocity spline; steps 11 (the first demo's samples); duration mean"
         )
     );
     assert_eq!(
@@ -117,7 +117,7 @@ fn update_says_what_the_state_holds() {
         used_line(&err, "learn"),
         format!(
             "learn: learner {INCREMENTAL}; weight obstacle-hinge:epsilon=0.3,sigma=0.02; align \
-             none; velocity auto; steps 11 (the first demo's samples)"
+             none; velocity auto; steps 11 (the first demo's samples); duration mean"
         )
     );
     let err = stderr_of(&[
@@ -128,7 +128,7 @@ fn update_says_what_the_state_holds() {
         format!(
             "update: learner {INCREMENTAL} (from the state); weight \
              obstacle-hinge:epsilon=0.3,sigma=0.02 (from the state); align none; velocity \
-             auto; steps 11 (the state's grid)"
+             auto; steps 11 (the state's grid); duration mean"
         )
     );
 }

@@ -12,31 +12,23 @@ use clamp::prior::{Duration, Preprocessing, VelocitySource};
 
 /// The methods compared when no `--method` is given.
 const DEFAULT_METHODS: &[(&str, &str, &str)] = &[
-    (
-        "constant velocity, weighted",
-        "batch:prior=constant-velocity",
-        "obstacle-hinge",
-    ),
-    (
-        "constant velocity, unweighted",
-        "batch:prior=constant-velocity",
-        "uniform",
-    ),
+    ("constant velocity, weighted", "batch", "obstacle-hinge"),
+    ("constant velocity, unweighted", "batch", "uniform"),
     (
         "constant velocity full, weighted",
-        "batch:prior=constant-velocity,structure=full",
+        "batch:structure=full",
         "obstacle-hinge",
     ),
     (
         "constant velocity incremental, weighted",
-        "incremental:prior=constant-velocity",
+        "incremental",
         "obstacle-hinge",
     ),
-    ("paper, weighted", "batch", "obstacle-hinge"),
-    ("paper, unweighted", "batch", "uniform"),
+    ("paper, weighted", "batch:prior=paper", "obstacle-hinge"),
+    ("paper, unweighted", "batch:prior=paper", "uniform"),
     (
         "paper full, weighted",
-        "batch:structure=full",
+        "batch:prior=paper,structure=full",
         "obstacle-hinge",
     ),
 ];
@@ -66,7 +58,7 @@ pub struct Args {
     /// Window (s) of `--velocity smooth`.
     #[arg(long, value_name = "SECONDS")]
     smooth_window: Option<f64>,
-    /// Duration of the common grid: first (default), mean or seconds.
+    /// Duration of the common grid: mean (default), first or seconds.
     #[arg(long)]
     duration: Option<String>,
 }
@@ -172,7 +164,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
     let preprocessing = Preprocessing {
         velocity: VelocitySource::parse_or_auto(args.velocity.as_deref(), "--velocity")?,
         smooth_window: args.smooth_window,
-        duration: Duration::parse_or_first(args.duration.as_deref(), "--duration")?,
+        duration: Duration::parse_or_default(args.duration.as_deref(), "--duration")?,
         ..Default::default()
     };
     let registry = clamp::registry()?;

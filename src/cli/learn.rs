@@ -56,8 +56,8 @@ pub struct Args {
     /// Window (s) of `--velocity smooth` (default 0.25).
     #[arg(long, value_name = "SECONDS")]
     smooth_window: Option<f64>,
-    /// Duration of the common grid: first (default; the first demo's), mean (of the
-    /// demos) or a number of seconds. Every demo is mapped onto it.
+    /// Duration of the common grid: mean (default; of the demos' durations), first (the
+    /// first demo's) or a number of seconds. Every demo is mapped onto it.
     #[arg(long)]
     duration: Option<String>,
     /// Read demos, scene, learner, weight, align, band, velocity, steps, output and state
@@ -214,11 +214,8 @@ pub fn used_preprocessing(opts: &Preprocessing, steps: usize, why: Option<&str>)
         Some(why) => format!("{steps} ({why})"),
         None => steps.to_string(),
     };
-    let duration = match opts.duration {
-        Duration::First => String::new(),
-        d => format!("; duration {}", d.word()),
-    };
-    format!("align {align}; velocity {velocity}; steps {steps}{duration}")
+    let duration = opts.duration.word();
+    format!("align {align}; velocity {velocity}; steps {steps}; duration {duration}")
 }
 
 /// Print the short report.
@@ -443,7 +440,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         steps: args.steps,
         band: args.band,
         smooth_window: args.smooth_window,
-        duration: Duration::parse_or_first(args.duration.as_deref(), "--duration")?,
+        duration: Duration::parse_or_default(args.duration.as_deref(), "--duration")?,
     };
     let Some(output) = args.output.clone() else {
         return Err(Error::input(

@@ -204,8 +204,8 @@ mod tests {
     fn the_constant_velocity_prior_beats_both_baselines_on_held_out_demos() {
         let registry = crate::registry().unwrap();
         let methods = [
-            Method::learned("cv", "batch:prior=constant-velocity", "obstacle-hinge").unwrap(),
-            Method::learned("paper", "batch", "obstacle-hinge").unwrap(),
+            Method::learned("cv", "batch", "obstacle-hinge").unwrap(),
+            Method::learned("paper", "batch:prior=paper", "obstacle-hinge").unwrap(),
             Method::StraightLine,
             Method::BlendedMean,
         ];

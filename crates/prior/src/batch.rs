@@ -28,9 +28,7 @@ use clamp_api::nalgebra::DMatrix;
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
 use clamp_api::{Error, Learned, PriorLearner, Result, Trajectory};
 
-use crate::conjugate::{
-    cv_mean_into, cv_noise_into, predictive_factor, qc_from, strength_into, DynamicsPrior,
-};
+use crate::conjugate::{predictive_factor, qc_from, strength_into, CvPattern, DynamicsPrior};
 use crate::dense::{cholesky_in_place, solve_in_place};
 use crate::floor::{apply_floor_with, Floor, FloorScratch};
 use crate::moments::{effective_count, Moments};
@@ -61,8 +59,9 @@ pub struct BatchParams {
     pub floor: Floor,
     /// Steps whose weights sum to less are fitted with uniform weights; default `1e-6`.
     pub min_weight: f64,
-    /// The prior the fit shrinks toward: constant velocity (`κ` pseudo-demos; then
-    /// `lambda`, `ridge_on_bias` and `ridge_relative` are unused) or the paper's ridge.
+    /// The prior the fit shrinks toward: constant velocity (default, `κ` pseudo-demos;
+    /// then `lambda`, `ridge_on_bias` and `ridge_relative` are unused) or the paper's
+    /// ridge ([`BatchParams::paper`]).
     pub prior: DynamicsPrior,
 }
 
@@ -78,7 +77,18 @@ impl Default for BatchParams {
                 absolute: 0.0,
             },
             min_weight: DEFAULT_MIN_WEIGHT,
+            prior: DynamicsPrior::default(),
+        }
+    }
+}
+
+impl BatchParams {
+    /// The paper's learner (eqs. 7–8): the ridge toward zero dynamics, everything else
+    /// default.
+    pub fn paper() -> Self {
+        BatchParams {
             prior: DynamicsPrior::Paper,
+            ..Default::default()
         }
     }
 }
@@ -126,6 +136,8 @@ struct CvWork {
     dml: DMatrix<f64>,
     s2: Vec<f64>,
     xbar: Vec<f64>,
+    /// Where `m0` and `q_cv` depend on `Δt` (built at the first step).
+    pattern: Option<CvPattern>,
 }
 
 impl Work {
@@ -153,6 +165,7 @@ impl Work {
                 dml: DMatrix::zeros(p, q),
                 s2: vec![0.0; p],
                 xbar: vec![0.0; q],
+                pattern: None,
             },
         }
     }
@@ -170,6 +183,28 @@ struct CvContext<'a> {
     kappa: f64,
 }
 
+/// Add `x̃ x̃ᵀ` (lower triangle) to the column-major `q × q` moment `m`, `x̃ = [1; x_b]`
+/// of length `q`; written out for the per-axis `q = 3`, where the loops' own cost is
+/// most of the arithmetic.
+fn add_moment(m: &mut [f64], xr: &[f64]) {
+    if let ([_, x1, x2], [m00, m10, m20, _, m11, m21, _, _, m22]) = (xr, &mut *m) {
+        *m00 += 1.0;
+        *m10 += x1;
+        *m20 += x2;
+        *m11 += x1 * x1;
+        *m21 += x2 * x1;
+        *m22 += x2 * x2;
+        return;
+    }
+    let q = xr.len();
+    for (a, col) in m.chunks_exact_mut(q).enumerate() {
+        let xa = xr[a];
+        for (cb, &xb) in col[a..].iter_mut().zip(&xr[a..]) {
+            *cb += xa * xb;
+        }
+    }
+}
+
 /// `Q_c` of the demos: per position coordinate `j`, the mean over demos and steps of
 /// `(v_{i+1,j} − v_{i,j})² / Δt_i` (unweighted).
 fn white_acceleration(demos: &[Trajectory]) -> Vec<f64> {
@@ -180,8 +215,9 @@ fn white_acceleration(demos: &[Trajectory]) -> Vec<f64> {
         let t = demo.times();
         for i in 0..demo.len() - 1 {
             let (v0, v1) = (demo.velocity(i), demo.velocity(i + 1));
+            let inv_dt = 1.0 / (t[i + 1] - t[i]);
             for ((s, a), b) in sums.iter_mut().zip(v0).zip(v1) {
-                *s += (b - a) * (b - a) / (t[i + 1] - t[i]);
+                *s += (b - a) * (b - a) * inv_dt;
             }
             count += 1.0;
         }
@@ -201,8 +237,9 @@ impl BatchLearner {
     }
 
     /// Gather block `idx` of every demo at `step` into `w.x`, `w.y`, `w.wk` and accumulate
-    /// the normal equations `G = X̃ W X̃ᵀ` (lower triangle) and `X̃ W X₊ᵀ` (in `w.phit`).
-    fn normal_equations(
+    /// the normal equations `G = X̃ W X̃ᵀ` (lower triangle) and `X̃ W X₊ᵀ` (in `w.phit`);
+    /// with `MOMENT` also the unweighted `Σ x̃ x̃ᵀ` (lower triangle, in `w.cv.c_hat`).
+    fn normal_equations<const MOMENT: bool>(
         demos: &[Trajectory],
         weights: &[Vec<f64>],
         uniform: bool,
@@ -225,8 +262,15 @@ impl BatchLearner {
         w.g.fill(0.0);
         w.phit.fill(0.0);
         let (g, ct) = (w.g.as_mut_slice(), w.phit.as_mut_slice());
+        let ch = w.cv.c_hat.as_mut_slice();
+        if MOMENT {
+            ch.fill(0.0);
+        }
         let wx = &mut w.wx;
         for ((xr, yr), &wk) in w.x.chunks_exact(q).zip(w.y.chunks_exact(p)).zip(&w.wk) {
+            if MOMENT {
+                add_moment(ch, xr);
+            }
             if wk == 0.0 {
                 continue;
             }
@@ -297,7 +341,7 @@ impl BatchLearner {
     ) -> Result<()> {
         let p = idx.len();
         let q = p + 1;
-        Self::normal_equations(demos, weights, uniform, step, idx, w);
+        Self::normal_equations::<false>(demos, weights, uniform, step, idx, w);
         let p_ = &self.params;
         if p_.ridge_on_bias {
             w.g[(0, 0)] += p_.lambda;
@@ -372,82 +416,97 @@ impl BatchLearner {
     ) -> Result<()> {
         let p = idx.len();
         let q = p + 1;
-        Self::normal_equations(demos, weights, uniform, step, idx, w);
+        Self::normal_equations::<true>(demos, weights, uniform, step, idx, w);
         let dt = demos[0].times()[step + 1] - demos[0].times()[step];
         let c = &mut w.cv;
-        cv_mean_into(&mut c.m0, idx, cv.d, dt);
-        cv_noise_into(&mut c.q_cv, idx, cv.d, dt, cv.qc);
-        let kk = demos.len() as f64;
-        c.c_hat.fill(0.0);
-        for xr in w.x.chunks_exact(q) {
-            for b in 0..q {
-                for a in b..q {
-                    c.c_hat[(a, b)] += xr[a] * xr[b];
-                }
+        let pattern = c
+            .pattern
+            .get_or_insert_with(|| CvPattern::new(idx, cv.d, cv.qc));
+        pattern.fill(dt, &mut c.m0, &mut c.q_cv);
+        // Ĉ: the unweighted moment over every demo, mirrored and divided by K.
+        let ch = c.c_hat.as_mut_slice();
+        let inv_k = 1.0 / demos.len() as f64;
+        for a in 0..q {
+            for b in a..q {
+                let v = ch[a * q + b] * inv_k;
+                ch[a * q + b] = v;
+                ch[b * q + a] = v;
             }
         }
-        for b in 0..q {
-            for a in b..q {
-                let v = c.c_hat[(a, b)] / kk;
-                c.c_hat[(a, b)] = v;
-                c.c_hat[(b, a)] = v;
+        if step == 0 {
+            for (s, &g) in c.s2.iter_mut().zip(idx) {
+                *s = cv.scales[g];
             }
-        }
-        for (s, &g) in c.s2.iter_mut().zip(idx) {
-            *s = cv.scales[g];
         }
         strength_into(&mut c.lam, &c.c_hat, &c.s2, cv.kappa);
-        for b in 0..q {
-            for a in b..q {
-                w.g[(a, b)] += c.lam[(a, b)];
+        let (lam, m0) = (c.lam.as_slice(), c.m0.as_slice());
+        // G += Λ (lower triangle), X̃ W X₊ᵀ += Λ M₀ᵀ (column r: Σ_b Λ[:, b] M₀[r, b]).
+        for (gc, lc) in
+            w.g.as_mut_slice()
+                .chunks_exact_mut(q)
+                .zip(lam.chunks_exact(q))
+        {
+            for (g, l) in gc.iter_mut().zip(lc) {
+                *g += l;
             }
         }
-        // X̃ W X₊ᵀ + Λ M₀ᵀ (plain loops: these blocks are 3 × 3 in per-axis, where a
-        // general matrix product costs more in calls than in arithmetic).
-        for r in 0..p {
-            for a in 0..q {
-                w.phit[(a, r)] += (0..q).map(|b| c.lam[(a, b)] * c.m0[(r, b)]).sum::<f64>();
+        for (r, col) in w.phit.as_mut_slice().chunks_exact_mut(q).enumerate() {
+            for (b, lc) in lam.chunks_exact(q).enumerate() {
+                let m = m0[r + b * p];
+                if m != 0.0 {
+                    for (cv_, &l) in col.iter_mut().zip(lc) {
+                        *cv_ += l * m;
+                    }
+                }
             }
         }
         Self::solve_normal(step, w, report)?;
         // V = κ Q_cv + Σ w e eᵀ + (Φ̃ − M₀) Λ (Φ̃ − M₀)ᵀ, ν = κ + Σw.
         let c = &mut w.cv;
-        for b in 0..q {
-            for r in 0..p {
-                c.dm[(r, b)] = w.phi_tilde[(r, b)] - c.m0[(r, b)];
+        let (lam, m0) = (c.lam.as_slice(), c.m0.as_slice());
+        let phit = w.phit.as_slice();
+        // Row r of Φ̃ − M₀ is column r of Φ̃ᵀ less row r of M₀; `dml` row r is it times Λ.
+        let (dm, dml) = (c.dm.as_mut_slice(), c.dml.as_mut_slice());
+        for r in 0..p {
+            for b in 0..q {
+                dm[r * q + b] = phit[r * q + b] - m0[r + b * p];
             }
         }
-        for j in 0..q {
-            for r in 0..p {
-                c.dml[(r, j)] = (0..q).map(|b| c.dm[(r, b)] * c.lam[(b, j)]).sum::<f64>();
+        for r in 0..p {
+            let dr = &dm[r * q..(r + 1) * q];
+            for (j, lc) in lam.chunks_exact(q).enumerate() {
+                dml[r * q + j] = dr.iter().zip(lc).map(|(a, b)| a * b).sum();
             }
         }
+        let qcv = c.q_cv.as_slice();
+        let sv = w.s.as_mut_slice();
         for b in 0..p {
+            let db = &dm[b * q..(b + 1) * q];
             for a in 0..p {
-                let cross: f64 = (0..q).map(|j| c.dml[(a, j)] * c.dm[(b, j)]).sum();
-                w.s[(a, b)] = cv.kappa * c.q_cv[(a, b)] + cross;
+                let cross: f64 = dml[a * q..(a + 1) * q]
+                    .iter()
+                    .zip(db)
+                    .map(|(x, y)| x * y)
+                    .sum();
+                sv[a + b * p] = cv.kappa * qcv[a + b * p] + cross;
             }
         }
         let mut sw = 0.0;
+        let e = &mut w.e;
         for ((xr, yr), &wk) in w.x.chunks_exact(q).zip(w.y.chunks_exact(p)).zip(&w.wk) {
             sw += wk;
             // e = y − Φ̃ x̃, with Φ̃ᵀ (q × p) column by column.
-            for ((er, &yv), col) in
-                w.e.iter_mut()
-                    .zip(yr)
-                    .zip(w.phit.as_slice().chunks_exact(q))
-            {
+            for ((er, &yv), col) in e.iter_mut().zip(yr).zip(phit.chunks_exact(q)) {
                 *er = yv - col.iter().zip(xr).map(|(a, b)| a * b).sum::<f64>();
             }
-            for b in 0..p {
-                for a in 0..p {
-                    w.s[(a, b)] += wk * w.e[a] * w.e[b];
+            for (b, sc) in sv.chunks_exact_mut(p).enumerate() {
+                let web = wk * e[b];
+                for (sa, &ea) in sc.iter_mut().zip(e.iter()) {
+                    *sa += web * ea;
                 }
             }
         }
-        for (x, &v) in c.xbar.iter_mut().zip(c.c_hat.column(0).iter()) {
-            *x = v;
-        }
+        c.xbar.copy_from_slice(&c.c_hat.as_slice()[..q]);
         let factor = predictive_factor(&w.l, &mut c.xbar) / (cv.kappa + sw);
         for b in 0..p {
             for a in 0..b {

@@ -31,8 +31,10 @@ use clamp_api::nalgebra::DMatrix;
 
 use crate::dense::{cholesky_in_place, forward_in_place, solve_in_place};
 use crate::mniw::Mniw;
+use crate::options::DEFAULT_KAPPA;
 
-/// Which prior the learners shrink toward.
+/// Which prior the learners shrink toward; the default is constant velocity with
+/// [`DEFAULT_KAPPA`] pseudo-demos (README, "Priors on held-out demonstrations").
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum DynamicsPrior {
     /// The paper's: `M₀ = 0` with the learner's ridge (`λ`, or `α`, `β`).
@@ -42,6 +44,14 @@ pub enum DynamicsPrior {
         /// Strength in pseudo-demonstrations.
         kappa: f64,
     },
+}
+
+impl Default for DynamicsPrior {
+    fn default() -> Self {
+        DynamicsPrior::ConstantVelocity {
+            kappa: DEFAULT_KAPPA,
+        }
+    }
 }
 
 impl DynamicsPrior {
@@ -76,55 +86,79 @@ impl DynamicsPrior {
 
 /// `M₀ = [0, Φ_cv]` of the block `idx` (state indices; `d` positions), `p × (p+1)`.
 pub fn cv_mean(idx: &[usize], d: usize, dt: f64) -> DMatrix<f64> {
-    let mut m0 = DMatrix::zeros(idx.len(), idx.len() + 1);
-    cv_mean_into(&mut m0, idx, d, dt);
+    let (mut m0, mut q) = CvPattern::zeros(idx.len());
+    CvPattern::new(idx, d, &vec![0.0; d]).fill(dt, &mut m0, &mut q);
     m0
-}
-
-/// [`cv_mean`] into `m0` (of its shape), without allocating.
-pub fn cv_mean_into(m0: &mut DMatrix<f64>, idx: &[usize], d: usize, dt: f64) {
-    for b in 0..m0.ncols() {
-        for (a, &ga) in idx.iter().enumerate() {
-            m0[(a, b)] = if b == 0 {
-                0.0
-            } else if ga == idx[b - 1] {
-                1.0
-            } else if ga < d && idx[b - 1] == ga + d {
-                dt
-            } else {
-                0.0
-            };
-        }
-    }
 }
 
 /// `Q_cv(Δt; Q_c)` of the block `idx`, `p × p` (`qc` per position coordinate).
 pub fn cv_noise(idx: &[usize], d: usize, dt: f64, qc: &[f64]) -> DMatrix<f64> {
-    let mut q = DMatrix::zeros(idx.len(), idx.len());
-    cv_noise_into(&mut q, idx, d, dt, qc);
+    let (mut m0, mut q) = CvPattern::zeros(idx.len());
+    CvPattern::new(idx, d, qc).fill(dt, &mut m0, &mut q);
     q
 }
 
-/// [`cv_noise`] into `q` (of its shape), without allocating.
-pub fn cv_noise_into(q: &mut DMatrix<f64>, idx: &[usize], d: usize, dt: f64, qc: &[f64]) {
-    // The axis of state index g, and whether it is a position (no integer division: this
-    // runs for every block of every step).
-    let axis = |g: usize| if g < d { (g, true) } else { (g - d, false) };
-    let (dt2, dt3) = (dt * dt / 2.0, dt * dt * dt / 3.0);
-    for (b, &gb) in idx.iter().enumerate() {
-        let (jb, pb) = axis(gb);
-        for (a, &ga) in idx.iter().enumerate() {
-            let (ja, pa) = axis(ga);
-            q[(a, b)] = if ja != jb {
-                0.0
-            } else {
-                qc[ja]
-                    * match (pa, pb) {
-                        (true, true) => dt3,
-                        (false, false) => dt,
-                        _ => dt2,
-                    }
-            };
+/// The nonzero entries of a block's `M₀` and `Q_cv` as functions of `Δt`, found once per
+/// block so that a step only writes them (`Φ_cv` has a 1 per coordinate and a `Δt` per
+/// position whose velocity is in the block; `Q_cv` is `Q_c,j` times `Δt³/3`, `Δt²/2` or
+/// `Δt` for position-position, position-velocity and velocity-velocity pairs of axis `j`).
+#[derive(Debug, Clone)]
+pub struct CvPattern {
+    /// Column-major indices in `M₀` holding 1.
+    ones: Vec<usize>,
+    /// Column-major indices in `M₀` holding `Δt`.
+    dts: Vec<usize>,
+    /// Column-major index in `Q_cv`, `Q_c,j`, and the power of `Δt` (1, 2 or 3).
+    noise: Vec<(usize, f64, u8)>,
+}
+
+impl CvPattern {
+    /// The pattern of block `idx` (state indices; `d` positions; `qc` per position).
+    pub fn new(idx: &[usize], d: usize, qc: &[f64]) -> Self {
+        let p = idx.len();
+        // The axis of state index g, and whether it is a position.
+        let axis = |g: usize| if g < d { (g, true) } else { (g - d, false) };
+        let (mut ones, mut dts, mut noise) = (Vec::new(), Vec::new(), Vec::new());
+        for (b, &gb) in idx.iter().enumerate() {
+            // Column b + 1 of M₀ multiplies input gb.
+            for (a, &ga) in idx.iter().enumerate() {
+                if ga == gb {
+                    ones.push(a + (b + 1) * p);
+                } else if ga < d && gb == ga + d {
+                    dts.push(a + (b + 1) * p);
+                }
+                let ((ja, pa), (jb, pb)) = (axis(ga), axis(gb));
+                if ja == jb {
+                    let power = match (pa, pb) {
+                        (true, true) => 3,
+                        (false, false) => 1,
+                        _ => 2,
+                    };
+                    noise.push((a + b * p, qc[ja], power));
+                }
+            }
+        }
+        CvPattern { ones, dts, noise }
+    }
+
+    /// Zero `M₀` (`p × (p+1)`) and `Q_cv` (`p × p`) buffers for [`CvPattern::fill`].
+    pub fn zeros(p: usize) -> (DMatrix<f64>, DMatrix<f64>) {
+        (DMatrix::zeros(p, p + 1), DMatrix::zeros(p, p))
+    }
+
+    /// Write the step's `M₀` and `Q_cv` into `m0` and `q`, which hold zeros (or this
+    /// pattern's values) everywhere else; no allocation.
+    pub fn fill(&self, dt: f64, m0: &mut DMatrix<f64>, q: &mut DMatrix<f64>) {
+        let (m, qs) = (m0.as_mut_slice(), q.as_mut_slice());
+        for &i in &self.ones {
+            m[i] = 1.0;
+        }
+        for &i in &self.dts {
+            m[i] = dt;
+        }
+        let powers = [0.0, dt, dt * dt / 2.0, dt * dt * dt / 3.0];
+        for &(i, qc, power) in &self.noise {
+            qs[i] = qc * powers[power as usize];
         }
     }
 }
@@ -251,6 +285,41 @@ mod tests {
         assert!((q[(1, 3)] - 3.0 * 0.01 / 2.0).abs() < 1e-15);
         assert_eq!(q[(0, 1)], 0.0);
         assert!(q.clone().cholesky().is_some());
+        // The whole state of 2 axes: M₀ = [0, [[I, Δt I], [0, I]]], Q_cv = Q_c ⊗ the
+        // white-acceleration kernel, entry by entry; a pattern filled for one Δt and then
+        // another gives the second's.
+        let (dt, qc) = (0.05, [2.0, 3.0]);
+        let idx = [0, 1, 2, 3];
+        let phi = DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                1.0, 0.0, dt, 0.0, 0.0, 1.0, 0.0, dt, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0,
+            ],
+        );
+        let kernel = |a: usize, b: usize| match (a < 2, b < 2) {
+            (true, true) => dt * dt * dt / 3.0,
+            (false, false) => dt,
+            _ => dt * dt / 2.0,
+        };
+        let pattern = CvPattern::new(&idx, 2, &qc);
+        let (mut m0, mut q) = CvPattern::zeros(4);
+        pattern.fill(0.3, &mut m0, &mut q);
+        pattern.fill(dt, &mut m0, &mut q);
+        assert_eq!(m0, cv_mean(&idx, 2, dt));
+        assert_eq!(q, cv_noise(&idx, 2, dt, &qc));
+        for a in 0..4 {
+            assert_eq!(m0[(a, 0)], 0.0);
+            for b in 0..4 {
+                assert_eq!(m0[(a, b + 1)], phi[(a, b)]);
+                let want = if a % 2 == b % 2 {
+                    qc[a % 2] * kernel(a, b)
+                } else {
+                    0.0
+                };
+                assert!((q[(a, b)] - want).abs() < 1e-18, "{a} {b}");
+            }
+        }
     }
 
     /// The combination of a paper posterior with the prior equals the closed-form

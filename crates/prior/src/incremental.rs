@@ -56,8 +56,9 @@ pub struct IncrementalParams {
     pub floor: Floor,
     /// Steps whose weights sum to less use the uniform posterior; default `1e-6`.
     pub min_weight: f64,
-    /// The prior combined with the posterior when the prior is built: the paper's (`α`,
-    /// `β` alone) or constant velocity ([`crate::conjugate`]).
+    /// The prior combined with the posterior when the prior is built: constant velocity
+    /// (default, [`crate::conjugate`]) or the paper's (`α`, `β` alone,
+    /// [`IncrementalParams::paper`]).
     pub prior: DynamicsPrior,
 }
 
@@ -72,7 +73,17 @@ impl Default for IncrementalParams {
                 absolute: 0.0,
             },
             min_weight: DEFAULT_MIN_WEIGHT,
+            prior: DynamicsPrior::default(),
+        }
+    }
+}
+
+impl IncrementalParams {
+    /// The paper's learner (§IV-B): `α = β = 1e10` alone, everything else default.
+    pub fn paper() -> Self {
+        IncrementalParams {
             prior: DynamicsPrior::Paper,
+            ..Default::default()
         }
     }
 }

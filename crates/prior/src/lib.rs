@@ -14,7 +14,7 @@
 //! ```
 //! use clamp_api::nalgebra::DMatrix;
 //! use clamp_api::{Demonstration, PriorLearner};
-//! use clamp_prior::{preprocess, rollout, BatchLearner, Preprocessing};
+//! use clamp_prior::{preprocess, rollout, BatchLearner, BatchParams, Preprocessing};
 //!
 //! let times: Vec<f64> = (0..20).map(|i| i as f64 * 0.1).collect();
 //! let demos: Vec<Demonstration> = (0..3)
@@ -25,9 +25,16 @@
 //!     .collect::<Result<_, _>>()?;
 //! let trajectories = preprocess(&demos, &Preprocessing::default())?;
 //! let weights = vec![vec![1.0; 20]; 3];
-//! let learned = BatchLearner::default().learn(&trajectories, &weights)?;
-//! let r = rollout(&learned.prior);
+//! // The paper's learner: the prior's mean is the demos' mean.
+//! let paper = BatchLearner::new(BatchParams::paper()).learn(&trajectories, &weights)?;
+//! let r = rollout(&paper.prior);
 //! assert!((r.means[19][0] - (1.9f64.sin() + 0.01)).abs() < 1e-3);
+//! // The default shrinks every step toward constant velocity with κ = 0.5 pseudo-demos
+//! // against these 3: its mean bends less than the demos (a reproduction's goal event
+//! // pins the end), and its noise says how uncertain the dynamics are.
+//! let default = BatchLearner::default().learn(&trajectories, &weights)?;
+//! let m = rollout(&default.prior).means[19][0];
+//! assert!(m > 1.9f64.sin() + 0.01 && m < 1.9 * 1.0 + 0.01);
 //! # Ok::<(), clamp_api::Error>(())
 //! ```
 #![warn(missing_docs)]

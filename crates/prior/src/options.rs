@@ -50,7 +50,7 @@ pub const MIN_WEIGHT_PARAM: ParamSpec = ParamSpec::new(
 pub const PRIOR_PARAM: ParamSpec = ParamSpec::new(
     "prior",
     ParamType::Choice(DynamicsPrior::NAMES),
-    ParamDefault::Str("paper"),
+    ParamDefault::Str("constant-velocity"),
     "what the dynamics shrink toward: constant-velocity (Φ toward [[I, Δt I], [0, I]], Q toward the constant-velocity noise of the demos' accelerations, κ pseudo-demos) or paper (toward 0 with the ridge)",
 );
 

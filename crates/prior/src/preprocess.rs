@@ -10,10 +10,12 @@
 //!    a demo has none), `spline` the slopes of the not-a-knot cubic spline through each
 //!    demo's own positions at its own samples, `auto` (default) `given` when a demo has
 //!    the columns and `spline` otherwise.
-//! 2. **Reference and grid.** The first demo is the reference: its sample times are the
-//!    common grid, or, with `steps = N`, `N+1` evenly spaced times over its duration.
-//!    (The first rather than the longest, so that the user chooses it by the order of the
-//!    files and the grid does not change when a longer demo is added.)
+//! 2. **Reference and grid.** The first demo is the reference: its sample times, scaled
+//!    to the grid's duration (`duration`: `mean` of the demos' durations by default,
+//!    `first` the reference's, or seconds), are the common grid, or, with `steps = N`,
+//!    `N+1` evenly spaced times over that duration. (The first rather than the longest, so
+//!    that the user chooses it by the order of the files and the grid does not change
+//!    when a longer demo is added.)
 //! 3. **Alignment** (`align`): every demo `k` gets a warp `τ_k(t)` from grid time to its
 //!    own time. `none` (default): the linear map of the reference's span onto demo `k`'s
 //!    span. `dtw`: dynamic time warping of the demo's positions against the reference's
@@ -23,9 +25,11 @@
 //!    (positions and velocities) at `τ_k(t)`; velocities are multiplied by `T_k/T_ref` so
 //!    they are in the grid's time base (exactly 1 for demos as long as the reference).
 //!
-//! With `align = none`, no `steps` and a demo of the reference's sample count, the demo's
-//! states are used as they are, index by index, without any arithmetic: with `velocity =
-//! given` the learner sees the numbers of the files bit for bit.
+//! With `align = none`, no `steps` and a demo of the reference's sample count, under
+//! `duration = first` or when the demo's duration is the grid's (demos of one duration,
+//! under `mean` too), the demo's states are used as they are, index by index, without any
+//! arithmetic: with `velocity = given` the learner sees the numbers of the files bit for
+//! bit.
 
 use serde::{Deserialize, Serialize};
 
@@ -73,10 +77,11 @@ pub const DEFAULT_SMOOTH_WINDOW: f64 = 0.25;
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "DurationRepr", into = "DurationRepr")]
 pub enum Duration {
-    /// The first demo's (the reference's) duration (default).
-    #[default]
+    /// The first demo's (the reference's) duration.
     First,
-    /// The mean duration of the demos.
+    /// The mean duration of the demos (default): demos of uneven durations meet halfway,
+    /// and the grid does not depend on which demo is first.
+    #[default]
     Mean,
     /// A chosen duration (s, > 0).
     Seconds(f64),
@@ -132,9 +137,9 @@ impl Duration {
         }
     }
 
-    /// [`Duration::parse`] of a word when given, `first` without one.
-    pub fn parse_or_first(word: Option<&str>, origin: &str) -> Result<Self> {
-        word.map_or(Ok(Duration::First), |s| Duration::parse(s, origin))
+    /// [`Duration::parse`] of a word when given, the default (`mean`) without one.
+    pub fn parse_or_default(word: Option<&str>, origin: &str) -> Result<Self> {
+        word.map_or(Ok(Duration::default()), |s| Duration::parse(s, origin))
     }
 
     /// Parse `first`, `mean` or a number of seconds; `origin` names the flag or file.
@@ -154,6 +159,8 @@ impl Duration {
         let spans: Vec<f64> = spans.collect();
         match self {
             Duration::First => spans[0],
+            // Demos of one duration keep it exactly (the mean could round it).
+            Duration::Mean if spans.iter().all(|&s| s == spans[0]) => spans[0],
             Duration::Mean => spans.iter().sum::<f64>() / spans.len() as f64,
             Duration::Seconds(s) => *s,
         }
@@ -230,8 +237,8 @@ pub struct Preprocessing {
     /// Window (s) of `velocity = smooth`; default [`DEFAULT_SMOOTH_WINDOW`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub smooth_window: Option<f64>,
-    /// Duration of the common grid; default `first`.
-    #[serde(default, skip_serializing_if = "is_first")]
+    /// Duration of the common grid; default `mean`.
+    #[serde(default, skip_serializing_if = "is_mean")]
     pub duration: Duration,
 }
 
@@ -251,8 +258,8 @@ impl Preprocessing {
     }
 }
 
-fn is_first(d: &Duration) -> bool {
-    *d == Duration::First
+fn is_mean(d: &Duration) -> bool {
+    *d == Duration::Mean
 }
 
 /// The demo as a trajectory in its own time, with velocities from `source` (`smooth`
@@ -339,7 +346,7 @@ pub fn preprocess(demos: &[Demonstration], opts: &Preprocessing) -> Result<Vec<T
     let (t0, first) = (reference.times()[0], reference.duration());
     let span = opts.duration.of(own.iter().map(Trajectory::duration));
     let grid: Vec<f64> = match opts.steps {
-        None if opts.duration == Duration::First => reference.times().to_vec(),
+        None if span == first => reference.times().to_vec(),
         None => reference
             .times()
             .iter()
@@ -496,6 +503,17 @@ fn check_steps(opts: &Preprocessing) -> Result<()> {
             format!("found {w}, expected a window in seconds (finite, > 0)"),
         ));
     }
+    if let Duration::Seconds(s) = opts.duration {
+        // A duration built in code rather than parsed is checked as a parsed one is.
+        Duration::seconds(s).map_err(|m| {
+            Error::input(
+                "preprocessing",
+                Location::Field("duration".into()),
+                InputKind::InvalidValue,
+                m,
+            )
+        })?;
+    }
     if opts.steps == Some(0) {
         return Err(Error::input(
             "preprocessing",
@@ -514,11 +532,13 @@ fn align_one(
     traj: &Trajectory,
     opts: &Preprocessing,
 ) -> Result<Trajectory> {
-    let same_grid = opts.steps.is_none() && opts.duration == Duration::First;
-    if same_grid && traj.len() == grid.len() && opts.align == Align::None {
+    let (t0, span) = (grid[0], grid[grid.len() - 1] - grid[0]);
+    let same_grid = opts.steps.is_none()
+        && traj.len() == grid.len()
+        && (opts.duration == Duration::First || traj.duration() == span);
+    if same_grid && opts.align == Align::None {
         return Trajectory::new(traj.names().to_vec(), grid.to_vec(), traj.states().clone());
     }
-    let (t0, span) = (grid[0], grid[grid.len() - 1] - grid[0]);
     // Grid time to the reference's own time (the DTW match is in the latter).
     let to_reference = reference.duration() / span;
     let warp: Vec<f64> = if opts.align == Align::Dtw {

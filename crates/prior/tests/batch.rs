@@ -72,7 +72,7 @@ fn full_structure_matches_brute_force_normal_equations() {
             ridge_on_bias: bias,
             ridge_relative: relative,
             floor: tiny_floor(),
-            ..Default::default()
+            ..BatchParams::paper()
         };
         let learned = BatchLearner::new(params).learn(&demos, &w).unwrap();
         let mut scale = clamp_prior::CoordinateScale::new(2 * d);
@@ -126,7 +126,7 @@ fn per_axis_matches_a_hand_computation() {
         ridge_on_bias: false,
         ridge_relative: false,
         floor: tiny_floor(),
-        ..Default::default()
+        ..BatchParams::paper()
     };
     let learned = BatchLearner::new(params).learn(&demos, &w).unwrap();
     let t = &learned.prior.transitions()[0];
@@ -195,7 +195,7 @@ fn zero_weights_equal_dropping_those_demos() {
             ridge_on_bias: true,
             ridge_relative: false,
             floor: tiny_floor(),
-            ..Default::default()
+            ..BatchParams::paper()
         };
         let a = BatchLearner::new(params).learn(&demos, &w).unwrap().prior;
         let b = BatchLearner::new(params).learn(&kept, &ones).unwrap().prior;

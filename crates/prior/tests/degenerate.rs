@@ -17,21 +17,47 @@ fn learners() -> Vec<(String, Box<dyn PriorLearner>)> {
             format!("batch {structure:?}"),
             Box::new(BatchLearner::new(BatchParams {
                 structure,
-                ..Default::default()
+                ..BatchParams::paper()
             })),
         ));
         v.push((
             format!("incremental {structure:?}"),
             Box::new(IncrementalLearnerPlugin::new(IncrementalParams {
                 structure,
-                ..Default::default()
+                ..IncrementalParams::paper()
             })),
         ));
     }
     v
 }
 
+/// The paper's learners on the data (their reports are checked by the tests), after the
+/// default (constant-velocity) learners have given a finite, positive definite prior too.
 fn all(demos: &[Trajectory], w: &[Vec<f64>]) -> Vec<(String, Learned)> {
+    for structure in [Structure::Full, Structure::PerAxis] {
+        let defaults: [(&str, Box<dyn PriorLearner>); 2] = [
+            (
+                "batch",
+                Box::new(BatchLearner::new(BatchParams {
+                    structure,
+                    ..Default::default()
+                })),
+            ),
+            (
+                "incremental",
+                Box::new(IncrementalLearnerPlugin::new(IncrementalParams {
+                    structure,
+                    ..Default::default()
+                })),
+            ),
+        ];
+        for (name, l) in defaults {
+            let learned = l
+                .learn(demos, w)
+                .unwrap_or_else(|e| panic!("default {name} {structure:?}: {e}"));
+            assert_spd(&learned.prior);
+        }
+    }
     learners()
         .into_iter()
         .map(|(name, l)| {
@@ -98,7 +124,7 @@ fn all_weights_zero_at_a_step_and_at_the_start() {
         wk[0] = 0.0;
         wk[5] = 0.0;
     }
-    let uniform = BatchLearner::default()
+    let uniform = BatchLearner::new(BatchParams::paper())
         .learn(&demos, &vec![vec![1.0; 8]; 5])
         .unwrap();
     for (name, l) in all(&demos, &w) {

@@ -296,7 +296,7 @@ fn unstable_priors_are_refused() {
             relative: 11.5,
             absolute: 0.0,
         },
-        ..IncrementalParams::default()
+        ..IncrementalParams::paper()
     });
     let e = plugin
         .learn(&traj, &[vec![1.0; 10]])

@@ -27,7 +27,7 @@ fn all_weights_one_gives_batch_with_lambda_one_over_alpha() {
                 beta: 1e10,
                 structure,
                 floor: TINY,
-                ..Default::default()
+                ..IncrementalParams::paper()
             })
             .learn(&demos, &ones)
             .unwrap()
@@ -38,7 +38,7 @@ fn all_weights_one_gives_batch_with_lambda_one_over_alpha() {
                 ridge_on_bias: true,
                 ridge_relative: false,
                 floor: TINY,
-                ..Default::default()
+                ..BatchParams::paper()
             })
             .learn(&demos, &ones)
             .unwrap()
@@ -68,7 +68,7 @@ fn q_is_the_residual_scatter_over_nu_plus_p_plus_one() {
             beta,
             structure,
             floor: TINY,
-            ..Default::default()
+            ..IncrementalParams::paper()
         })
         .learn(&demos, &ones)
         .unwrap()
@@ -79,7 +79,7 @@ fn q_is_the_residual_scatter_over_nu_plus_p_plus_one() {
             ridge_on_bias: true,
             ridge_relative: false,
             floor: TINY,
-            ..Default::default()
+            ..BatchParams::paper()
         })
         .learn(&demos, &ones)
         .unwrap()
@@ -116,7 +116,7 @@ fn saved_and_resumed_state_gives_the_one_go_prior() {
     for structure in [Structure::Full, Structure::PerAxis] {
         let plugin = IncrementalLearnerPlugin::new(IncrementalParams {
             structure,
-            ..Default::default()
+            ..IncrementalParams::paper()
         });
         let one_go = plugin.learn(&demos, &w).unwrap();
         let mut first = plugin.incremental().unwrap();

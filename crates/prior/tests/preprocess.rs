@@ -27,6 +27,7 @@ fn align_none_velocity_given_uses_the_file_numbers_bit_for_bit() {
         velocity: VelocitySource::Given,
         steps: None,
         band: None,
+        duration: clamp_prior::Duration::First,
         ..Default::default()
     };
     let out = preprocess(&[a.clone(), b.clone()], &opts).unwrap();
@@ -91,7 +92,11 @@ fn demos_of_other_lengths_are_mapped_onto_the_reference_span() {
         |t| f(t / 2.0),
         Some(&|t: f64| df(t / 2.0) / 2.0),
     );
-    let out = preprocess(&[a, b], &Preprocessing::default()).unwrap();
+    let first = Preprocessing {
+        duration: clamp_prior::Duration::First,
+        ..Default::default()
+    };
+    let out = preprocess(&[a, b], &first).unwrap();
     assert_eq!(out[1].times(), &ta[..]);
     for (i, &t) in ta.iter().enumerate() {
         assert!((out[1].state(i)[0] - f(t)).abs() < 1e-12);
@@ -220,9 +225,53 @@ fn demos_are_mapped_onto_the_mean_or_a_chosen_duration() {
             }
         }
     }
-    // The default keeps the first demo's duration (and its samples as they are).
-    let out = preprocess(&demos, &Preprocessing::default()).unwrap();
+    // The default is the mean; `first` keeps the first demo's duration and its samples as
+    // they are.
+    assert_eq!(
+        Preprocessing::default().duration,
+        clamp_prior::Duration::Mean
+    );
+    let first = Preprocessing {
+        velocity: VelocitySource::Given,
+        duration: clamp_prior::Duration::First,
+        ..Default::default()
+    };
+    let out = preprocess(&demos, &first).unwrap();
     assert_eq!(out[0].times(), demos[0].times());
+    assert_eq!(
+        out[0].states(),
+        preprocess(&demos[..1], &first).unwrap()[0].states()
+    );
+}
+
+#[test]
+fn demos_of_one_duration_keep_their_samples_under_the_mean() {
+    // Three demos of 2.7 s (a span whose mean of three could round): the mean grid is the
+    // first demo's own samples, and given velocities reach the learner bit for bit.
+    let times: Vec<f64> = (0..28).map(|i| 0.1 * i as f64).collect();
+    let demos: Vec<_> = (0..3)
+        .map(|k| {
+            let v = 0.3 + 0.1 * k as f64;
+            demo(
+                &format!("{k}.csv"),
+                &times,
+                |t| v * t * t,
+                Some(&|t| 2.0 * v * t),
+            )
+        })
+        .collect();
+    let opts = Preprocessing {
+        velocity: VelocitySource::Given,
+        ..Default::default()
+    };
+    let out = preprocess(&demos, &opts).unwrap();
+    for (t, d) in out.iter().zip(&demos) {
+        assert_eq!(t.times(), &times[..]);
+        for i in 0..t.len() {
+            assert_eq!(t.position(i)[0], d.positions()[(0, i)]);
+            assert_eq!(t.velocity(i)[0], d.velocities().unwrap()[(0, i)]);
+        }
+    }
 }
 
 #[test]
@@ -253,4 +302,20 @@ fn the_duration_reads_from_words_and_toml() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("expected first, mean"), "{e}");
+    // A duration built in code is checked as a parsed one is.
+    let times: Vec<f64> = (0..5).map(|i| 0.25 * i as f64).collect();
+    let d = demo("a.csv", &times, |t| t, None);
+    for bad in [-1.0, 0.0, f64::NAN, f64::INFINITY, 1e-320] {
+        let opts = Preprocessing {
+            duration: Duration::Seconds(bad),
+            ..Default::default()
+        };
+        let e = preprocess(std::slice::from_ref(&d), &opts)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("duration") && e.contains("expected first, mean"),
+            "{e}"
+        );
+    }
 }

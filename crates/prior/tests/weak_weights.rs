@@ -25,7 +25,7 @@ fn learners(min_weight: f64) -> Vec<(String, Box<dyn PriorLearner>)> {
                 structure,
                 lambda: 1e-12,
                 min_weight,
-                ..Default::default()
+                ..BatchParams::paper()
             })),
         ));
         v.push((
@@ -33,7 +33,7 @@ fn learners(min_weight: f64) -> Vec<(String, Box<dyn PriorLearner>)> {
             Box::new(IncrementalLearnerPlugin::new(IncrementalParams {
                 structure,
                 min_weight,
-                ..Default::default()
+                ..IncrementalParams::paper()
             })),
         ));
     }
@@ -158,7 +158,7 @@ fn batch_and_incremental_agree_with_the_fallback() {
             alpha,
             structure,
             floor: TINY,
-            ..Default::default()
+            ..IncrementalParams::paper()
         })
         .learn(&demos, &w)
         .unwrap();
@@ -168,7 +168,7 @@ fn batch_and_incremental_agree_with_the_fallback() {
             ridge_on_bias: true,
             ridge_relative: false,
             floor: TINY,
-            ..Default::default()
+            ..BatchParams::paper()
         })
         .learn(&demos, &w)
         .unwrap();
@@ -195,7 +195,7 @@ fn the_state_carries_min_weight_and_old_states_read_the_default() {
     let w = vec![vec![1e-9; 5]; 3];
     let plugin = IncrementalLearnerPlugin::new(IncrementalParams {
         min_weight: 0.0,
-        ..Default::default()
+        ..IncrementalParams::paper()
     });
     let mut l = plugin.incremental().unwrap();
     l.assimilate(&demos[0], &w[0]).unwrap();
