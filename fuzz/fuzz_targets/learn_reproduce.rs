@@ -22,7 +22,7 @@ use clamp_api::io::{
 };
 use clamp_api::registry::PluginSpec;
 use clamp_api::{Body, Likelihood, PointBody, Scene, Trajectory};
-use clamp_prior::{Align, Preprocessing, VelocitySource};
+use clamp_prior::{Align, Duration, Preprocessing, VelocitySource};
 use clamp_solvers::coarse::Coarsening;
 use clamp_solvers::problem::assemble;
 use clamp_solvers::refine::RefineParams;
@@ -118,6 +118,12 @@ struct Input {
     coarse: u8,
     radius: V,
     refine: u8,
+    // Last, so that the older corpus inputs decode as before.
+    prior: u8,
+    kappa: V,
+    duration: u8,
+    duration_seconds: V,
+    smooth_window: Option<V>,
 }
 
 const NAMES: [&str; 3] = ["x", "y", "z"];
@@ -246,14 +252,20 @@ fn run(input: &Input) -> clamp_api::Result<()> {
     let room = parse_scene(&scene_toml(&input.recording_room), "room.toml")?;
     let opts = Preprocessing {
         align: if input.dtw { Align::Dtw } else { Align::None },
-        velocity: match input.velocity % 3 {
+        velocity: match input.velocity % 4 {
             0 => VelocitySource::Auto,
             1 => VelocitySource::Given,
-            _ => VelocitySource::Spline,
+            2 => VelocitySource::Spline,
+            _ => VelocitySource::Smooth,
         },
         steps: input.steps.map(|s| s as usize % 17),
         band: input.band.map(|b| b as usize % 8),
-        ..Default::default()
+        smooth_window: input.smooth_window.map(|w| w.get()),
+        duration: match input.duration % 3 {
+            0 => Duration::Mean,
+            1 => Duration::First,
+            _ => Duration::Seconds(input.duration_seconds.get()),
+        },
     };
     let trajectories = clamp_prior::preprocess(&demos, &opts)?;
     for t in &trajectories {
@@ -300,6 +312,16 @@ fn run(input: &Input) -> clamp_api::Result<()> {
     }
     if let Some(f) = input.variance_floor {
         write!(learner_word, ",variance_floor={}", num(f.get())).unwrap();
+    }
+    match input.prior % 3 {
+        0 => {}
+        1 => learner_word.push_str(",prior=paper"),
+        _ => write!(
+            learner_word,
+            ",prior=constant-velocity,kappa={}",
+            num(input.kappa.get())
+        )
+        .unwrap(),
     }
     show("--learner", &learner_word);
     let learner = registry.learner(&PluginSpec::parse_word(&learner_word, "--learner")?)?;

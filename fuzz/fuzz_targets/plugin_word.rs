@@ -96,6 +96,21 @@ fn spellable(params: &Params) -> bool {
     })
 }
 
+/// `spec` with the integer parameter `key` lowered to `max` where `params` (its checked
+/// values) exceed it: a bound on the work of one execution, not on what is valid.
+fn capped(spec: &PluginSpec, params: &Params, key: &str, max: i64) -> PluginSpec {
+    let mut capped = spec.clone();
+    if params.i64(key).is_ok_and(|n| n > max) {
+        let v = if capped.textual {
+            toml::Value::String(max.to_string())
+        } else {
+            toml::Value::Integer(max)
+        };
+        capped.table.insert(key.into(), v);
+    }
+    capped
+}
+
 fn event(registry: &Registry, word: &str) -> Box<dyn Likelihood> {
     registry
         .likelihood(&PluginSpec::parse_word(word, "fixture").unwrap())
@@ -205,7 +220,10 @@ fuzz_target!(|data: &[u8]| {
                 }
             }
             PluginKind::Likelihood => {
-                if let Ok(e) = registry.likelihood(&spec) {
+                // At most 1000 checks between states: more is valid and only slow (the
+                // fixture's 5 intervals at 300 000 checks each take 11 s).
+                let capped = capped(&spec, &params, "checks_between", 1000);
+                if let Ok(e) = registry.likelihood(&capped) {
                     let solver = registry
                         .solver(
                             &PluginSpec::parse_word("gauss-newton:max_iterations=15", "fixture")
@@ -218,15 +236,7 @@ fuzz_target!(|data: &[u8]| {
             }
             PluginKind::Solver => {
                 // At most 15 iterations, so that an execution stays short.
-                let mut capped = spec.clone();
-                if params.i64("max_iterations").is_ok_and(|n| n > 15) {
-                    let v = if capped.textual {
-                        toml::Value::String("15".into())
-                    } else {
-                        toml::Value::Integer(15)
-                    };
-                    capped.table.insert("max_iterations".into(), v);
-                }
+                let capped = capped(&spec, &params, "max_iterations", 15);
                 if let Ok(s) = registry.solver(&capped) {
                     let events = vec![
                         event(registry, "start:position=0;0;0.2"),

@@ -110,6 +110,18 @@ pub fn asymmetry(m: &DMatrix<f64>) -> Option<(usize, usize)> {
         .find(|&(i, j)| (m[(i, j)] - m[(j, i)]).abs() > SYMMETRY_TOLERANCE * scale)
 }
 
+/// Average the column-major `n × n` matrix `m` with its transpose, in place: exactly
+/// symmetric afterwards, and unchanged when it already was.
+pub fn symmetrise(m: &mut [f64], n: usize) {
+    for i in 0..n {
+        for j in 0..i {
+            let s = 0.5 * (m[i + j * n] + m[j + i * n]);
+            m[i + j * n] = s;
+            m[j + i * n] = s;
+        }
+    }
+}
+
 /// Check that `m` is `rows × cols` with finite entries.
 pub fn check_matrix(
     m: &DMatrix<f64>,

@@ -24,6 +24,7 @@
 
 #![allow(clippy::needless_range_loop)] // index loops read best in these kernels
 
+use clamp_api::linalg::symmetrise;
 use clamp_api::nalgebra::DMatrix;
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
 use clamp_api::{Error, Learned, PriorLearner, Result, Trajectory};
@@ -508,13 +509,7 @@ impl BatchLearner {
         }
         c.xbar.copy_from_slice(&c.c_hat.as_slice()[..q]);
         let factor = predictive_factor(&w.l, &mut c.xbar) / (cv.kappa + sw);
-        for b in 0..p {
-            for a in 0..b {
-                let m = 0.5 * (w.s[(a, b)] + w.s[(b, a)]);
-                w.s[(a, b)] = m;
-                w.s[(b, a)] = m;
-            }
-        }
+        symmetrise(w.s.as_mut_slice(), p);
         w.s *= factor;
         Ok(())
     }

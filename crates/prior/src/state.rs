@@ -32,6 +32,7 @@
 
 use crate::conjugate::DynamicsPrior;
 use clamp_api::io::{check_format, from_value, matrix, rows};
+use clamp_api::linalg::symmetrise;
 use clamp_api::nalgebra::DMatrix;
 use clamp_api::{Error, InputKind, Location, Result};
 use serde::{Deserialize, Serialize};
@@ -42,7 +43,7 @@ use crate::mniw::Mniw;
 use crate::moments::Moments;
 use crate::options::strength_problem;
 use crate::scale::CoordinateScale;
-use crate::state_check::check_state;
+use crate::state_check::{asymmetric_v, check_state};
 use crate::structure::Structure;
 
 /// The `format` of learner state files.
@@ -203,10 +204,24 @@ fn mniw_from(f: &MniwFile, p: usize, origin: &str, field: &str) -> Result<Mniw> 
     }
     // `m` is written for readers; the learner solves it from `p` and `l` (checked only).
     sized(&f.m, p, q, origin, &format!("{field}.m"))?;
+    // `V` symmetric to rounding is made exactly so before the rest is checked, so that
+    // its definiteness is checked on the matrix the learner uses, and an update (which
+    // keeps it exactly symmetric) cannot carry an asymmetry at the tolerance's edge over
+    // it: a state that reads, updates and then does not read back.
+    let mut v = sized(&f.v, p, p, origin, &format!("{field}.v"))?;
+    if let Some(problem) = asymmetric_v(&v) {
+        return Err(invalid(
+            origin,
+            format!("{field}.{}", problem.field),
+            problem.kind,
+            problem.message,
+        ));
+    }
+    symmetrise(v.as_mut_slice(), p);
     Ok(Mniw {
         l,
         p: sized(&f.p, p, q, origin, &format!("{field}.p"))?,
-        v: sized(&f.v, p, p, origin, &format!("{field}.v"))?,
+        v,
         nu: f.nu,
     })
 }

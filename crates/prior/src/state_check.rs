@@ -351,18 +351,19 @@ pub(crate) fn numbers_problem(
     count: f64,
     chol: &mut DMatrix<f64>,
 ) -> Option<Problem> {
-    let asymmetric = || {
-        (!m.v.is_square() || asymmetry(&m.v).is_some()).then(|| Problem {
-            field: "v".into(),
-            kind: InputKind::NotPositiveDefinite,
-            message: "found a matrix that is not symmetric, expected the inverse-Wishart \
-                      scale V"
-                .into(),
-        })
-    };
     p_problem(m, idx, sq, count)
-        .or_else(asymmetric)
+        .or_else(|| asymmetric_v(&m.v))
         .or_else(|| computed_problem(m, beta, chol))
+}
+
+/// `V` not square, or not symmetric to rounding ([`asymmetry`]).
+pub(crate) fn asymmetric_v(v: &DMatrix<f64>) -> Option<Problem> {
+    (!v.is_square() || asymmetry(v).is_some()).then(|| Problem {
+        field: "v".into(),
+        kind: InputKind::NotPositiveDefinite,
+        message: "found a matrix that is not symmetric, expected the inverse-Wishart scale V"
+            .into(),
+    })
 }
 
 /// What can go wrong with the numbers of a block the learner computed itself: `L`, `P`
@@ -402,7 +403,10 @@ fn p_problem(m: &Mniw, idx: &[usize], sq: &[f64], count: f64) -> Option<Problem>
     for j in 0..q {
         let other = if j == 0 { count } else { sq[idx[j - 1]] };
         for r in 0..p {
-            let bound = (sq[idx[r]] * other).sqrt() * (1.0 + TOLERANCE);
+            // √a·√b rather than √(ab), which underflows for sums of squares near 1e-301
+            // (and overflows near 1e155); the slack is rounding among subnormals.
+            let bound =
+                sq[idx[r]].sqrt() * other.sqrt() * (1.0 + TOLERANCE) + 4.0 * f64::MIN_POSITIVE;
             let found = m.p[(r, j)];
             if found.abs() > bound {
                 return Some(Problem {

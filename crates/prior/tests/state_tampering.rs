@@ -193,3 +193,63 @@ fn every_state_the_learner_reaches_reads_back() {
     }
     assert!(taken > 100, "only {taken} demos taken, {refused} refused");
 }
+
+/// A `V` symmetric only to the reader's tolerance is read as exactly symmetric, so a demo
+/// assimilated into it leaves a state that reads back (the fuzzer's
+/// `learner_state` artifact of 2026-12-17: an asymmetry at the tolerance's edge, carried
+/// over it by the update's rounding).
+#[test]
+fn a_v_symmetric_to_rounding_is_read_exactly_symmetric() {
+    let (plugin, mut s) = state(Structure::PerAxis);
+    let v = &mut s["posterior"]["steps"][1]["blocks"][0]["v"];
+    let off = v[0][1].as_f64().unwrap();
+    // Within `SYMMETRY_TOLERANCE · max(1, max|V|)` of the other side.
+    let scale = [
+        v[0][0].as_f64().unwrap(),
+        v[1][1].as_f64().unwrap(),
+        off.abs(),
+    ]
+    .into_iter()
+    .fold(1.0, f64::max);
+    v[0][1] = json!(off + 0.999 * clamp_api::linalg::SYMMETRY_TOLERANCE * scale);
+    let text = serde_json::to_string(&s).unwrap();
+    let value = clamp_api::io::parse_json(&text, "s.json").unwrap();
+    let mut l = plugin.resume(&value, "s.json").unwrap().unwrap();
+    let read = l.state();
+    let v = &read["posterior"]["steps"][1]["blocks"][0]["v"];
+    assert_eq!(v[0][1], v[1][0]);
+    let demo = random_demos(1, 2, 5, 9).remove(0);
+    l.assimilate(&demo, &[1.0; 5]).unwrap();
+    let after = l.state();
+    let back = plugin.resume(&after, "s.json").unwrap().unwrap();
+    assert_eq!(back.state(), after);
+}
+
+/// A state learned from coordinates near 1e-151, whose sums of squares multiply to below
+/// the smallest double, reads back (the fuzzer's `learn_reproduce` input of 2026-12-17:
+/// the bound on `P`, √(sq_a·sq_b), underflowed to 0).
+#[test]
+fn a_state_of_tiny_coordinates_reads_back() {
+    use clamp_api::nalgebra::DMatrix;
+    use clamp_api::Trajectory;
+    let plugin = IncrementalLearnerPlugin::new(IncrementalParams::default());
+    let mut l = plugin.incremental().unwrap();
+    let times: Vec<f64> = (0..5).map(|i| i as f64).collect();
+    for k in 1..=2 {
+        let s = DMatrix::from_fn(2, 5, |r, c| {
+            if r == 0 {
+                k as f64 * 1e-151 * c as f64
+            } else {
+                k as f64 * 1e-151
+            }
+        });
+        let demo = Trajectory::new(vec!["x".into()], times.clone(), s).unwrap();
+        l.assimilate(&demo, &[1.0; 5]).unwrap();
+    }
+    let s = l.state();
+    let back = plugin
+        .resume(&s, "s.json")
+        .unwrap()
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(back.state(), s);
+}

@@ -14,6 +14,7 @@
 use std::sync::Arc;
 use std::time::Instant;
 
+use clamp_api::linalg::symmetrise;
 use clamp_api::{
     Body, CoarseStage, Error, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location,
     MapSolver, Result, SignedDistance, Solution, Transition,
@@ -269,17 +270,6 @@ fn mul_transposed(a: &[f64], b: &[f64], out: &mut [f64], d: usize) {
             for (o, &aik) in oc.iter_mut().zip(ac) {
                 *o += aik * bjk;
             }
-        }
-    }
-}
-
-/// Average a column-major `d × d` matrix with its transpose.
-fn symmetrise(m: &mut [f64], d: usize) {
-    for i in 0..d {
-        for j in 0..i {
-            let s = 0.5 * (m[i + j * d] + m[j + i * d]);
-            m[i + j * d] = s;
-            m[j + i * d] = s;
         }
     }
 }
