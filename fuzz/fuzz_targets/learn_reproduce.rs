@@ -267,6 +267,7 @@ fn run(input: &Input) -> clamp_api::Result<()> {
             _ => Duration::Seconds(input.duration_seconds.get()),
         },
     };
+    show("preprocessing", &format!("{opts:?}"));
     let trajectories = clamp_prior::preprocess(&demos, &opts)?;
     for t in &trajectories {
         common::finite_matrix("preprocessed", t.states());
@@ -281,7 +282,6 @@ fn run(input: &Input) -> clamp_api::Result<()> {
             num(input.sigma.get())
         ),
     };
-    show("preprocessing", &format!("{opts:?}"));
     show("--weight", &weight_word);
     let weight = registry.weight(&PluginSpec::parse_word(&weight_word, "--weight")?)?;
     let weights = trajectories

@@ -34,7 +34,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::dtw::{dtw, matched_times};
-use crate::magnitude::{check_learned_together, check_square_sums, check_time_steps};
+use crate::magnitude::{
+    check_learned_together, check_square_sums, check_time_steps, MAX_TIME_SPAN, MIN_TIME_STEP,
+};
 use crate::memory::{dtw_bytes, prior_bytes, trajectories_bytes};
 use crate::resample::state_at;
 use crate::smooth::smooth_slopes;
@@ -362,6 +364,7 @@ pub fn preprocess(demos: &[Demonstration], opts: &Preprocessing) -> Result<Vec<T
             })
             .collect(),
     };
+    check_grid(&grid, span)?;
     let itself = Preprocessing {
         align: Align::None,
         ..*opts
@@ -523,6 +526,29 @@ fn check_steps(opts: &Preprocessing) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+/// The common grid's steps as the time column's must be ([`check_time_steps`]): a chosen
+/// duration so short next to the start time that its steps round away (or under the
+/// smallest step) is refused naming `duration`.
+fn check_grid(grid: &[f64], span: f64) -> Result<()> {
+    let steps_ok = grid.windows(2).all(|w| w[1] - w[0] >= MIN_TIME_STEP);
+    let span_ok = grid[grid.len() - 1] - grid[0] <= MAX_TIME_SPAN;
+    if steps_ok && span_ok {
+        return Ok(());
+    }
+    Err(Error::input(
+        "preprocessing",
+        Location::Field("duration".into()),
+        InputKind::InvalidValue,
+        format!(
+            "found a grid of {} steps over {span} s from t = {} s, whose steps round to less \
+             than {MIN_TIME_STEP:.3e} s (or whose span exceeds {MAX_TIME_SPAN:.3e} s); \
+             expected a duration the grid resolves at that time",
+            grid.len() - 1,
+            grid[0]
+        ),
+    ))
 }
 
 /// One demo (in its own time) onto `grid`, aligned against `reference` (module docs).

@@ -318,4 +318,22 @@ fn the_duration_reads_from_words_and_toml() {
             "{e}"
         );
     }
+    // A duration whose steps round away next to the start time (the fuzzer's
+    // `learn_reproduce` input of 2026-12-17: 4.3e-305 s from t = 0.01 s in 13 steps, then
+    // NaN warp times) is refused naming it, aligned or not.
+    let late: Vec<f64> = (0..6).map(|i| 0.01 + 0.4353 * i as f64).collect();
+    let d = demo("late.csv", &late, |t| t, None);
+    for (align, steps) in [(Align::Dtw, Some(13)), (Align::None, None)] {
+        let opts = Preprocessing {
+            align,
+            steps,
+            velocity: VelocitySource::Smooth,
+            duration: Duration::Seconds(4.3095857821427146e-305),
+            ..Default::default()
+        };
+        let e = preprocess(std::slice::from_ref(&d), &opts)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("duration") && e.contains("resolves"), "{e}");
+    }
 }
