@@ -39,7 +39,7 @@ use crate::report::{
     Report,
 };
 use crate::scale::CoordinateScale;
-use crate::state_check::{computed_problem, unassimilable};
+use crate::state_check::{computed_problem, unassimilable, Scratch};
 use crate::structure::Structure;
 use clamp_api::budget::require;
 
@@ -425,8 +425,7 @@ fn block_pair(x: &[f64], x1: &[f64], idx: &[usize], xt: &mut [f64], y: &mut [f64
 /// what can go wrong is what [`computed_problem`] checks (the rest of
 /// [`numbers_problem`](crate::state_check::numbers_problem) holds by construction).
 fn check_blocks(post: &Posterior, params: &IncrementalParams) -> Result<()> {
-    let p = post.steps[0].blocks[0].outputs();
-    let mut chol = DMatrix::zeros(p, p);
+    let mut scratch = Scratch::default();
     for (i, step) in post.steps.iter().enumerate() {
         let uniform = step.uniform.iter().flatten().enumerate();
         let all = step
@@ -435,7 +434,7 @@ fn check_blocks(post: &Posterior, params: &IncrementalParams) -> Result<()> {
             .enumerate()
             .map(|(b, m)| ("blocks", b, m));
         for (part, b, m) in all.chain(uniform.map(|(b, m)| ("uniform", b, m))) {
-            if let Some(problem) = computed_problem(m, params.beta, &mut chol) {
+            if let Some(problem) = computed_problem(m, params.beta, &mut scratch) {
                 return Err(unassimilable(i, part, b, problem));
             }
         }

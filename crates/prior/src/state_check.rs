@@ -30,7 +30,7 @@ use clamp_api::nalgebra::DMatrix;
 use clamp_api::trajectory::check_names;
 use clamp_api::{Error, InputKind, Location, Result};
 
-use crate::dense::cholesky_in_place;
+use crate::dense::{cholesky_in_place, solve_in_place};
 use crate::incremental::{Incremental, Posterior};
 use crate::magnitude::{check_time_steps, MAX_SUM_OF_SQUARES};
 use crate::mniw::Mniw;
@@ -132,7 +132,7 @@ fn check_posterior(l: &Incremental, post: &Posterior, origin: &str) -> Result<()
     check_initial(post, count, origin)?;
     let (alpha, beta) = (l.params.alpha, l.params.beta);
     let blocks = l.params.structure.blocks(post.names.len());
-    let mut chol = DMatrix::zeros(0, 0);
+    let mut scratch = Scratch::default();
     for (i, step) in post.steps.iter().enumerate() {
         let field = format!("posterior.steps[{i}]");
         check_weight_sum(step.sum_w, count, origin, &format!("{field}.sum_w"))?;
@@ -170,7 +170,7 @@ fn check_posterior(l: &Incremental, post: &Posterior, origin: &str) -> Result<()
                 (alpha, beta),
                 (sum_w, count),
                 sums,
-                &mut chol,
+                &mut scratch,
                 origin,
                 &f,
             )?;
@@ -281,14 +281,14 @@ fn check_initial(post: &Posterior, count: f64, origin: &str) -> Result<()> {
 
 /// One posterior block that has seen `count` demos whose weights sum to `sum_w`; its
 /// coordinates are `idx` of the scale's sums of squares `sq`. `field` names it (built
-/// only for an error); `chol` is scratch for V's Cholesky factor.
+/// only for an error); `scratch` is for V's Cholesky factor and the mean.
 #[allow(clippy::too_many_arguments)]
 fn check_block(
     m: &Mniw,
     params: (f64, f64),
     (sum_w, count): (f64, f64),
     (idx, sq): (&[usize], &[f64]),
-    chol: &mut DMatrix<f64>,
+    scratch: &mut Scratch,
     origin: &str,
     field: &dyn Fn() -> String,
 ) -> Result<()> {
@@ -317,7 +317,7 @@ fn check_block(
             ),
         ));
     }
-    match numbers_problem(m, beta, idx, sq, count, chol) {
+    match numbers_problem(m, beta, idx, sq, count, scratch) {
         None => Ok(()),
         Some(p) => Err(bad(
             origin,
@@ -341,19 +341,19 @@ pub(crate) struct Problem {
 
 /// The numbers of one posterior block, as a state file may hold them, or what is wrong
 /// with them: those of [`computed_problem`], `P` within what the states seen can sum to
-/// ([`p_problem`]) and `V` symmetric. Allocates only for a problem; `chol` (scratch,
-/// resized when needed) takes V's Cholesky factor.
+/// ([`p_problem`]) and `V` symmetric. Allocates only for a problem (and `scratch`, resized
+/// when needed).
 pub(crate) fn numbers_problem(
     m: &Mniw,
     beta: f64,
     idx: &[usize],
     sq: &[f64],
     count: f64,
-    chol: &mut DMatrix<f64>,
+    scratch: &mut Scratch,
 ) -> Option<Problem> {
     p_problem(m, idx, sq, count)
         .or_else(|| asymmetric_v(&m.v))
-        .or_else(|| computed_problem(m, beta, chol))
+        .or_else(|| computed_problem(m, beta, scratch))
 }
 
 /// `V` not square, or not symmetric to rounding ([`asymmetry`]).
@@ -371,7 +371,7 @@ pub(crate) fn asymmetric_v(v: &DMatrix<f64>) -> Option<Problem> {
 /// ([`v_problem`]). `P`'s bound and `V`'s symmetry hold by construction there: `P` sums
 /// the products the scale's sums of squares bound, and `V` grows by `g e eᵀ`, the same
 /// product on both sides of its diagonal.
-pub(crate) fn computed_problem(m: &Mniw, beta: f64, chol: &mut DMatrix<f64>) -> Option<Problem> {
+pub(crate) fn computed_problem(m: &Mniw, beta: f64, scratch: &mut Scratch) -> Option<Problem> {
     for (name, mat) in [("l", &m.l), ("p", &m.p), ("v", &m.v)] {
         if let Some(k) = mat.iter().position(|v| !v.is_finite()) {
             return Some(Problem {
@@ -381,7 +381,37 @@ pub(crate) fn computed_problem(m: &Mniw, beta: f64, chol: &mut DMatrix<f64>) -> 
             });
         }
     }
-    v_problem(&m.v, beta, chol)
+    v_problem(&m.v, beta, &mut scratch.chol).or_else(|| mean_problem(m, &mut scratch.mt))
+}
+
+/// Scratch of the checks: V's Cholesky factor and the mean's transpose (resized when a
+/// block needs other shapes).
+#[derive(Default)]
+pub(crate) struct Scratch {
+    chol: DMatrix<f64>,
+    mt: DMatrix<f64>,
+}
+
+/// The mean `M = P R⁻¹` (what the state file writes as `m`, and the prior's dynamics)
+/// finite: finite `P` and `L` with a small diagonal next to large entries can still
+/// overflow it (the fuzzer's `learn_reproduce` input of 2026-12-17 wrote `null`).
+fn mean_problem(m: &Mniw, mt: &mut DMatrix<f64>) -> Option<Problem> {
+    let (p, q) = (m.p.nrows(), m.p.ncols());
+    if mt.shape() != (q, p) {
+        *mt = DMatrix::zeros(q, p);
+    }
+    mt.tr_copy_from(&m.p);
+    solve_in_place(&m.l, mt);
+    let k = mt.iter().position(|v| !v.is_finite())?;
+    Some(Problem {
+        field: format!("m[{}][{}]", k / q, k % q),
+        kind: InputKind::InvalidValue,
+        message: format!(
+            "found {} in M = P R⁻¹, expected finite dynamics (P and L are finite, but R is \
+             too ill-conditioned for them)",
+            mt.as_slice()[k]
+        ),
+    })
 }
 
 /// `P = Σ w x⁺ x̃ᵀ` within what the data can make of it (Cauchy–Schwarz, `w ≤ 1`):

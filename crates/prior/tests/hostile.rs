@@ -304,3 +304,44 @@ fn unstable_priors_are_refused() {
         .to_string();
     assert!(e.contains("unstable"), "{e}");
 }
+
+/// A demo whose learned mean `M = P R⁻¹` overflows although `P` and `L` are finite (one
+/// sample at −3.2e134 among values near 0.4, `incremental:structure=full,alpha=0.435`: the
+/// fuzzer's `learn_reproduce` input of 2026-12-17, whose state had `m` written as `null`)
+/// is refused naming the demo, or its state reads back.
+#[test]
+fn a_demo_whose_mean_overflows_is_refused_or_its_state_reads_back() {
+    use clamp_api::IncrementalLearner;
+    use clamp_prior::{IncrementalLearnerPlugin, IncrementalParams, Structure};
+    let d = parse(
+        "t,x\n0.01,0.43529411764705883\n0.44529411764705884,0.43529411764705883\n\
+         0.8805882352941177,0.43529411764705883\n1.3158823529411765,0.27058823529411763\n\
+         1.586470588235294,0.27058823529411763\n1.8570588235294117,-3.1638862116397002e134\n\
+         2.1276470588235292,0.27058823529411763\n2.562941176470588,0.43529411764705883\n",
+        "demo.csv",
+    );
+    let opts = Preprocessing {
+        velocity: clamp_prior::VelocitySource::Smooth,
+        steps: Some(9),
+        ..Default::default()
+    };
+    let traj = preprocess(&[d], &opts).unwrap();
+    let plugin = IncrementalLearnerPlugin::new(IncrementalParams {
+        alpha: 0.43529411764705883,
+        structure: Structure::Full,
+        floor: clamp_prior::Floor {
+            relative: 0.43529411764705883,
+            absolute: 0.0,
+        },
+        ..IncrementalParams::default()
+    });
+    let mut inc = plugin.incremental().unwrap();
+    match inc.assimilate(&traj[0], &[1.0; 10]) {
+        Err(e) => assert!(e.is_bad_input() && e.to_string().contains("m["), "{e}"),
+        Ok(()) => {
+            let state = inc.state();
+            let back = clamp_prior::state::from_json(&state, "state.json");
+            assert!(back.is_ok(), "{:?}", back.err());
+        }
+    }
+}
