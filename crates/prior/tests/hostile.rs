@@ -167,7 +167,14 @@ fn learners_refuse_what_preprocessing_would_have() {
         ..IncrementalParams::default()
     });
     let mut l = plugin.incremental().unwrap();
-    let big = traj(THIRD_OF_THE_LIMIT);
+    // At rest there: with positions and velocities both near 1e147 every step's data lie
+    // on one line at that scale, the mean `P R⁻¹` rounds to NaN (`R`'s condition number
+    // is ~1e295) and such a demo is refused for that
+    // (`a_demo_whose_mean_overflows_is_refused_or_its_state_reads_back`).
+    let mut big = traj(THIRD_OF_THE_LIMIT);
+    let mut at_rest = big.states().clone();
+    at_rest.row_mut(1).fill(0.0);
+    big = Trajectory::new(vec!["x".into()], times.clone(), at_rest).unwrap();
     for _ in 0..3 {
         l.assimilate(&big, &[1.0; 4]).unwrap();
     }
@@ -311,7 +318,6 @@ fn unstable_priors_are_refused() {
 /// is refused naming the demo, or its state reads back.
 #[test]
 fn a_demo_whose_mean_overflows_is_refused_or_its_state_reads_back() {
-    use clamp_api::IncrementalLearner;
     use clamp_prior::{IncrementalLearnerPlugin, IncrementalParams, Structure};
     let d = parse(
         "t,x\n0.01,0.43529411764705883\n0.44529411764705884,0.43529411764705883\n\
