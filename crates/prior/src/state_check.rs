@@ -372,16 +372,44 @@ pub(crate) fn asymmetric_v(v: &DMatrix<f64>) -> Option<Problem> {
 /// the products the scale's sums of squares bound, and `V` grows by `g e eᵀ`, the same
 /// product on both sides of its diagonal.
 pub(crate) fn computed_problem(m: &Mniw, beta: f64, scratch: &mut Scratch) -> Option<Problem> {
-    for (name, mat) in [("l", &m.l), ("p", &m.p), ("v", &m.v)] {
-        if let Some(k) = mat.iter().position(|v| !v.is_finite()) {
-            return Some(Problem {
-                field: format!("{name}[{k}]"),
-                kind: InputKind::InvalidValue,
-                message: format!("found {}, expected a finite number", mat.as_slice()[k]),
-            });
+    let mut largest = [0.0f64; 3];
+    for ((name, mat), amax) in [("l", &m.l), ("p", &m.p), ("v", &m.v)]
+        .into_iter()
+        .zip(&mut largest)
+    {
+        for (k, &v) in mat.iter().enumerate() {
+            if !v.is_finite() {
+                return Some(Problem {
+                    field: format!("{name}[{k}]"),
+                    kind: InputKind::InvalidValue,
+                    message: format!("found {v}, expected a finite number"),
+                });
+            }
+            *amax = amax.max(v.abs());
         }
     }
-    v_problem(&m.v, beta, &mut scratch.chol).or_else(|| mean_problem(m, &mut scratch.mt))
+    v_problem(&m.v, beta, &mut scratch.chol).or_else(|| {
+        let [l_max, p_max, _] = largest;
+        (!mean_in_range(&m.l, l_max, p_max))
+            .then(|| mean_problem(m, &mut scratch.mt))
+            .flatten()
+    })
+}
+
+/// Whether solving `M = P R⁻¹` through `L` (`q × q`, lower triangular with a positive
+/// diagonal, entries at most `l_max`; `P`'s at most `p_max`) cannot leave the range of
+/// doubles, rounding included: with `c = max(1, 1 / min L_ii)` each substitution step
+/// multiplies the bound on what it computes by at most `G = 1 + c · l_max · q`, so
+/// `c² · p_max · G^{2q} · (1 + l_max)` below 1e300 bounds every intermediate of both
+/// triangular solves. A sufficient test in O(q); [`mean_problem`] solves where it fails.
+fn mean_in_range(l: &DMatrix<f64>, l_max: f64, p_max: f64) -> bool {
+    let q = l.nrows();
+    let min_diag = (0..q).map(|i| l[(i, i)]).fold(f64::INFINITY, f64::min);
+    let c = (1.0 / min_diag).max(1.0);
+    let g = 1.0 + c * l_max * q as f64;
+    let log_bound =
+        2.0 * c.ln() + p_max.max(1.0).ln() + 2.0 * q as f64 * g.ln() + (1.0 + l_max).ln();
+    log_bound < 300.0 * std::f64::consts::LN_10
 }
 
 /// Scratch of the checks: V's Cholesky factor and the mean's transpose (resized when a
@@ -492,4 +520,52 @@ fn v_problem(v: &DMatrix<f64>, beta: f64, chol: &mut DMatrix<f64>) -> Option<Pro
                   inverse-Wishart scale V"
             .into(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// Where `mean_in_range` says so, the solve stays finite, over random factors whose
+    /// entries and diagonals span 1e-150 … 1e150 (where many solves overflow); and it does
+    /// not say so everywhere the solve happens to stay finite.
+    #[test]
+    fn the_mean_bound_is_sufficient() {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+        let (mut said, mut finite_anyway, mut overflowed) = (0, 0, 0);
+        for _ in 0..20_000 {
+            let q = rng.random_range(1..6);
+            let p = rng.random_range(1..5);
+            let mag = |rng: &mut rand::rngs::StdRng| 10f64.powf(rng.random_range(-150.0..150.0));
+            let (scale_l, scale_p) = (mag(&mut rng), mag(&mut rng));
+            let mut l = DMatrix::zeros(q, q);
+            for j in 0..q {
+                for i in j..q {
+                    l[(i, j)] = if i == j {
+                        mag(&mut rng).min(scale_l)
+                    } else {
+                        scale_l * rng.random_range(-1.0..1.0)
+                    };
+                }
+            }
+            let pm = DMatrix::from_fn(p, q, |_, _| scale_p * rng.random_range(-1.0..1.0));
+            let l_max = l.amax();
+            let p_max = pm.amax();
+            let mut mt = pm.transpose();
+            solve_in_place(&l, &mut mt);
+            let finite = mt.iter().all(|v| v.is_finite());
+            overflowed += usize::from(!finite);
+            if mean_in_range(&l, l_max, p_max) {
+                said += 1;
+                assert!(finite, "{l} {pm}");
+            } else if finite {
+                finite_anyway += 1;
+            }
+        }
+        assert!(
+            said > 1000 && finite_anyway > 0 && overflowed > 100,
+            "{said} {finite_anyway} {overflowed}"
+        );
+    }
 }
