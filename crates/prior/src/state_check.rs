@@ -442,6 +442,10 @@ fn mean_problem(m: &Mniw, mt: &mut DMatrix<f64>) -> Option<Problem> {
     })
 }
 
+/// `√1e-300`: what the square root of a sum of squares may miss through squares that
+/// underflow (see [`p_problem`]).
+const TINY_ROOT: f64 = 1e-150;
+
 /// `P = Σ w x⁺ x̃ᵀ` within what the data can make of it (Cauchy–Schwarz, `w ≤ 1`):
 /// `|P_rj| ≤ √(Σ x_r² · Σ x_j²)` with the sums of squares of every state (`sq`, of the
 /// block's coordinates `idx`), and `√(Σ x_r² · count)` in the bias column (`x̃₀ = 1`).
@@ -462,9 +466,11 @@ fn p_problem(m: &Mniw, idx: &[usize], sq: &[f64], count: f64) -> Option<Problem>
         let other = if j == 0 { count } else { sq[idx[j - 1]] };
         for r in 0..p {
             // √a·√b rather than √(ab), which underflows for sums of squares near 1e-301
-            // (and overflows near 1e155); the slack is rounding among subnormals.
+            // (and overflows near 1e155). A square below 5e-324 sums as 0, so each sum
+            // may miss up to 1e-300 (fewer than 1e23 states): √(a + 1e-300) ≤ √a + 1e-150.
             let bound =
-                sq[idx[r]].sqrt() * other.sqrt() * (1.0 + TOLERANCE) + 4.0 * f64::MIN_POSITIVE;
+                (sq[idx[r]].sqrt() + TINY_ROOT) * (other.sqrt() + TINY_ROOT) * (1.0 + TOLERANCE)
+                    + 4.0 * f64::MIN_POSITIVE;
             let found = m.p[(r, j)];
             if found.abs() > bound {
                 return Some(Problem {

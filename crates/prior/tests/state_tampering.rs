@@ -226,8 +226,8 @@ fn a_v_symmetric_to_rounding_is_read_exactly_symmetric() {
 }
 
 /// A state learned from coordinates near 1e-151, whose sums of squares multiply to below
-/// the smallest double, reads back (the fuzzer's `learn_reproduce` input of 2026-12-17:
-/// the bound on `P`, √(sq_a·sq_b), underflowed to 0).
+/// the smallest double, or near 1e-167, whose squares underflow, reads back (the fuzzer's
+/// `learn_reproduce` inputs of 2026-12-17: the bound on `P`, √(sq_a·sq_b), was 0).
 #[test]
 fn a_state_of_tiny_coordinates_reads_back() {
     use clamp_api::nalgebra::DMatrix;
@@ -246,6 +246,18 @@ fn a_state_of_tiny_coordinates_reads_back() {
         let demo = Trajectory::new(vec!["x".into()], times.clone(), s).unwrap();
         l.assimilate(&demo, &[1.0; 5]).unwrap();
     }
+    let s = l.state();
+    let back = plugin
+        .resume(&s, "s.json")
+        .unwrap()
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(back.state(), s);
+    // Coordinates near 1e-167, whose squares underflow to 0 (the next input of the same
+    // day): the sums of squares miss them entirely.
+    let mut l = plugin.incremental().unwrap();
+    let s = DMatrix::from_fn(2, 5, |r, c| if r == 0 { 1e-167 * c as f64 } else { 1e-167 });
+    let demo = Trajectory::new(vec!["x".into()], times.clone(), s).unwrap();
+    l.assimilate(&demo, &[1.0; 5]).unwrap();
     let s = l.state();
     let back = plugin
         .resume(&s, "s.json")
