@@ -1,4 +1,4 @@
-//! The built-in reaching experiment with the constant-velocity prior (issue 15): from the
+//! The built-in reaching experiment with the default, constant-velocity prior (issue 15): from the
 //! starts behind the boxes, which the weighted demos barely cover, the weighted
 //! reproductions are valid and no jerkier than twice the unweighted ones, while the
 //! paper's findings of `tests/paper_reaching.rs` still hold for the weighted prior.
@@ -6,16 +6,23 @@
 use clamp::experiment::{run, Experiment, VariantOutcome, BUILTIN_REACHING};
 
 #[test]
-fn weighted_reproductions_behind_the_boxes_are_smooth_with_the_constant_velocity_prior() {
+fn weighted_reproductions_behind_the_boxes_are_smooth_with_the_default_prior() {
     let registry = clamp::registry().unwrap();
-    let text = BUILTIN_REACHING.replacen(
-        "learner = \"batch\"",
-        "learner = { name = \"batch\", prior = \"constant-velocity\" }",
-        1,
+    // The built-in experiment as `clamp run` runs it: its learner is `batch` with the
+    // default prior, constant velocity.
+    assert!(BUILTIN_REACHING.contains("learner = \"batch\""));
+    let exp = Experiment::parse(
+        BUILTIN_REACHING,
+        "reaching.toml",
+        std::path::Path::new("."),
+        registry,
+    )
+    .unwrap();
+    assert_eq!(
+        exp.variants[0].choices.learner.table.get("prior"),
+        None,
+        "the built-in experiment uses the default prior"
     );
-    assert_ne!(text, BUILTIN_REACHING, "the experiment names its learner");
-    let exp =
-        Experiment::parse(&text, "reaching.toml", std::path::Path::new("."), registry).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let o = run(&exp, dir.path(), None, registry).unwrap();
     let variant =
