@@ -233,35 +233,28 @@ fn a_state_of_tiny_coordinates_reads_back() {
     use clamp_api::nalgebra::DMatrix;
     use clamp_api::Trajectory;
     let plugin = IncrementalLearnerPlugin::new(IncrementalParams::default());
-    let mut l = plugin.incremental().unwrap();
     let times: Vec<f64> = (0..5).map(|i| i as f64).collect();
-    for k in 1..=2 {
-        let s = DMatrix::from_fn(2, 5, |r, c| {
-            if r == 0 {
-                k as f64 * 1e-151 * c as f64
-            } else {
-                k as f64 * 1e-151
-            }
-        });
-        let demo = Trajectory::new(vec!["x".into()], times.clone(), s).unwrap();
-        l.assimilate(&demo, &[1.0; 5]).unwrap();
+    // Two demos near 1e-151, one near 1e-167 (its squares sum to 0).
+    for (scale, demos) in [(1e-151, 2), (1e-167, 1)] {
+        let mut l = plugin.incremental().unwrap();
+        for k in 1..=demos {
+            let at = |r: usize, c: usize| {
+                let v = k as f64 * scale;
+                if r == 0 {
+                    v * c as f64
+                } else {
+                    v
+                }
+            };
+            let demo = Trajectory::new(vec!["x".into()], times.clone(), DMatrix::from_fn(2, 5, at))
+                .unwrap();
+            l.assimilate(&demo, &[1.0; 5]).unwrap();
+        }
+        let s = l.state();
+        let back = plugin
+            .resume(&s, "s.json")
+            .unwrap()
+            .unwrap_or_else(|e| panic!("{scale:e}: {e}"));
+        assert_eq!(back.state(), s);
     }
-    let s = l.state();
-    let back = plugin
-        .resume(&s, "s.json")
-        .unwrap()
-        .unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(back.state(), s);
-    // Coordinates near 1e-167, whose squares underflow to 0 (the next input of the same
-    // day): the sums of squares miss them entirely.
-    let mut l = plugin.incremental().unwrap();
-    let s = DMatrix::from_fn(2, 5, |r, c| if r == 0 { 1e-167 * c as f64 } else { 1e-167 });
-    let demo = Trajectory::new(vec!["x".into()], times.clone(), s).unwrap();
-    l.assimilate(&demo, &[1.0; 5]).unwrap();
-    let s = l.state();
-    let back = plugin
-        .resume(&s, "s.json")
-        .unwrap()
-        .unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(back.state(), s);
 }
