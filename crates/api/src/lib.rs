@@ -32,6 +32,7 @@ pub mod error;
 pub mod factor;
 pub mod hermite;
 pub mod io;
+pub mod jacobian_check;
 pub mod learner;
 pub mod likelihood;
 pub mod linalg;

@@ -7,6 +7,7 @@ mod common;
 
 use std::sync::Arc;
 
+use clamp_api::jacobian_check::{check_jacobians, JacobianCheck};
 use clamp_api::{Body, Factor, MapSolver, Scene, TaskMap};
 use clamp_solvers::factors::{GP_PRIOR_KIND, JOINT_LIMIT_KIND};
 use clamp_solvers::problem::{assemble_arm, ArmParams, Joints};
@@ -112,21 +113,18 @@ fn joints() -> Joints {
     }
 }
 
+/// The factor's residual is finite and its Jacobians pass the public check
+/// ([`clamp_api::jacobian_check`]) at `x`.
 fn check(f: &dyn Factor, x: &DMatrix<f64>) {
-    let m = f.dim();
-    let mut r = vec![0.0; m];
-    let mut jac = vec![DMatrix::zeros(m, x.nrows()); f.keys().len()];
-    f.evaluate(x, &mut r, Some(&mut jac));
+    let mut r = vec![0.0; f.dim()];
+    f.evaluate(x, &mut r, None);
     assert!(r.iter().all(|v| v.is_finite()));
-    for (p, &key) in f.keys().iter().enumerate() {
-        let num = numeric_jacobian(&|xs, out| f.evaluate(xs, out, None), x, key, m, 1e-6);
-        let err = (&num - &jac[p]).amax();
-        assert!(
-            err <= 1e-6 * (1.0 + jac[p].amax()),
-            "{} key {key}: |J − J_fd| = {err:e}\nJ = {}\nJ_fd = {num}",
-            f.kind(),
-            jac[p]
-        );
+    let tight = JacobianCheck {
+        step: 1e-6,
+        tolerance: 1e-6,
+    };
+    if let Err(e) = check_jacobians(f, x, &tight) {
+        panic!("{e}");
     }
 }
 

@@ -83,3 +83,51 @@ fn an_outside_event_is_solved_by_both_solvers() {
         assert!((mid - 0.8).abs() < 1e-2, "{s}: |p_10| = {mid}");
     }
 }
+
+/// The public Jacobian check passes the event's factor and catches one whose Jacobian has
+/// the wrong sign, naming the entry.
+#[test]
+fn the_jacobian_check_passes_the_factor_and_catches_a_wrong_one() {
+    use clamp_api::jacobian_check::{check_jacobians, JacobianCheck};
+    let x = DMatrix::from_fn(6, 5, |r, c| 0.1 * (r + 1) as f64 + 0.05 * c as f64);
+    let good = OnSphere {
+        keys: [2],
+        radius: 0.8,
+        noise: NoiseModel::isotropic(1e-3),
+    };
+    let worst = check_jacobians(&good, &x, &JacobianCheck::default()).unwrap();
+    assert!(worst < 1e-7, "{worst}");
+    struct Negated(OnSphere);
+    impl Factor for Negated {
+        fn kind(&self) -> &str {
+            "negated"
+        }
+        fn keys(&self) -> &[usize] {
+            self.0.keys()
+        }
+        fn dim(&self) -> usize {
+            1
+        }
+        fn noise(&self) -> &NoiseModel {
+            self.0.noise()
+        }
+        fn evaluate(&self, x: &DMatrix<f64>, r: &mut [f64], j: Option<&mut [DMatrix<f64>]>) {
+            match j {
+                Some(j) => {
+                    self.0.evaluate(x, r, Some(&mut *j));
+                    j[0] *= -1.0;
+                }
+                None => self.0.evaluate(x, r, None),
+            }
+        }
+    }
+    let bad = Negated(good);
+    let e = check_jacobians(&bad, &x, &JacobianCheck::default()).unwrap_err();
+    assert_eq!(e.key, (0, 2));
+    assert!(e.entry.1 < 3, "a position coordinate: {e}");
+    assert!(
+        (e.analytic + e.numeric).abs() < 1e-6 && e.error > 1.0,
+        "{e}"
+    );
+    assert!(e.to_string().contains("`negated` factor"), "{e}");
+}
