@@ -137,7 +137,7 @@ struct CvWork {
     dml: DMatrix<f64>,
     s2: Vec<f64>,
     xbar: Vec<f64>,
-    /// Where `m0` and `q_cv` depend on `Δt` (built at the first step).
+    /// Where `m0` and `q_cv` depend on `Δt` (built at the block's first step, with `s2`).
     pattern: Option<CvPattern>,
 }
 
@@ -420,10 +420,17 @@ impl BatchLearner {
         Self::normal_equations::<true>(demos, weights, uniform, step, idx, w);
         let dt = demos[0].times()[step + 1] - demos[0].times()[step];
         let c = &mut w.cv;
-        let pattern = c
-            .pattern
-            .get_or_insert_with(|| CvPattern::new(idx, cv.d, cv.qc));
-        pattern.fill(dt, &mut c.m0, &mut c.q_cv);
+        // What depends on the block only, set at its first step: the pattern of `M₀` and
+        // `Q_cv`, and the block's data variances.
+        if c.pattern.is_none() {
+            c.pattern = Some(CvPattern::new(idx, cv.d, cv.qc));
+            for (s, &g) in c.s2.iter_mut().zip(idx) {
+                *s = cv.scales[g];
+            }
+        }
+        if let Some(pattern) = &c.pattern {
+            pattern.fill(dt, &mut c.m0, &mut c.q_cv);
+        }
         // Ĉ: the unweighted moment over every demo, mirrored and divided by K.
         let ch = c.c_hat.as_mut_slice();
         let inv_k = 1.0 / demos.len() as f64;
@@ -432,11 +439,6 @@ impl BatchLearner {
                 let v = ch[a * q + b] * inv_k;
                 ch[a * q + b] = v;
                 ch[b * q + a] = v;
-            }
-        }
-        if step == 0 {
-            for (s, &g) in c.s2.iter_mut().zip(idx) {
-                *s = cv.scales[g];
             }
         }
         strength_into(&mut c.lam, &c.c_hat, &c.s2, cv.kappa);
