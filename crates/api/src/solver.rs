@@ -27,6 +27,10 @@ pub enum Termination {
     SmallStep,
     /// The iteration limit was reached before any other criterion held.
     MaxIterations,
+    /// No damping up to the solver's ceiling made a step lower the cost (or merit):
+    /// stuck, not converged (a factor's Jacobian that does not match its residual, or
+    /// a point where the model is useless).
+    DampingLimit,
     /// The problem has no feasible point (constraints contradict each other).
     Infeasible,
     /// A factorisation or sub-solver failed numerically.

@@ -35,12 +35,12 @@
 //! ```
 #![warn(missing_docs)]
 
-mod acceleration;
 pub mod arm;
 pub mod assess;
 mod banded;
 mod check;
 pub mod coarse;
+mod damping;
 pub mod events;
 pub mod factors;
 pub mod gauss_newton;
@@ -49,7 +49,6 @@ mod lagrangian;
 pub mod linearize;
 pub mod memory;
 pub mod normal;
-mod one_sided;
 pub mod problem;
 mod qp;
 mod qp_pattern;

@@ -20,6 +20,7 @@ use clamp_api::{
 use nalgebra::DMatrix;
 
 use crate::check::check_initial;
+use crate::damping::{Nielsen, DIAGONAL_FLOOR};
 use crate::gauss_newton::GaussNewton;
 use crate::lagrangian::{is_positive_definite, LagrangianModel};
 use crate::linearize::Linearization;
@@ -199,12 +200,6 @@ inventory::submit! {
 
 /// Largest penalty the solver raises `μ` to.
 const MAX_PENALTY: f64 = 1e9;
-/// Largest damping tried before giving up on a step.
-const MAX_DAMPING: f64 = 1e16;
-/// Damping used after a failed subproblem at zero damping.
-const MIN_RETRY_DAMPING: f64 = 1e-9;
-/// Floor of the diagonal in the damping.
-const DIAGONAL_FLOOR: f64 = 1e-12;
 /// Range of the augmented-Lagrangian weight `ρ` tried to make a curved subproblem
 /// convex, relative to the largest diagonal entry of the cost's Hessian.
 const RHO_RANGE: (f64, f64) = (1e-4, 1e2);
@@ -448,8 +443,7 @@ impl MapSolver for ClarabelSqp {
         let mut z = vec![0.0; ineq_cols.len()];
         let mut x = initial.clone();
         let mut trial = initial.clone();
-        let mut lambda = p.initial_damping;
-        let mut nu = p.damping_factor;
+        let mut damping = Nielsen::new(p.initial_damping, p.damping_factor);
         let mut penalty = p.penalty;
         let mut iterations = 0;
         let mut f = lin.evaluate(graph, &x, Some(&mask), true);
@@ -543,16 +537,14 @@ impl MapSolver for ClarabelSqp {
                     subproblem: curved.then_some((&sub.p[..], &sub.q[..])),
                     diagonal_slots: sub.pattern.diagonal_slots(),
                     gradient: ne.gradient(),
-                    damping: lambda,
+                    damping: damping.lambda,
                     floor: DIAGONAL_FLOOR,
                     penalty,
                 };
                 let mut step = match sub.qp.solve(&objective) {
                     Ok(s) => s,
                     Err(e) => {
-                        lambda = (lambda * nu).max(MIN_RETRY_DAMPING);
-                        nu *= 2.0;
-                        if lambda > MAX_DAMPING {
+                        if !damping.rejected() {
                             break 'outer Termination::NumericalFailure(e.0);
                         }
                         continue;
@@ -601,9 +593,7 @@ impl MapSolver for ClarabelSqp {
                     costs.push(f);
                     violations.push(viol_max);
                     // Nielsen's update of the damping on the gain ratio.
-                    let r = ratio.min(1.0);
-                    lambda *= (1.0 - (2.0 * r - 1.0).powi(3)).max(1.0 / 3.0);
-                    nu = p.damping_factor;
+                    damping.accepted(ratio);
                     let feasible = viol_max <= p.feasibility_tolerance;
                     if feasible && small {
                         break 'outer Termination::SmallStep;
@@ -624,11 +614,9 @@ impl MapSolver for ClarabelSqp {
                         Termination::Infeasible
                     };
                 }
-                lambda = (lambda * nu).max(MIN_RETRY_DAMPING);
-                nu *= 2.0;
-                if lambda > MAX_DAMPING {
+                if !damping.rejected() {
                     break 'outer if feasible {
-                        Termination::SmallStep
+                        Termination::DampingLimit
                     } else {
                         Termination::Infeasible
                     };

@@ -66,6 +66,32 @@ inventory::submit! {
     )
 }
 
+/// [`OnSphere`] with its Jacobian negated: a plugin's bug.
+struct Negated(OnSphere);
+impl Factor for Negated {
+    fn kind(&self) -> &str {
+        "negated"
+    }
+    fn keys(&self) -> &[usize] {
+        self.0.keys()
+    }
+    fn dim(&self) -> usize {
+        1
+    }
+    fn noise(&self) -> &NoiseModel {
+        self.0.noise()
+    }
+    fn evaluate(&self, x: &DMatrix<f64>, r: &mut [f64], j: Option<&mut [DMatrix<f64>]>) {
+        match j {
+            Some(j) => {
+                self.0.evaluate(x, r, Some(&mut *j));
+                j[0] *= -1.0;
+            }
+            None => self.0.evaluate(x, r, None),
+        }
+    }
+}
+
 #[test]
 fn an_outside_event_is_solved_by_both_solvers() {
     let prior = constant_velocity(3, 20, &[0.0; 3], &[1.0, 0.0, 0.0], 1.0);
@@ -97,30 +123,6 @@ fn the_jacobian_check_passes_the_factor_and_catches_a_wrong_one() {
     };
     let worst = check_jacobians(&good, &x, &JacobianCheck::default()).unwrap();
     assert!(worst < 1e-7, "{worst}");
-    struct Negated(OnSphere);
-    impl Factor for Negated {
-        fn kind(&self) -> &str {
-            "negated"
-        }
-        fn keys(&self) -> &[usize] {
-            self.0.keys()
-        }
-        fn dim(&self) -> usize {
-            1
-        }
-        fn noise(&self) -> &NoiseModel {
-            self.0.noise()
-        }
-        fn evaluate(&self, x: &DMatrix<f64>, r: &mut [f64], j: Option<&mut [DMatrix<f64>]>) {
-            match j {
-                Some(j) => {
-                    self.0.evaluate(x, r, Some(&mut *j));
-                    j[0] *= -1.0;
-                }
-                None => self.0.evaluate(x, r, None),
-            }
-        }
-    }
     let bad = Negated(good);
     let e = check_jacobians(&bad, &x, &JacobianCheck::default()).unwrap_err();
     assert_eq!(e.key, (0, 2));
@@ -130,4 +132,38 @@ fn the_jacobian_check_passes_the_factor_and_catches_a_wrong_one() {
         "{e}"
     );
     assert!(e.to_string().contains("`negated` factor"), "{e}");
+}
+
+/// A factor whose Jacobian has the wrong sign promises descent that never comes: the
+/// damping shrinks every step to nothing, and `gauss-newton` says it is stuck
+/// (`DampingLimit`, not converged) instead of reporting a small step as convergence.
+#[test]
+fn a_wrong_jacobian_ends_at_the_damping_limit_not_converged() {
+    use clamp_api::Termination;
+    let prior = constant_velocity(3, 20, &[0.0; 3], &[1.0, 0.0, 0.0], 1.0);
+    let events = vec![event("start:position=0;0;0"), event("goal:position=1;0;0")];
+    let mut g = graph(&prior, Scene::empty(), 0.0, &events);
+    g.factors.push(Box::new(Negated(OnSphere {
+        keys: [10],
+        radius: 0.8,
+        noise: NoiseModel::isotropic(1e-3),
+    })));
+    let x0 = clamp_solvers::initial::conditional_mean(&g).unwrap();
+    let sol = solver("gauss-newton").solve(&g, &x0).unwrap();
+    assert_eq!(
+        sol.report.termination,
+        Termination::DampingLimit,
+        "{:?}",
+        sol.report
+    );
+    assert!(!sol.report.converged);
+    // The same problem with the right Jacobian converges.
+    g.factors.pop();
+    g.factors.push(Box::new(OnSphere {
+        keys: [10],
+        radius: 0.8,
+        noise: NoiseModel::isotropic(1e-3),
+    }));
+    let sol = solver("gauss-newton").solve(&g, &x0).unwrap();
+    assert!(sol.report.converged, "{:?}", sol.report);
 }
