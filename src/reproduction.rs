@@ -12,8 +12,8 @@ use crate::api::{
     Solution,
 };
 use crate::solvers::assess::{assess, AssessContext};
-use crate::solvers::coarse::{self, Coarsening};
 use crate::solvers::linearize::cost_by_kind;
+use crate::solvers::problem::coarse::{self, Coarsening};
 use crate::solvers::refine::{refine, RefineParams, RefineReport};
 use serde::Serialize;
 

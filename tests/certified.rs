@@ -14,8 +14,8 @@ use clamp::api::registry::PluginSpec;
 use clamp::api::{Body, Likelihood, PointBody, Scene, Trajectory};
 use clamp::experiment::{run, CaseOutcome, Experiment, RunOutcome, BUILTIN_REACHING};
 use clamp::reproduction::{solve_task, Checks};
-use clamp::solvers::coarse::Coarsening;
 use clamp::solvers::problem::assemble;
+use clamp::solvers::problem::coarse::Coarsening;
 mod common;
 use common::dense_clearance;
 

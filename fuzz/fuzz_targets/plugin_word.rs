@@ -20,7 +20,7 @@ use clamp_api::io::parse_scene;
 use clamp_api::nalgebra::DMatrix;
 use clamp_api::registry::{spec_word, ParamValue, Params, PluginKind, PluginSpec, Registry};
 use clamp_api::{Body, GaussMarkovPrior, Likelihood, PointBody, Scene, Trajectory};
-use clamp_solvers::coarse::Coarsening;
+use clamp_solvers::problem::coarse::Coarsening;
 use clamp_solvers::problem::assemble;
 use clamp_solvers::refine::RefineParams;
 

@@ -17,8 +17,8 @@ use clamp::api::{
     Trajectory,
 };
 use clamp::reproduction::{obstacle_clearances, parse_thresholds, solve_task, Checks, Reproduced};
-use clamp::solvers::coarse::Coarsening;
 use clamp::solvers::problem::assemble;
+use clamp::solvers::problem::coarse::Coarsening;
 use clamp::solvers::refine::RefineParams;
 use serde_json::json;
 

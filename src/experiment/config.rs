@@ -33,7 +33,7 @@ use crate::api::io::{deny_unknown, parse_toml, read_text, string, table};
 use crate::api::registry::{PluginSpec, Registry};
 use crate::api::{Error, InputKind, Location, Result};
 use crate::reproduction::Checks;
-use crate::solvers::coarse::Coarsening;
+use crate::solvers::problem::coarse::Coarsening;
 
 /// Keys accepted at the top of an experiment file.
 pub const TOP_KEYS: &[&str] = &[

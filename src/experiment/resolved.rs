@@ -8,7 +8,7 @@ use super::config::{Case, DataSource, Experiment};
 use super::pipeline::preprocessing;
 use crate::api::registry::{ParamValue, PluginKind, PluginSpec, Registry};
 use crate::api::{Error, Result};
-use crate::solvers::coarse::Coarsening;
+use crate::solvers::problem::coarse::Coarsening;
 
 fn value(v: &ParamValue) -> toml::Value {
     match v {

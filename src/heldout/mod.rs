@@ -22,8 +22,8 @@ use crate::api::{
 use crate::experiment::weigh_in_rooms;
 use crate::prior::{preprocess, preprocess_onto, Preprocessing};
 use crate::reproduction::{solve_task, Checks};
-use crate::solvers::coarse::Coarsening;
 use crate::solvers::problem::assemble;
+use crate::solvers::problem::coarse::Coarsening;
 use score::Score;
 
 /// One way of producing a trajectory from training demos, a start and a goal.

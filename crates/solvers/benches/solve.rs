@@ -16,10 +16,10 @@ use clamp_api::{
     Body, FactorGraph, GaussMarkovPrior, Likelihood, MapSolver, Obstacle, PointBody, Scene, Shape,
     SignedDistance, Transition,
 };
-use clamp_solvers::coarse::{self, Coarsening};
-use clamp_solvers::initial::conditional_mean;
+use clamp_solvers::linear::NormalEquations;
 use clamp_solvers::linearize::Linearization;
-use clamp_solvers::normal::NormalEquations;
+use clamp_solvers::problem::coarse::{self, Coarsening};
+use clamp_solvers::problem::initial::conditional_mean;
 use clamp_solvers::refine::{refine, RefineParams};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use nalgebra::{DMatrix, DVector, Vector3};

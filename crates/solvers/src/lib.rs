@@ -3,10 +3,11 @@
 //! Reproduction as MAP inference (paper eq. 3): the learned [`GaussMarkovPrior`] times the
 //! likelihood of the events of a new room. This crate holds the factors of the prior
 //! ([`factors`]), the event plugins `start`, `goal`, `via-point` and `collision-hinge`
-//! ([`events`]), problem assembly ([`problem::assemble`]), the default initial guess
-//! ([`initial::conditional_mean`]), the two MAP solvers, `gauss-newton`
-//! ([`GaussNewton`], sparse Cholesky in faer) and `clarabel-sqp` ([`ClarabelSqp`]), and
-//! coarse-to-fine solves of either ([`coarse::solve`]: a coarser grid of the same
+//! ([`events`]), the problem ([`problem`]: assembly, [`problem::assemble`]; the default
+//! initial guess, [`problem::initial::conditional_mean`]; the arm's assembly), the linear
+//! algebra of a step ([`linear`]), the two MAP solvers, `gauss-newton` ([`GaussNewton`],
+//! sparse Cholesky in faer) and `clarabel-sqp` ([`ClarabelSqp`]), and coarse-to-fine
+//! solves of either ([`problem::coarse::solve`]: a coarser grid of the same
 //! problem first, the default for grids of 200 steps and more).
 //!
 //! ```
@@ -26,7 +27,7 @@
 //! let goal = registry.likelihood(&PluginSpec::parse_word("goal:position=1", "--goal")?)?;
 //! let graph = clamp_solvers::problem::assemble(&prior, Arc::new(Scene::empty()),
 //!     Arc::new(PointBody::new(1, 0.0)), &[goal])?;
-//! let initial = clamp_solvers::initial::conditional_mean(&graph)?;
+//! let initial = clamp_solvers::problem::initial::conditional_mean(&graph)?;
 //! let solver = registry.solver(&PluginSpec::named("gauss-newton", "--solver"))?;
 //! let solution = solver.solve(&graph, &initial)?;
 //! assert!(solution.report.converged);
@@ -35,28 +36,21 @@
 //! ```
 #![warn(missing_docs)]
 
-pub mod arm;
 pub mod assess;
-mod banded;
 mod check;
-pub mod coarse;
 mod damping;
 pub mod events;
 pub mod factors;
 pub mod gauss_newton;
-pub mod initial;
-mod lagrangian;
+pub mod linear;
 pub mod linearize;
 pub mod memory;
-pub mod normal;
 pub mod problem;
-mod qp;
-mod qp_pattern;
 pub mod refine;
 pub mod sigma;
 pub mod sqp;
 
 pub use clamp_api::GaussMarkovPrior;
-pub use coarse::{CoarseGrid, Coarsening};
 pub use gauss_newton::{Acceleration, Damping, GaussNewton, GaussNewtonParams};
+pub use problem::coarse::{CoarseGrid, Coarsening};
 pub use sqp::{ClarabelSqp, SqpParams};

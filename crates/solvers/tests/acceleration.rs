@@ -5,7 +5,7 @@
 mod common;
 
 use clamp_api::registry::{PluginSpec, Registry};
-use clamp_solvers::initial::conditional_mean;
+use clamp_solvers::problem::initial::conditional_mean;
 use clamp_solvers::Acceleration;
 use common::*;
 

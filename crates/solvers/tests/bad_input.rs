@@ -6,8 +6,8 @@ use std::sync::Arc;
 
 use clamp_api::registry::{PluginSpec, Registry};
 use clamp_api::{InputKind, PointBody, Scene, Termination};
-use clamp_solvers::initial::conditional_mean;
 use clamp_solvers::problem::assemble;
+use clamp_solvers::problem::initial::conditional_mean;
 use common::*;
 use nalgebra::DMatrix;
 

@@ -10,8 +10,8 @@ use clamp_api::{
     Body, EventContext, Factor, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location,
     MapSolver, PointBody, Result, Scene, SignedDistance, Solution, Transition,
 };
-use clamp_solvers::coarse::{self, CoarseGrid, Coarsening};
-use clamp_solvers::initial::conditional_mean;
+use clamp_solvers::problem::coarse::{self, CoarseGrid, Coarsening};
+use clamp_solvers::problem::initial::conditional_mean;
 use common::*;
 use nalgebra::{DMatrix, DVector};
 use rand::rngs::StdRng;

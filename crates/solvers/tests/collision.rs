@@ -4,8 +4,8 @@
 mod common;
 
 use clamp_api::{FactorGraph, GaussMarkovPrior, Scene};
-use clamp_solvers::initial::conditional_mean;
 use clamp_solvers::linearize::total_cost;
+use clamp_solvers::problem::initial::conditional_mean;
 use common::*;
 
 const EPS: f64 = 0.05;

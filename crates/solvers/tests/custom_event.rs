@@ -101,7 +101,7 @@ fn an_outside_event_is_solved_by_both_solvers() {
         event("test-on-sphere:radius=0.8"),
     ];
     let g = graph(&prior, Scene::empty(), 0.0, &events);
-    let x0 = clamp_solvers::initial::conditional_mean(&g).unwrap();
+    let x0 = clamp_solvers::problem::initial::conditional_mean(&g).unwrap();
     for s in ["gauss-newton", "clarabel-sqp"] {
         let sol = solver(s).solve(&g, &x0).unwrap();
         assert!(sol.report.converged, "{s}: {:?}", sol.report);
@@ -148,7 +148,7 @@ fn a_wrong_jacobian_ends_at_the_damping_limit_not_converged() {
         radius: 0.8,
         noise: NoiseModel::isotropic(1e-3),
     })));
-    let x0 = clamp_solvers::initial::conditional_mean(&g).unwrap();
+    let x0 = clamp_solvers::problem::initial::conditional_mean(&g).unwrap();
     let sol = solver("gauss-newton").solve(&g, &x0).unwrap();
     assert_eq!(
         sol.report.termination,

@@ -63,7 +63,7 @@ fn event_values_that_square_to_an_infinite_cost_are_refused() {
 
 #[test]
 fn the_arm_s_limit_sigma_and_qc_are_checked() {
-    use clamp_solvers::arm::ArmParams;
+    use clamp_solvers::problem::ArmParams;
     for (p, field) in [
         (
             ArmParams {

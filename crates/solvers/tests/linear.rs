@@ -4,7 +4,7 @@
 mod common;
 
 use clamp_api::{FactorGraph, Scene};
-use clamp_solvers::initial::conditional_mean;
+use clamp_solvers::problem::initial::conditional_mean;
 use common::*;
 use nalgebra::DMatrix;
 

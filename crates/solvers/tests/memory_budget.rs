@@ -8,8 +8,8 @@ mod common;
 use std::sync::Arc;
 
 use clamp_api::{budget, FactorGraph, InputKind, PointBody, Scene};
-use clamp_solvers::initial::conditional_mean;
 use clamp_solvers::problem::assemble;
+use clamp_solvers::problem::initial::conditional_mean;
 use common::*;
 
 const LIMIT: u64 = 16 << 20;

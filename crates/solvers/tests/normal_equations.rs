@@ -3,8 +3,8 @@
 
 mod common;
 
+use clamp_solvers::linear::NormalEquations;
 use clamp_solvers::linearize::Linearization;
-use clamp_solvers::normal::NormalEquations;
 use common::*;
 use nalgebra::{DMatrix, DVector};
 use rand::rngs::StdRng;

@@ -5,7 +5,7 @@
 mod common;
 
 use clamp_api::Scene;
-use clamp_solvers::initial::conditional_mean;
+use clamp_solvers::problem::initial::conditional_mean;
 use common::*;
 
 const EPS: f64 = 0.05;

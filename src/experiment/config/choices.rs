@@ -6,7 +6,7 @@ use crate::api::io::{deny_unknown, table};
 use crate::api::registry::{PluginKind, PluginSpec, Registry};
 use crate::api::{InputKind, Location, Result};
 use crate::reproduction::Checks;
-use crate::solvers::coarse::Coarsening;
+use crate::solvers::problem::coarse::Coarsening;
 
 pub(super) fn plugin(v: &toml::Value, origin: &str, field: &str) -> Result<PluginSpec> {
     PluginSpec::from_toml(v, origin, field)

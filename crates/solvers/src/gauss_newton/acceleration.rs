@@ -9,8 +9,8 @@
 use clamp_api::FactorGraph;
 use nalgebra::DMatrix;
 
+use crate::linear::NormalEquations;
 use crate::linearize::Linearization;
-use crate::normal::NormalEquations;
 
 /// Finite-difference step `h` of the directional second derivative, as a fraction of
 /// the step (the value of Transtrum & Sethna).

@@ -1,5 +1,5 @@
 //! The `gauss-newton` solver: Levenberg-Marquardt on the sparse normal equations
-//! ([`crate::normal::NormalEquations`], the symbolic analysis done once per problem),
+//! ([`crate::linear::NormalEquations`], the symbolic analysis done once per problem),
 //! in the shape of GTSAM's `LevenbergMarquardtOptimizer`: each iteration linearises at
 //! the iterate and tries dampings until a point is accepted (`state`, which owns the
 //! iterate and Nielsen's damping, [`crate::damping`]). What refines a step has a file of

@@ -11,8 +11,8 @@ use super::acceleration::GeodesicAcceleration;
 use super::one_sided::OneSidedStep;
 use super::{Damping, GaussNewtonParams};
 use crate::damping::{Nielsen, DIAGONAL_FLOOR};
+use crate::linear::NormalEquations;
 use crate::linearize::Linearization;
-use crate::normal::NormalEquations;
 
 /// A point accepted by a trial: its cost, the model's decrease for the step taken, the
 /// gain ratio, whether the step was backtracked, and whether it was below the step

@@ -6,8 +6,8 @@ use clamp_api::{FactorGraph, Termination};
 
 use super::state::{factor_damped, Solve};
 use crate::damping::{Nielsen, DIAGONAL_FLOOR};
+use crate::linear::NormalEquations;
 use crate::linearize::Linearization;
-use crate::normal::NormalEquations;
 
 mod model;
 

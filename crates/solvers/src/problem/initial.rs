@@ -5,8 +5,8 @@
 use clamp_api::{Error, FactorGraph, Result};
 use nalgebra::DMatrix;
 
+use crate::linear::NormalEquations;
 use crate::linearize::Linearization;
-use crate::normal::NormalEquations;
 
 /// The minimiser of the affine factors of `graph` (one sparse solve, plus one step of
 /// iterative refinement), as `D × (N+1)` states.

@@ -21,8 +21,8 @@ use clamp_api::{
 };
 use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
 
-use crate::initial::conditional_mean;
-use crate::problem::assemble;
+use super::assemble;
+use super::initial::conditional_mean;
 
 /// Whether and how coarsely to solve a reproduction on a coarser grid first.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

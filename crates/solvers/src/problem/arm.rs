@@ -14,8 +14,8 @@ use clamp_api::{
 };
 use serde::{Deserialize, Serialize};
 
+use super::{finish, require_prior_problem};
 use crate::factors::{gp_prior_factor, mapped_prior_factors, JointLimitFactor};
-use crate::problem::{finish, require_prior_problem};
 use crate::sigma::sigma_problem;
 
 /// Settings of [`assemble_arm`]; defaults in the field docs.

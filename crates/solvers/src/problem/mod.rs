@@ -8,10 +8,14 @@ use clamp_api::{
     Location, NoiseModel, Result, SignedDistance,
 };
 
-pub use crate::arm::{assemble_arm, ArmParams, Joints};
+pub mod arm;
+pub mod coarse;
+pub mod initial;
+
 use crate::factors::prior_factors;
 use crate::memory::require_problem;
 use crate::sigma::sigma_problem;
+pub use arm::{assemble_arm, ArmParams, Joints};
 
 /// The MAP problem of reproducing `prior` under `events` in a scene with signed distance
 /// `sdf`, for `body`. Events that do not fit the prior (dimensions, times) are `Err`s;

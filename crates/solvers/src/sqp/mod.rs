@@ -7,9 +7,10 @@
 //! (violation: ℓ1 over the equalities plus the largest clearance violation).
 //! From the second subproblem on, its Hessian is the Lagrangian's: the clearances'
 //! curvature `−Σ zᵢ∇²cᵢ` with the last subproblem's multipliers, made convex by an
-//! augmented-Lagrangian term on the equality and active rows ([`LagrangianModel`]); the
+//! augmented-Lagrangian term on the equality and active rows (`lagrangian`); the
 //! linearised clearances alone converge only linearly (a sphere sliding round a box edge).
-//! One Clarabel problem of fixed pattern serves the whole solve ([`QpModel`]).
+//! One Clarabel problem of fixed pattern serves the whole solve (`qp`); `merit` holds the
+//! constraint side of the merit, `subproblem` and `pattern` what the QP stores.
 
 use std::time::Instant;
 
@@ -22,12 +23,21 @@ use nalgebra::DMatrix;
 use crate::check::check_initial;
 use crate::damping::{Nielsen, DIAGONAL_FLOOR};
 use crate::gauss_newton::GaussNewton;
-use crate::lagrangian::{is_positive_definite, LagrangianModel};
+use crate::linear::NormalEquations;
 use crate::linearize::Linearization;
 use crate::memory::require_graph;
-use crate::normal::NormalEquations;
-use crate::qp::{Objective, QpModel};
-use crate::qp_pattern::QpPattern;
+use lagrangian::is_positive_definite;
+use pattern::QpPattern;
+use qp::Objective;
+
+mod lagrangian;
+mod merit;
+mod pattern;
+mod qp;
+mod subproblem;
+
+use merit::{Constraints, Role};
+use subproblem::{blocks_of, clearance_blocks, Subproblem};
 
 /// Parameters of [`ClarabelSqp`].
 #[derive(Debug, Clone, PartialEq)]
@@ -203,193 +213,8 @@ const MAX_PENALTY: f64 = 1e9;
 /// Range of the augmented-Lagrangian weight `ρ` tried to make a curved subproblem
 /// convex, relative to the largest diagonal entry of the cost's Hessian.
 const RHO_RANGE: (f64, f64) = (1e-4, 1e2);
-/// Reach (in states) of the band of blocks stored around an active clearance factor.
-const NEIGHBOURS: usize = 2;
 /// Acceptance threshold of the ratio of actual to predicted merit decrease.
 const ETA: f64 = 0.1;
-
-/// Role of each factor in the SQP.
-#[derive(Clone, Copy, PartialEq)]
-enum Role {
-    Cost,
-    Equality,
-    Clearance,
-}
-
-/// The constraint side of the problem: raw (unwhitened) evaluations of the factors
-/// enforced as constraints, and their rows in the [`QpModel`].
-struct Constraints<'g> {
-    graph: &'g FactorGraph,
-    roles: Vec<Role>,
-    buf: Linearization,
-    epsilon: f64,
-    /// Per factor: index of its first equality or inequality row.
-    first_row: Vec<usize>,
-    coefficients: Vec<f64>,
-}
-
-impl<'g> Constraints<'g> {
-    fn new(graph: &'g FactorGraph, roles: Vec<Role>, epsilon: f64) -> Self {
-        let (mut me, mut mi) = (0, 0);
-        let first_row = graph
-            .factors
-            .iter()
-            .zip(&roles)
-            .map(|(f, role)| {
-                let counter = if *role == Role::Equality {
-                    &mut me
-                } else {
-                    &mut mi
-                };
-                let first = *counter;
-                if *role != Role::Cost {
-                    *counter += f.dim();
-                }
-                first
-            })
-            .collect();
-        Constraints {
-            graph,
-            roles,
-            buf: Linearization::new(graph),
-            epsilon,
-            first_row,
-            coefficients: Vec::new(),
-        }
-    }
-
-    /// The columns read by every equality and every inequality row, for [`QpModel::new`].
-    fn row_columns(&self) -> (Vec<Vec<usize>>, Vec<Vec<usize>>) {
-        let d = self.graph.state_dim;
-        let (mut eq, mut ineq) = (Vec::new(), Vec::new());
-        for (f, role) in self.graph.factors.iter().zip(&self.roles) {
-            let cols: Vec<usize> = f
-                .keys()
-                .iter()
-                .flat_map(|&key| key * d..(key + 1) * d)
-                .collect();
-            let target = match role {
-                Role::Cost => continue,
-                Role::Equality => &mut eq,
-                Role::Clearance => &mut ineq,
-            };
-            target.extend(std::iter::repeat_n(cols, f.dim()));
-        }
-        (eq, ineq)
-    }
-
-    /// Evaluate at `x`: the violation of the merit function (ℓ1 over the equalities plus
-    /// the largest clearance violation, as the subproblem's slacks measure it) and the
-    /// largest violation; with a `model`, also
-    /// its linearised rows, inequalities only within `activation` (the others relaxed).
-    fn evaluate(&mut self, x: &DMatrix<f64>, model: Option<(&mut QpModel, f64)>) -> (f64, f64) {
-        let d = self.graph.state_dim;
-        let with_jac = model.is_some();
-        let (mut sum, mut max, mut clearance) = (0.0f64, 0.0f64, 0.0f64);
-        let mut model = model;
-        for (k, f) in self.graph.factors.iter().enumerate() {
-            let role = self.roles[k];
-            if role == Role::Cost {
-                continue;
-            }
-            let r = &mut self.buf.residuals[k];
-            let jac = &mut self.buf.jacobians[k];
-            let j = with_jac.then_some(&mut jac[..]);
-            if role == Role::Equality {
-                f.evaluate(x, r, j);
-            } else {
-                f.clearance(x, r, j);
-            }
-            for (row, &v) in r.iter().enumerate() {
-                let (viol, value) = match role {
-                    Role::Equality => (v.abs(), v),
-                    _ => ((self.epsilon - v).max(0.0), v - self.epsilon),
-                };
-                if role == Role::Equality {
-                    sum += viol;
-                } else {
-                    clearance = clearance.max(viol);
-                }
-                max = max.max(viol);
-                if let Some((qp, activation)) = model.as_mut() {
-                    let index = self.first_row[k] + row;
-                    if role == Role::Clearance && value > *activation {
-                        qp.relax_inequality(index);
-                        continue;
-                    }
-                    self.coefficients.clear();
-                    for jp in jac.iter() {
-                        self.coefficients.extend((0..d).map(|c| jp[(row, c)]));
-                    }
-                    if role == Role::Equality {
-                        qp.set_equality(index, &self.coefficients, value);
-                    } else {
-                        qp.set_inequality(index, &self.coefficients, value);
-                    }
-                }
-            }
-        }
-        (sum + clearance, max)
-    }
-}
-
-/// The blocks `(a, b)`, `a ≤ b`, of a factor on `keys`.
-fn blocks_of(keys: &[usize]) -> impl Iterator<Item = (usize, usize)> + '_ {
-    keys.iter()
-        .flat_map(move |&a| keys.iter().map(move |&b| (a.min(b), a.max(b))))
-}
-
-/// The blocks of a clearance factor on `keys` and the band of states within
-/// [`NEIGHBOURS`] of them, for a factor that became active while not stored: the contact
-/// is sliding along the path, so the factors next to it are the likely next ones (stored
-/// ahead, they need no new Clarabel problem).
-fn clearance_blocks(keys: &[usize]) -> impl Iterator<Item = (usize, usize)> + '_ {
-    let lo = keys
-        .iter()
-        .min()
-        .map_or(0, |k| k.saturating_sub(NEIGHBOURS));
-    let hi = keys.iter().max().map_or(0, |k| k + NEIGHBOURS);
-    blocks_of(keys).chain((lo..=hi).flat_map(move |a| [(a, a), (a, a + 1)]))
-}
-
-/// The equality and the clearance factors, each with its first row.
-type FactorRows = (Vec<(usize, usize)>, Vec<(usize, usize)>);
-
-/// The subproblem's storage: the stored part of the Hessian's pattern, the Clarabel
-/// problem and the Lagrangian's terms in it, and the values of `H`, `P` and `q`.
-struct Subproblem {
-    pattern: QpPattern,
-    qp: QpModel,
-    lagrangian: LagrangianModel,
-    h: Vec<f64>,
-    p: Vec<f64>,
-    q: Vec<f64>,
-}
-
-impl Subproblem {
-    /// For `pattern`, the columns of the equality and inequality rows, and the
-    /// equality and clearance factors with their first rows.
-    fn new(
-        graph: &FactorGraph,
-        pattern: QpPattern,
-        eq_cols: &[Vec<usize>],
-        ineq_cols: &[Vec<usize>],
-        rows: &FactorRows,
-    ) -> Self {
-        let (col_ptr, row_idx) = pattern.pattern();
-        let qp = QpModel::new(col_ptr, row_idx, eq_cols, ineq_cols);
-        let lagrangian = LagrangianModel::new(graph, &rows.0, &rows.1, col_ptr, row_idx);
-        let n = col_ptr.len() - 1;
-        Subproblem {
-            h: vec![0.0; pattern.len()],
-            p: vec![0.0; pattern.len()],
-            q: vec![0.0; n],
-            pattern,
-            qp,
-            lagrangian,
-        }
-    }
-}
 
 fn inf_norm(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| m.max(x.abs()))

@@ -13,7 +13,7 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
 
-use crate::banded::BlockTridiagonal;
+use super::banded::BlockTridiagonal;
 use crate::linearize::Linearization;
 use crate::memory::require_graph;
 

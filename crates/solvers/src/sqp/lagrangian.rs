@@ -10,7 +10,7 @@
 use clamp_api::FactorGraph;
 use nalgebra::DMatrix;
 
-use crate::banded::BlockTridiagonal;
+use crate::linear::banded::BlockTridiagonal;
 
 /// One constraint factor: where its rows and unknowns are.
 struct Entry {

@@ -6,7 +6,7 @@
 //! analysis, about `2 d³` flops per block; all buffers are allocated once.
 
 /// Block-tridiagonal Cholesky factor, read from the upper-triangular CSC values of the
-/// state-block pattern of [`NormalEquations`](crate::normal::NormalEquations).
+/// state-block pattern of [`NormalEquations`](crate::linear::NormalEquations).
 pub(crate) struct BlockTridiagonal {
     d: usize,
     /// Whether block `b` couples to block `b − 1` (its CSC columns start with `d` rows
