@@ -13,7 +13,9 @@
 
 use clamp::api::nalgebra::DMatrix;
 use clamp::api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
-use clamp::api::{EventContext, Factor, Likelihood, NoiseModel, Result};
+use clamp::api::{
+    EventContext, Factor, FactorStructure, HingeRows, Likelihood, NoiseModel, Result,
+};
 use clamp::experiment::{run, Experiment};
 
 /// The event: a ceiling at `height` (m) on the third position coordinate.
@@ -27,6 +29,14 @@ struct CeilingFactor {
     key: [usize; 1],
     height: f64,
     noise: NoiseModel,
+}
+
+impl HingeRows for CeilingFactor {
+    fn arguments(&self, states: &DMatrix<f64>, values: &mut [f64], jacobians: &mut [DMatrix<f64>]) {
+        values[0] = states[(2, self.key[0])] - self.height;
+        jacobians[0].fill(0.0);
+        jacobians[0][(0, 2)] = 1.0;
+    }
 }
 
 impl Factor for CeilingFactor {
@@ -44,6 +54,12 @@ impl Factor for CeilingFactor {
 
     fn noise(&self) -> &NoiseModel {
         &self.noise
+    }
+
+    // Its one row is a hinge `max(0, z − height)`: declared, so the solvers skip it
+    // where it is off and model it one-sided when a step runs into it.
+    fn structure(&self) -> FactorStructure<'_> {
+        FactorStructure::Hinge(self)
     }
 
     fn evaluate(

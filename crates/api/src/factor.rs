@@ -5,16 +5,127 @@ use nalgebra::DMatrix;
 use crate::noise::NoiseModel;
 
 /// How a solver that handles constraints (an SQP) may enforce a factor as hard
-/// constraints instead of as a cost. Solvers without constraints ignore it.
+/// constraints instead of as a cost, as its [`FactorStructure`] says. Solvers without
+/// constraints ignore it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum ConstraintKind {
     /// `h(x) = 0`: the residual itself is held at zero (start, goal).
     Equality,
     /// `g(x) ≥ margin` row by row, with the clearance `g` (signed distance minus sphere
-    /// radius, one row per residual row) from [`Factor::clearance`]; the margin is the
-    /// solver's choice.
+    /// radius, one row per residual row) from [`ClearanceRows::clearance`]; the margin is
+    /// the solver's choice.
     Clearance,
+}
+
+/// Whether a smooth or affine factor is only a cost, or a constraint a constrained
+/// solver may hold at zero instead.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FactorRole {
+    /// A term of the cost for every solver.
+    Cost,
+    /// `h(x) = 0` for a constrained solver (start, goal); a cost for the others.
+    Equality,
+}
+
+/// What a factor is, for the solvers: declared once, by [`Factor::structure`], which
+/// every factor must implement (there is no default to forget).
+#[derive(Clone, Copy)]
+pub enum FactorStructure<'a> {
+    /// The residual is affine in the states: Gauss-Newton is exact for it, and its
+    /// Jacobians are constant (solvers evaluate them once).
+    Affine(FactorRole),
+    /// Any other smooth residual (forward kinematics, a custom nonlinear event).
+    Smooth(FactorRole),
+    /// Every row is a hinge `h_i = max(0, a_i(x))`, the arguments `a_i` from
+    /// [`HingeRows::arguments`]; a row that evaluates to exactly zero has a zero Jacobian
+    /// row (solvers skip it). A joint limit.
+    Hinge(&'a dyn HingeRows),
+    /// Hinge rows on a clearance, `h_i = max(0, margin − g_i(x))` with `g_i` from
+    /// [`ClearanceRows::clearance`]: a constrained solver may hold `g_i ≥` its own margin
+    /// instead. The collision hinge.
+    Clearance(&'a dyn ClearanceRows),
+}
+
+/// The arguments of a [`FactorStructure::Hinge`] factor's rows.
+pub trait HingeRows {
+    /// The unwhitened arguments `a_i(x)` of every row into `values` (`dim()` long;
+    /// negative where a row is off: how far it is from switching on) and their Jacobians
+    /// into `jacobians` (`keys().len()` matrices of `dim() × D`). Gauss-Newton asks for
+    /// the hinges a rejected step ran into, to model them one-sided (`max(0, a + JΔ)`)
+    /// where they are off.
+    fn arguments(&self, states: &DMatrix<f64>, values: &mut [f64], jacobians: &mut [DMatrix<f64>]);
+}
+
+/// The clearance of a [`FactorStructure::Clearance`] factor's rows.
+pub trait ClearanceRows {
+    /// The margin `ε` of the hinge rows `max(0, ε − g_i(x))`.
+    fn margin(&self) -> f64;
+
+    /// The clearance `g(x)` of every row into `values` (`dim()` long), wanted `≥` a
+    /// margin, and when asked its Jacobians (`keys().len()` matrices of `dim() × D`).
+    fn clearance(
+        &self,
+        states: &DMatrix<f64>,
+        values: &mut [f64],
+        jacobians: Option<&mut [DMatrix<f64>]>,
+    );
+}
+
+impl FactorStructure<'_> {
+    /// Whether the residual is affine in the states.
+    pub fn is_affine(&self) -> bool {
+        matches!(self, FactorStructure::Affine(_))
+    }
+
+    /// Whether the rows are hinges (zero rows are inactive, with zero Jacobian rows).
+    pub fn is_hinge(&self) -> bool {
+        matches!(
+            self,
+            FactorStructure::Hinge(_) | FactorStructure::Clearance(_)
+        )
+    }
+
+    /// Whether (and how) a constrained solver may enforce the factor as hard
+    /// constraints; `None`: a cost for every solver.
+    pub fn constraint_kind(&self) -> Option<ConstraintKind> {
+        match self {
+            FactorStructure::Affine(FactorRole::Equality)
+            | FactorStructure::Smooth(FactorRole::Equality) => Some(ConstraintKind::Equality),
+            FactorStructure::Clearance(_) => Some(ConstraintKind::Clearance),
+            _ => None,
+        }
+    }
+
+    /// The clearance rows, for a [`FactorStructure::Clearance`] factor.
+    pub fn clearance(&self) -> Option<&dyn ClearanceRows> {
+        match self {
+            FactorStructure::Clearance(c) => Some(*c),
+            _ => None,
+        }
+    }
+
+    /// For a hinge factor: the unwhitened arguments `a_i(x)` of its rows and their
+    /// Jacobians ([`HingeRows::arguments`]; for a clearance `ε − g`, `−∂g/∂x`). Returns
+    /// whether the factor is a hinge (else the outputs are untouched).
+    pub fn hinge_arguments(
+        &self,
+        states: &DMatrix<f64>,
+        values: &mut [f64],
+        jacobians: &mut [DMatrix<f64>],
+    ) -> bool {
+        match self {
+            FactorStructure::Hinge(h) => h.arguments(states, values, jacobians),
+            FactorStructure::Clearance(c) => {
+                c.clearance(states, values, Some(jacobians));
+                let eps = c.margin();
+                values.iter_mut().for_each(|v| *v = eps - *v);
+                jacobians.iter_mut().for_each(|j| j.neg_mut());
+            }
+            _ => return false,
+        }
+        true
+    }
 }
 
 /// A factor of the MAP problem. It owns its keys (the state indices it touches), returns
@@ -34,52 +145,10 @@ pub trait Factor: Send + Sync {
     /// The noise model that whitens residual and Jacobians.
     fn noise(&self) -> &NoiseModel;
 
-    /// Whether the residual is affine in the states (then Gauss-Newton is exact for it).
-    fn is_linear(&self) -> bool {
-        false
-    }
-
-    /// Whether every residual row that evaluates to exactly zero also has an all-zero
-    /// Jacobian row (a hinge's inactive rows), so solvers may skip such rows when they
-    /// assemble the normal equations. The default, `false`, promises nothing.
-    fn zero_rows_are_inactive(&self) -> bool {
-        false
-    }
-
-    /// Whether (and how) a constrained solver may enforce this factor as hard constraints.
-    /// The default, `None`, keeps it a cost for every solver.
-    fn constraint_kind(&self) -> Option<ConstraintKind> {
-        None
-    }
-
-    /// For [`ConstraintKind::Clearance`] factors: the clearance `g(x)` of every row into
-    /// `values` (`dim()` long), wanted `≥` a margin, and when asked its Jacobians
-    /// (`keys().len()` matrices of `dim() × D`). Other factors are never asked; the
-    /// default leaves the outputs untouched.
-    fn clearance(
-        &self,
-        _states: &DMatrix<f64>,
-        _values: &mut [f64],
-        _jacobians: Option<&mut [DMatrix<f64>]>,
-    ) {
-    }
-
-    /// For a factor whose rows are hinges `h_i = max(0, a_i(x))` (its zero rows are
-    /// inactive, [`Factor::zero_rows_are_inactive`]): the unwhitened arguments `a_i(x)`
-    /// of every row into `values` (`dim()` long; negative where a row is off: how far it
-    /// is from switching on) and their Jacobians into `jacobians` (`keys().len()`
-    /// matrices of `dim() × D`). Returns whether it did: the default returns `false` and
-    /// leaves the outputs untouched, and a solver then models the factor by its
-    /// residual alone. Gauss-Newton asks for the hinges a rejected step ran into, to
-    /// model them one-sided (`max(0, a + JΔ)`) where they are off.
-    fn hinge_arguments(
-        &self,
-        _states: &DMatrix<f64>,
-        _values: &mut [f64],
-        _jacobians: &mut [DMatrix<f64>],
-    ) -> bool {
-        false
-    }
+    /// What the factor is for the solvers: affine, smooth, or hinge rows (and whether a
+    /// constrained solver may enforce it). A wrong declaration is a wrong answer: a
+    /// factor declared affine is linearised once, and a hinge's zero rows are skipped.
+    fn structure(&self) -> FactorStructure<'_>;
 
     /// Evaluate the unwhitened residual `h(x)` into `residual` (`dim()` long). `states` is
     /// the `D × (N+1)` matrix of all states (column `i` = state `i`). When `jacobians` is

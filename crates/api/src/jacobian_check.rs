@@ -4,7 +4,7 @@
 //!
 //! ```
 //! use clamp_api::jacobian_check::{check_jacobians, JacobianCheck};
-//! # use clamp_api::{Factor, NoiseModel};
+//! # use clamp_api::{Factor, FactorRole, FactorStructure, NoiseModel};
 //! # use clamp_api::nalgebra::DMatrix;
 //! # struct Norm { keys: [usize; 1], noise: NoiseModel }
 //! # impl Factor for Norm {
@@ -12,6 +12,7 @@
 //! #     fn keys(&self) -> &[usize] { &self.keys }
 //! #     fn dim(&self) -> usize { 1 }
 //! #     fn noise(&self) -> &NoiseModel { &self.noise }
+//! #     fn structure(&self) -> FactorStructure<'_> { FactorStructure::Smooth(FactorRole::Cost) }
 //! #     fn evaluate(&self, x: &DMatrix<f64>, r: &mut [f64], j: Option<&mut [DMatrix<f64>]>) {
 //! #         let p = x.column(self.keys[0]).rows(0, 2).into_owned();
 //! #         r[0] = p.norm();

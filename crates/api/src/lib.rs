@@ -49,7 +49,7 @@ pub mod weight;
 pub use body::{Body, PointBody};
 pub use demonstration::Demonstration;
 pub use error::{Error, InputError, InputKind, Location, Result};
-pub use factor::{ConstraintKind, Factor};
+pub use factor::{ClearanceRows, ConstraintKind, Factor, FactorRole, FactorStructure, HingeRows};
 pub use learner::{IncrementalLearner, LearnReport, Learned, PriorLearner, Regularisation};
 pub use likelihood::{ClearanceChecks, EventContext, Likelihood};
 pub use noise::NoiseModel;

@@ -6,7 +6,7 @@ use clamp_api::certificate::{
     certify_clearance, check_motion, Assessment, EventResidual, Limits, Thresholds,
     DEFAULT_TOLERANCE,
 };
-use clamp_api::{Body, ConstraintKind, Error, FactorGraph, Result, Scene, Solution};
+use clamp_api::{Body, Error, FactorGraph, Result, Scene, Solution};
 use nalgebra::DMatrix;
 
 use crate::factors::{GP_PRIOR_KIND, JOINT_LIMIT_KIND, PRIOR_KIND};
@@ -63,8 +63,7 @@ pub fn event_residuals(graph: &FactorGraph, states: &DMatrix<f64>) -> Vec<EventR
     for f in &graph.factors {
         let kind = f.kind();
         let prior = [PRIOR_KIND, GP_PRIOR_KIND, JOINT_LIMIT_KIND].contains(&kind);
-        let hinge = f.zero_rows_are_inactive()
-            || matches!(f.constraint_kind(), Some(ConstraintKind::Clearance));
+        let hinge = f.structure().is_hinge();
         if prior || hinge {
             continue;
         }

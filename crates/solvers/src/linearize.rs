@@ -20,7 +20,7 @@ pub struct Linearization {
     active: Vec<Vec<usize>>,
     /// Per factor: the whitened arguments `W a(x)` of its hinge rows, kept for the
     /// factors marked by [`Self::want_arguments`] that give them
-    /// ([`clamp_api::Factor::hinge_arguments`]); their Jacobians then hold every row's
+    /// ([`clamp_api::FactorStructure::hinge_arguments`]); their Jacobians then hold every row's
     /// (nonzero also where the hinge is off).
     arguments: Vec<Option<Vec<f64>>>,
     wanted: Vec<bool>,
@@ -39,9 +39,7 @@ impl Linearization {
         let sparse = graph
             .factors
             .iter()
-            .map(|f| {
-                f.zero_rows_are_inactive() && !matches!(f.noise(), NoiseModel::Gaussian { .. })
-            })
+            .map(|f| f.structure().is_hinge() && !matches!(f.noise(), NoiseModel::Gaussian { .. }))
             .collect();
         Linearization {
             residuals,
@@ -76,8 +74,8 @@ impl Linearization {
     }
 
     /// The rows of factor `k` that can be nonzero at the last evaluation, when the
-    /// factor's zero rows are inactive ([`clamp_api::Factor::zero_rows_are_inactive`]);
-    /// `None`: every row.
+    /// factor is a hinge ([`clamp_api::FactorStructure::is_hinge`]) with a row-wise noise
+    /// model; `None`: every row.
     pub fn active_rows(&self, k: usize) -> Option<&[usize]> {
         self.sparse[k].then(|| self.active[k].as_slice())
     }
@@ -99,11 +97,11 @@ impl Linearization {
             }
             let r = &mut self.residuals[k];
             if with_jacobians && !self.constant[k] {
-                self.constant[k] = f.is_linear();
+                self.constant[k] = f.structure().is_affine();
                 let j = &mut self.jacobians[k];
                 let argued = self.wanted[k] && {
                     let a = self.arguments[k].get_or_insert_with(|| vec![0.0; r.len()]);
-                    let given = f.hinge_arguments(states, a, j);
+                    let given = f.structure().hinge_arguments(states, a, j);
                     if given {
                         r.iter_mut()
                             .zip(a.iter())

@@ -4,7 +4,9 @@
 mod common;
 
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
-use clamp_api::{EventContext, Factor, Likelihood, NoiseModel, Result, Scene};
+use clamp_api::{
+    EventContext, Factor, FactorRole, FactorStructure, Likelihood, NoiseModel, Result, Scene,
+};
 use common::*;
 use nalgebra::DMatrix;
 
@@ -27,6 +29,9 @@ impl Factor for OnSphere {
     }
     fn noise(&self) -> &NoiseModel {
         &self.noise
+    }
+    fn structure(&self) -> FactorStructure<'_> {
+        FactorStructure::Smooth(FactorRole::Cost)
     }
     fn evaluate(&self, x: &DMatrix<f64>, r: &mut [f64], j: Option<&mut [DMatrix<f64>]>) {
         let p = x.column(self.keys[0]).rows(0, 3).into_owned();
@@ -80,6 +85,9 @@ impl Factor for Negated {
     }
     fn noise(&self) -> &NoiseModel {
         self.0.noise()
+    }
+    fn structure(&self) -> FactorStructure<'_> {
+        self.0.structure()
     }
     fn evaluate(&self, x: &DMatrix<f64>, r: &mut [f64], j: Option<&mut [DMatrix<f64>]>) {
         match j {

@@ -4,8 +4,8 @@ mod common;
 
 use std::sync::Arc;
 
-use clamp_api::{Factor, Obstacle, PointBody, Scene, Shape};
-use clamp_solvers::factors::HingeFactor;
+use clamp_api::{ClearanceRows, Factor, Obstacle, PointBody, Scene, Shape};
+use clamp_solvers::factors::{HingeFactor, JointLimitFactor};
 use common::*;
 use nalgebra::{DMatrix, Vector3};
 use rand::rngs::StdRng;
@@ -62,7 +62,7 @@ fn prior_and_affine_event_factors() {
     for _ in 0..3 {
         let x = random_states(&mut rng, 2 * d, 9, 2.0);
         for f in &g.factors {
-            assert!(f.is_linear());
+            assert!(f.structure().is_affine());
             check_residual(f.as_ref(), &x);
         }
     }
@@ -116,13 +116,15 @@ fn collision_hinge_at_states_and_between() {
                 check(f, &x, &|xs, r, j| f.clearance(xs, r, j));
                 check(f, &x, &|xs, r, j| {
                     let mut scratch = vec![DMatrix::zeros(f.dim(), xs.nrows()); f.keys().len()];
-                    assert!(f.hinge_arguments(xs, r, j.unwrap_or(&mut scratch)));
+                    assert!(f
+                        .structure()
+                        .hinge_arguments(xs, r, j.unwrap_or(&mut scratch)));
                 });
                 // The hinge is the positive part of its argument.
                 let (mut h, mut a) = (vec![0.0; f.dim()], vec![0.0; f.dim()]);
                 let mut jac = vec![DMatrix::zeros(f.dim(), 2 * d); f.keys().len()];
                 f.evaluate(&x, &mut h, None);
-                f.hinge_arguments(&x, &mut a, &mut jac);
+                f.structure().hinge_arguments(&x, &mut a, &mut jac);
                 for (hi, ai) in h.iter().zip(&a) {
                     assert!((hi - ai.max(0.0)).abs() < 1e-12, "{h:?} {a:?}");
                 }
@@ -146,4 +148,42 @@ fn hinge_is_zero_far_away_and_positive_inside_the_margin() {
     x[(0, 0)] = -0.6;
     f.evaluate(&x, &mut r, None);
     assert_eq!(r[0], 0.0);
+}
+
+/// The joint-limit factor declares itself a hinge: its arguments' Jacobians match them,
+/// its residual is their positive part, and rows without limits are never on.
+#[test]
+fn joint_limit_arguments_are_the_hinges_arguments() {
+    let mut rng = StdRng::seed_from_u64(12);
+    let inf = f64::INFINITY;
+    let f = JointLimitFactor::new(1, vec![-0.5, -inf, -inf], vec![0.5, 0.3, inf], 0.05, 0.01)
+        .with_velocity(vec![1.0, 2.0, 0.5], 0.1);
+    assert!(f.structure().is_hinge() && f.structure().clearance().is_none());
+    let mut checked = 0;
+    for _ in 0..200 {
+        let x = random_states(&mut rng, 6, 3, 1.0);
+        let (mut h, mut a) = (vec![0.0; f.dim()], vec![0.0; f.dim()]);
+        let mut jac = vec![DMatrix::zeros(f.dim(), 6); 1];
+        f.evaluate(&x, &mut h, None);
+        assert!(f.structure().hinge_arguments(&x, &mut a, &mut jac));
+        for (hi, ai) in h.iter().zip(&a) {
+            assert!((hi - ai.max(0.0)).abs() < 1e-12, "{h:?} {a:?}");
+        }
+        assert_eq!((a[2], jac[0][(2, 2)]), (-1.0, 0.0), "no limits: never on");
+        // Away from the kinks: the arguments switch side midway between two finite
+        // limits (here at 0: positions of joint 0, every velocity).
+        let x1 = x.column(1);
+        let near = [0, 3, 4, 5].iter().any(|&i| x1[i].abs() < 1e-3);
+        if near {
+            continue;
+        }
+        check(&f, &x, &|xs, r, j| {
+            let mut scratch = vec![DMatrix::zeros(f.dim(), xs.nrows()); 1];
+            assert!(f
+                .structure()
+                .hinge_arguments(xs, r, j.unwrap_or(&mut scratch)));
+        });
+        checked += 1;
+    }
+    assert!(checked > 100, "{checked}");
 }

@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use clamp_api::{Body, ConstraintKind, Factor, NoiseModel, SignedDistance};
+use clamp_api::{Body, ClearanceRows, Factor, FactorStructure, NoiseModel, SignedDistance};
 use nalgebra::{DMatrix, Vector3};
 
 use clamp_api::hermite::{hermite_position, hermite_weights};
@@ -272,6 +272,21 @@ thread_local! {
     static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
 }
 
+impl ClearanceRows for HingeFactor {
+    fn margin(&self) -> f64 {
+        self.epsilon
+    }
+
+    fn clearance(
+        &self,
+        states: &DMatrix<f64>,
+        values: &mut [f64],
+        jacobians: Option<&mut [DMatrix<f64>]>,
+    ) {
+        self.clearances(states, values, jacobians);
+    }
+}
+
 impl Factor for HingeFactor {
     fn kind(&self) -> &str {
         COLLISION_KIND
@@ -289,34 +304,8 @@ impl Factor for HingeFactor {
         &self.noise
     }
 
-    fn constraint_kind(&self) -> Option<ConstraintKind> {
-        Some(ConstraintKind::Clearance)
-    }
-
-    fn clearance(
-        &self,
-        states: &DMatrix<f64>,
-        values: &mut [f64],
-        jacobians: Option<&mut [DMatrix<f64>]>,
-    ) {
-        self.clearances(states, values, jacobians);
-    }
-
-    fn zero_rows_are_inactive(&self) -> bool {
-        true
-    }
-
-    fn hinge_arguments(
-        &self,
-        states: &DMatrix<f64>,
-        values: &mut [f64],
-        jacobians: &mut [DMatrix<f64>],
-    ) -> bool {
-        // a = ε − g, ∂a/∂x = −∂g/∂x.
-        self.clearances(states, values, Some(jacobians));
-        values.iter_mut().for_each(|v| *v = self.epsilon - *v);
-        jacobians.iter_mut().for_each(|j| j.neg_mut());
-        true
+    fn structure(&self) -> FactorStructure<'_> {
+        FactorStructure::Clearance(self)
     }
 
     fn evaluate(

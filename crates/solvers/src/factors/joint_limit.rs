@@ -3,7 +3,7 @@
 //! `h = max(0, lo_k + ε − q_k) + max(0, q_k − hi_k + ε)`, and with velocity limits
 //! `h = max(0, |q̇_k| − v_k + ε_v)`.
 
-use clamp_api::{Factor, NoiseModel};
+use clamp_api::{Factor, FactorStructure, HingeRows, NoiseModel};
 use nalgebra::DMatrix;
 
 /// Kind name of the joint-limit factors.
@@ -65,6 +65,40 @@ fn hinge(v: f64, lo: f64, hi: f64, eps: f64) -> (f64, f64) {
     }
 }
 
+/// The argument `a` of the two-sided hinge of `v` in `lo + ε ..= hi − ε` (`max(0, a)`
+/// is [`hinge`]'s value) and `∂a/∂v`: the larger of `lo + ε − v` and `v − hi + ε`.
+/// A row without limits (both infinite) is never on: `(−1, 0)`.
+fn argument(v: f64, lo: f64, hi: f64, eps: f64) -> (f64, f64) {
+    let (below, above) = (lo + eps - v, v - hi + eps);
+    if !below.is_finite() && !above.is_finite() {
+        (-1.0, 0.0)
+    } else if below >= above {
+        (below, -1.0)
+    } else {
+        (above, 1.0)
+    }
+}
+
+impl HingeRows for JointLimitFactor {
+    fn arguments(&self, states: &DMatrix<f64>, values: &mut [f64], jacobians: &mut [DMatrix<f64>]) {
+        let n = self.lower.len();
+        let x = states.column(self.keys[0]);
+        jacobians[0].as_mut_slice().fill(0.0);
+        for k in 0..n {
+            let (a, d) = argument(x[k], self.lower[k], self.upper[k], self.epsilon);
+            values[k] = a;
+            jacobians[0][(k, k)] = d;
+        }
+        if let Some(v) = &self.velocity {
+            for k in 0..n {
+                let (a, d) = argument(x[n + k], -v[k], v[k], self.velocity_epsilon);
+                values[n + k] = a;
+                jacobians[0][(n + k, n + k)] = d;
+            }
+        }
+    }
+}
+
 impl Factor for JointLimitFactor {
     fn kind(&self) -> &str {
         JOINT_LIMIT_KIND
@@ -80,6 +114,10 @@ impl Factor for JointLimitFactor {
 
     fn noise(&self) -> &NoiseModel {
         &self.noise
+    }
+
+    fn structure(&self) -> FactorStructure<'_> {
+        FactorStructure::Hinge(self)
     }
 
     fn evaluate(

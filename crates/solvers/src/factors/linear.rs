@@ -1,7 +1,7 @@
 //! [`LinearFactor`]: an affine residual `h(x) = Σ_k A_k x_{key_k} − b`, the form of the
 //! prior factors and of the start, goal and via-point events.
 
-use clamp_api::{ConstraintKind, Factor, NoiseModel};
+use clamp_api::{Factor, FactorRole, FactorStructure, NoiseModel};
 use nalgebra::{DMatrix, DVector};
 
 /// An affine factor `h(x) = Σ_k A_k x_{key_k} − b` with a noise model. Its Jacobians are
@@ -12,7 +12,7 @@ pub struct LinearFactor {
     a: Vec<DMatrix<f64>>,
     b: DVector<f64>,
     noise: NoiseModel,
-    constraint: Option<ConstraintKind>,
+    role: FactorRole,
 }
 
 impl LinearFactor {
@@ -34,15 +34,20 @@ impl LinearFactor {
             a,
             b,
             noise,
-            constraint: None,
+            role: FactorRole::Cost,
         }
     }
 
     /// The same factor, marked as one that a constrained solver may hold at zero
-    /// ([`ConstraintKind::Equality`]).
+    /// ([`FactorRole::Equality`]).
     pub fn equality(mut self) -> Self {
-        self.constraint = Some(ConstraintKind::Equality);
+        self.role = FactorRole::Equality;
         self
+    }
+
+    /// Whether it is only a cost or an equality a constrained solver may hold.
+    pub fn role(&self) -> FactorRole {
+        self.role
     }
 
     /// The coefficient matrices `A_k`, one per key.
@@ -73,12 +78,8 @@ impl Factor for LinearFactor {
         &self.noise
     }
 
-    fn is_linear(&self) -> bool {
-        true
-    }
-
-    fn constraint_kind(&self) -> Option<ConstraintKind> {
-        self.constraint
+    fn structure(&self) -> FactorStructure<'_> {
+        FactorStructure::Affine(self.role)
     }
 
     fn evaluate(

@@ -5,7 +5,7 @@
 
 use std::sync::Arc;
 
-use clamp_api::{ConstraintKind, Factor, GaussMarkovPrior, NoiseModel, Result, TaskMap};
+use clamp_api::{Factor, FactorStructure, GaussMarkovPrior, NoiseModel, Result, TaskMap};
 use nalgebra::DMatrix;
 
 use super::linear::LinearFactor;
@@ -53,8 +53,8 @@ impl Factor for MappedFactor {
         self.inner.noise()
     }
 
-    fn constraint_kind(&self) -> Option<ConstraintKind> {
-        self.inner.constraint_kind()
+    fn structure(&self) -> FactorStructure<'_> {
+        FactorStructure::Smooth(self.inner.role())
     }
 
     fn evaluate(

@@ -23,7 +23,7 @@ const MAX_RATIO: f64 = 0.75;
 pub(crate) struct GeodesicAcceleration {
     /// Which factors are nonlinear (the affine ones have `r_vv = 0`).
     nonlinear: Vec<bool>,
-    /// Which factors are hinges (`Factor::zero_rows_are_inactive`): a row's second
+    /// Which factors are hinges ([`clamp_api::FactorStructure::is_hinge`]): a row's second
     /// derivative is not defined where it switches on or off, so only rows active at
     /// both ends of the probe count.
     hinge: Vec<bool>,
@@ -38,11 +38,15 @@ impl GeodesicAcceleration {
     /// Buffers for `graph`.
     pub(crate) fn new(graph: &FactorGraph) -> Self {
         GeodesicAcceleration {
-            nonlinear: graph.factors.iter().map(|f| !f.is_linear()).collect(),
+            nonlinear: graph
+                .factors
+                .iter()
+                .map(|f| !f.structure().is_affine())
+                .collect(),
             hinge: graph
                 .factors
                 .iter()
-                .map(|f| f.zero_rows_are_inactive())
+                .map(|f| f.structure().is_hinge())
                 .collect(),
             probe: DMatrix::zeros(graph.state_dim, graph.num_states),
             lin_probe: Linearization::new(graph),
@@ -109,7 +113,7 @@ impl GeodesicAcceleration {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clamp_api::{Factor, NoiseModel};
+    use clamp_api::{Factor, FactorRole, FactorStructure, NoiseModel};
 
     /// `r_i = x_i² − c_i` on one state of dimension 2: `r_vv = 2 v∘v` exactly.
     struct Squares {
@@ -129,6 +133,9 @@ mod tests {
         }
         fn noise(&self) -> &NoiseModel {
             &self.noise
+        }
+        fn structure(&self) -> FactorStructure<'_> {
+            FactorStructure::Smooth(FactorRole::Cost)
         }
         fn evaluate(
             &self,

@@ -11,7 +11,7 @@
 use std::time::Instant;
 
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
-use clamp_api::{FactorGraph, MapSolver, Result, Solution, SolveReport};
+use clamp_api::{FactorGraph, FactorStructure, MapSolver, Result, Solution, SolveReport};
 use nalgebra::DMatrix;
 
 use crate::check::check_initial;
@@ -47,7 +47,7 @@ pub struct GaussNewtonParams {
     /// The metric `D` of the damping `λ D` (default [`Damping::Marquardt`]).
     pub damping: Damping,
     /// After a rejected step, model the hinge rows it ran into one-sided
-    /// ([`clamp_api::Factor::hinge_arguments`]) and solve again at the same damping
+    /// ([`clamp_api::FactorStructure::hinge_arguments`]) and solve again at the same damping
     /// before backtracking or damping more (default `false`).
     pub hinge_retry: bool,
 }
@@ -96,7 +96,7 @@ impl Acceleration {
             Acceleration::Auto => graph
                 .factors
                 .iter()
-                .any(|f| !f.is_linear() && !f.zero_rows_are_inactive()),
+                .any(|f| matches!(f.structure(), FactorStructure::Smooth(_))),
         }
     }
 }

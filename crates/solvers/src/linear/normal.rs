@@ -181,7 +181,11 @@ impl NormalEquations {
         Ok(NormalEquations {
             n,
             d,
-            linear: graph.factors.iter().map(|f| f.is_linear()).collect(),
+            linear: graph
+                .factors
+                .iter()
+                .map(|f| f.structure().is_affine())
+                .collect(),
             mask,
             cholesky,
             pattern,

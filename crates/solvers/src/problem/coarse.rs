@@ -293,7 +293,7 @@ pub fn solve(
     let start = Instant::now();
     let stride = coarsening
         .stride(prior.steps())
-        .filter(|_| graph.factors.iter().any(|f| !f.is_linear()));
+        .filter(|_| graph.factors.iter().any(|f| !f.structure().is_affine()));
     let (initial, stage) = match stride {
         None => (conditional_mean(graph)?, None),
         Some(s) => match coarse_stage(prior, sdf, body, events, solver, s) {

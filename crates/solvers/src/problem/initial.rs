@@ -1,6 +1,6 @@
 //! The default initial guess: the exact Gaussian conditioning of the prior on the
-//! quadratic (affine) events, i.e. the minimiser of the factors with `is_linear()`. When
-//! nothing collides it is itself the answer.
+//! quadratic (affine) events, i.e. the minimiser of the factors declared
+//! [`clamp_api::FactorStructure::Affine`]. When nothing collides it is itself the answer.
 
 use clamp_api::{Error, FactorGraph, Result};
 use nalgebra::DMatrix;
@@ -11,7 +11,11 @@ use crate::linearize::Linearization;
 /// The minimiser of the affine factors of `graph` (one sparse solve, plus one step of
 /// iterative refinement), as `D × (N+1)` states.
 pub fn conditional_mean(graph: &FactorGraph) -> Result<DMatrix<f64>> {
-    let mask: Vec<bool> = graph.factors.iter().map(|f| f.is_linear()).collect();
+    let mask: Vec<bool> = graph
+        .factors
+        .iter()
+        .map(|f| f.structure().is_affine())
+        .collect();
     let mut ne = NormalEquations::new(graph, mask.clone())?;
     let mut lin = Linearization::new(graph);
     let mut x = DMatrix::zeros(graph.state_dim, graph.num_states);

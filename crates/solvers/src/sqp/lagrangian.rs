@@ -122,7 +122,10 @@ impl LagrangianModel {
         if entry.equality {
             f.evaluate(x, &mut entry.values, Some(&mut entry.jacobians));
         } else {
-            f.clearance(x, &mut entry.values, Some(&mut entry.jacobians));
+            // Entries are made for clearance factors only.
+            if let Some(c) = f.structure().clearance() {
+                c.clearance(x, &mut entry.values, Some(&mut entry.jacobians));
+            }
         }
     }
 

@@ -106,7 +106,9 @@ impl<'g> Constraints<'g> {
             if role == Role::Equality {
                 f.evaluate(x, r, j);
             } else {
-                f.clearance(x, r, j);
+                if let Some(c) = f.structure().clearance() {
+                    c.clearance(x, r, j);
+                }
             }
             for (row, &v) in r.iter().enumerate() {
                 let (viol, value) = match role {

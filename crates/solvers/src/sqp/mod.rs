@@ -228,7 +228,7 @@ impl MapSolver for ClarabelSqp {
         let roles: Vec<Role> = graph
             .factors
             .iter()
-            .map(|f| match f.constraint_kind() {
+            .map(|f| match f.structure().constraint_kind() {
                 Some(ConstraintKind::Clearance) => Role::Clearance,
                 Some(ConstraintKind::Equality) if p.hard_endpoints => Role::Equality,
                 _ => Role::Cost,
@@ -280,7 +280,7 @@ impl MapSolver for ClarabelSqp {
         cons.evaluate(&x, None);
         let dense = (0..graph.factors.len())
             .filter(|&k| match cons.roles[k] {
-                Role::Cost => !graph.factors[k].is_linear(),
+                Role::Cost => !graph.factors[k].structure().is_affine(),
                 Role::Equality => true,
                 Role::Clearance => cons.buf.residuals[k].iter().any(|&c| c <= p.epsilon),
             })
