@@ -175,3 +175,48 @@ fn a_wrong_jacobian_ends_at_the_damping_limit_not_converged() {
     let sol = solver("gauss-newton").solve(&g, &x0).unwrap();
     assert!(sol.report.converged, "{:?}", sol.report);
 }
+
+/// A plugin whose factor reads a state the prior does not have, or whose noise model has
+/// another dimension than its residual, is bad input naming the factor's kind (exit 2 in
+/// the CLI), not a numerical failure.
+#[test]
+fn a_malformed_plugin_factor_is_bad_input_naming_its_kind() {
+    struct Bad(usize, NoiseModel);
+    impl Likelihood for Bad {
+        fn factors(&self, _ctx: &EventContext<'_>) -> Result<Vec<Box<dyn Factor>>> {
+            Ok(vec![Box::new(OnSphere {
+                keys: [self.0],
+                radius: 0.5,
+                noise: self.1.clone(),
+            })])
+        }
+    }
+    let prior = constant_velocity(3, 20, &[0.0; 3], &[1.0, 0.0, 0.0], 1.0);
+    for (key, noise, what) in [
+        (
+            21,
+            NoiseModel::isotropic(1e-3),
+            "reads state [21], the prior has 21 states",
+        ),
+        (
+            3,
+            NoiseModel::Diagonal {
+                sigmas: vec![1e-3, 1e-3],
+            },
+            "does not match its dimension 1",
+        ),
+    ] {
+        let events: Vec<Box<dyn Likelihood>> = vec![Box::new(Bad(key, noise))];
+        let e = clamp_solvers::problem::assemble(
+            &prior,
+            std::sync::Arc::new(Scene::empty()),
+            std::sync::Arc::new(clamp_api::PointBody::new(3, 0.0)),
+            &events,
+        )
+        .err()
+        .expect("refused");
+        assert!(e.is_bad_input(), "{e}");
+        let msg = e.to_string();
+        assert!(msg.contains("on-sphere") && msg.contains(what), "{msg}");
+    }
+}

@@ -81,11 +81,16 @@ pub(crate) fn finish(
 ) -> Result<FactorGraph> {
     for f in &factors {
         if f.keys().iter().any(|&k| k >= num_states) {
-            return Err(Error::Numerical(format!(
-                "a `{}` factor reads state {:?}, the prior has {num_states} states",
-                f.kind(),
-                f.keys()
-            )));
+            return Err(Error::input(
+                "events",
+                Location::Field(f.kind().to_string()),
+                InputKind::InvalidValue,
+                format!(
+                    "a `{}` factor reads state {:?}, the prior has {num_states} states",
+                    f.kind(),
+                    f.keys()
+                ),
+            ));
         }
         if let Some(msg) = noise_problem(f.noise()) {
             return Err(Error::input(
@@ -96,10 +101,16 @@ pub(crate) fn finish(
             ));
         }
         if !noise_fits(f.noise(), f.dim()) {
-            return Err(Error::Numerical(format!(
-                "a `{}` factor's noise does not match its dimension",
-                f.kind()
-            )));
+            return Err(Error::input(
+                "events",
+                Location::Field(f.kind().to_string()),
+                InputKind::WrongShape,
+                format!(
+                    "a `{}` factor's noise does not match its dimension {}",
+                    f.kind(),
+                    f.dim()
+                ),
+            ));
         }
     }
     Ok(FactorGraph {
