@@ -58,12 +58,13 @@ impl DynamicsPrior {
     /// The choice names of the `prior` parameter.
     pub const NAMES: &'static [&'static str] = &["constant-velocity", "paper"];
 
-    /// The prior of the choice `name` with strength `kappa`.
-    pub fn from_name(name: &str, kappa: f64) -> Self {
-        if name == "paper" {
-            DynamicsPrior::Paper
-        } else {
-            DynamicsPrior::ConstantVelocity { kappa }
+    /// The prior of the choice `name` with strength `kappa`; `None` for a name not in
+    /// [`Self::NAMES`].
+    pub fn from_name(name: &str, kappa: f64) -> Option<Self> {
+        match name {
+            "paper" => Some(DynamicsPrior::Paper),
+            "constant-velocity" => Some(DynamicsPrior::ConstantVelocity { kappa }),
+            _ => None,
         }
     }
 

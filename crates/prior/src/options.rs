@@ -73,7 +73,16 @@ pub fn prior_from(params: &Params) -> Result<DynamicsPrior> {
     if !kappa.is_finite() || kappa > 1e12 {
         return Err(params.invalid("kappa", "expected a finite number in (0, 1e12]"));
     }
-    Ok(DynamicsPrior::from_name(params.str("prior")?, kappa))
+    let name = params.str("prior")?;
+    DynamicsPrior::from_name(name, kappa).ok_or_else(|| {
+        params.invalid(
+            "prior",
+            format!(
+                "found `{name}`, expected one of {}",
+                DynamicsPrior::NAMES.join(", ")
+            ),
+        )
+    })
 }
 
 /// Whether a step (or the first state) whose weights sum to `sum_w` is learned with
@@ -120,5 +129,11 @@ pub fn floor_from(params: &Params) -> Result<Floor> {
 
 /// Read the structure parameter.
 pub fn structure_from(params: &Params) -> Result<Structure> {
-    Ok(Structure::from_name(params.str("structure")?))
+    let name = params.str("structure")?;
+    Structure::from_name(name).ok_or_else(|| {
+        params.invalid(
+            "structure",
+            format!("found `{name}`, expected full or per-axis"),
+        )
+    })
 }

@@ -320,7 +320,18 @@ pub fn from_json(value: &serde_json::Value, origin: &str) -> Result<Incremental>
         ));
     }
     let params = IncrementalParams {
-        prior: DynamicsPrior::from_name(&pf.prior, pf.kappa),
+        prior: DynamicsPrior::from_name(&pf.prior, pf.kappa).ok_or_else(|| {
+            invalid(
+                origin,
+                "params.prior".into(),
+                InputKind::InvalidValue,
+                format!(
+                    "found `{}`, expected one of {}",
+                    pf.prior,
+                    DynamicsPrior::NAMES.join(", ")
+                ),
+            )
+        })?,
         alpha: pf.alpha,
         beta: pf.beta,
         structure: pf.structure,

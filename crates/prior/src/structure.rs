@@ -18,12 +18,12 @@ impl Structure {
     /// The choice names, as written in parameters.
     pub const NAMES: &'static [&'static str] = &["full", "per-axis"];
 
-    /// Parse a choice name (already checked by the registry).
-    pub fn from_name(s: &str) -> Structure {
-        if s == "full" {
-            Structure::Full
-        } else {
-            Structure::PerAxis
+    /// Parse a choice name; `None` for a name not in [`Self::NAMES`].
+    pub fn from_name(s: &str) -> Option<Structure> {
+        match s {
+            "full" => Some(Structure::Full),
+            "per-axis" => Some(Structure::PerAxis),
+            _ => None,
         }
     }
 
@@ -56,6 +56,8 @@ mod tests {
             vec![vec![0, 3], vec![1, 4], vec![2, 5]]
         );
         assert_eq!(Structure::Full.blocks(1), vec![vec![0, 1]]);
-        assert_eq!(Structure::from_name("full"), Structure::Full);
+        assert_eq!(Structure::from_name("full"), Some(Structure::Full));
+        assert_eq!(Structure::from_name("per-axis"), Some(Structure::PerAxis));
+        assert_eq!(Structure::from_name("diagonal"), None);
     }
 }

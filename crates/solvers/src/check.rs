@@ -1,7 +1,6 @@
-//! Checks every solver makes on its input: the initial guess fits the graph and is finite,
-//! and the parameters the solvers share are in range.
+//! The check every solver makes on its input: the initial guess fits the graph and is
+//! finite.
 
-use clamp_api::registry::Params;
 use clamp_api::{Error, FactorGraph, InputKind, Location, Result};
 use nalgebra::DMatrix;
 
@@ -34,13 +33,4 @@ pub fn check_initial(graph: &FactorGraph, initial: &DMatrix<f64>) -> Result<()> 
         ));
     }
     Ok(())
-}
-
-/// The Levenberg-Marquardt `damping_factor` of a solver's parameters: `> 1`.
-pub fn damping_factor(p: &Params) -> Result<f64> {
-    let f = p.positive("damping_factor")?;
-    if f <= 1.0 {
-        return Err(p.invalid("damping_factor", format!("found {f}, expected > 1")));
-    }
-    Ok(f)
 }

@@ -13,6 +13,19 @@ pub(crate) const MIN_RETRY_DAMPING: f64 = 1e-9;
 /// nowhere, but stays positive definite).
 pub(crate) const DIAGONAL_FLOOR: f64 = 1e-12;
 
+/// `Ok` for a damping factor `ν` a solve can use (finite, `> 1`), else the field and
+/// what was expected.
+pub(crate) fn check_factor(nu: f64) -> Result<(), (&'static str, String)> {
+    if nu.is_finite() && nu > 1.0 {
+        Ok(())
+    } else {
+        Err((
+            "damping_factor",
+            format!("found {nu}, expected a finite value > 1"),
+        ))
+    }
+}
+
 /// The damping `λ` of a Levenberg-Marquardt solve and Nielsen's growth factor `ν`.
 #[derive(Debug, Clone)]
 pub(crate) struct Nielsen {

@@ -53,4 +53,4 @@ pub mod sqp;
 pub use clamp_api::GaussMarkovPrior;
 pub use gauss_newton::{Acceleration, Damping, GaussNewton, GaussNewtonParams};
 pub use problem::coarse::{CoarseGrid, Coarsening};
-pub use sqp::{ClarabelSqp, SqpParams};
+pub use sqp::{ClarabelSqp, Curvature, Endpoints, SqpParams, WarmStart};

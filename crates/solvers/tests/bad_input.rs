@@ -191,3 +191,57 @@ fn solver_parameters_are_checked() {
         "{e}"
     );
 }
+
+/// The solvers' parameters are written once: the registry's tables (what words are
+/// checked against and `clamp plugins` lists) say what the structs' `Default` says.
+#[test]
+fn the_parameter_tables_are_the_structs_defaults() {
+    use clamp_api::registry::default_mismatches;
+    use clamp_solvers::{gauss_newton, sqp, GaussNewtonParams, SqpParams};
+    let gn = default_mismatches(gauss_newton::PARAMS, &GaussNewtonParams::default());
+    assert!(gn.is_empty(), "{gn:?}");
+    let sqp = default_mismatches(sqp::PARAMS, &SqpParams::default());
+    assert!(sqp.is_empty(), "{sqp:?}");
+}
+
+/// Parameters made in code are checked as words are: a solve with a damping factor
+/// of 1 or a negative tolerance is bad input naming the field, before any work.
+#[test]
+fn parameters_made_in_code_are_validated_by_the_solve() {
+    use clamp_api::MapSolver;
+    use clamp_solvers::{ClarabelSqp, GaussNewton, GaussNewtonParams, SqpParams};
+    let prior = constant_velocity(2, 10, &[0.0; 2], &[1.0, 0.0], 1.0);
+    let g = graph(&prior, Scene::empty(), 0.0, &[event("goal:position=1;0")]);
+    let x0 = conditional_mean(&g).unwrap();
+    let gn = GaussNewton {
+        params: GaussNewtonParams {
+            damping_factor: 1.0,
+            ..Default::default()
+        },
+    };
+    let sqp = ClarabelSqp {
+        params: SqpParams {
+            relative_tolerance: -1e-9,
+            ..Default::default()
+        },
+    };
+    for (s, field) in [
+        (&gn as &dyn MapSolver, "damping_factor"),
+        (&sqp, "relative_tolerance"),
+    ] {
+        let e = s.solve(&g, &x0).expect_err("refused");
+        assert!(e.is_bad_input(), "{e}");
+        assert!(e.to_string().contains(field), "{e}");
+    }
+    // In TOML: unknown fields are refused, missing ones take their default.
+    let p: GaussNewtonParams =
+        toml::from_str("max_iterations = 7\nacceleration = \"off\"").unwrap();
+    assert_eq!(p.max_iterations, 7);
+    assert_eq!(p.acceleration, clamp_solvers::Acceleration::Off);
+    assert_eq!(
+        p.damping_factor,
+        GaussNewtonParams::default().damping_factor
+    );
+    assert!(toml::from_str::<GaussNewtonParams>("max_iteration = 7").is_err());
+    assert!(toml::from_str::<SqpParams>("warm_start = \"maybe\"").is_err());
+}

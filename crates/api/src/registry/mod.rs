@@ -2,6 +2,7 @@
 //! `inventory::submit!` a [`Plugin`]; [`Registry::global`] collects them once, refusing a
 //! name registered twice for the same kind.
 
+mod defaults;
 mod listing;
 mod params;
 mod plugin;
@@ -11,6 +12,7 @@ mod word;
 use std::collections::BTreeMap;
 use std::sync::OnceLock;
 
+pub use defaults::default_mismatches;
 pub use listing::{ParamListing, PluginListing};
 pub use params::{ParamValue, Params};
 pub use plugin::{Builder, ParamDefault, ParamSpec, ParamType, Plugin, PluginKind};

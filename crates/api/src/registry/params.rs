@@ -284,6 +284,19 @@ impl Params {
         }
     }
 
+    /// A choice as the typed enum `T` of a parameters struct (serde, its variants named
+    /// as the choices). A choice the table declares but `T` does not know is a registry
+    /// error (the table and the struct disagree), never a silent default.
+    pub fn choice<T: serde::de::DeserializeOwned>(&self, name: &str) -> Result<T> {
+        let s = self.str(name)?;
+        serde_json::from_value(serde_json::Value::String(s.to_string())).map_err(|e| {
+            Error::Registry(format!(
+                "plugin `{}` declares `{s}` for `{name}`, which its parameters do not know: {e}",
+                self.plugin
+            ))
+        })
+    }
+
     /// An optional list of floats.
     pub fn opt_list(&self, name: &str) -> Result<Option<&[f64]>> {
         match self.get(name) {

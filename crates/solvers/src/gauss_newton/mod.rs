@@ -11,8 +11,10 @@
 use std::time::Instant;
 
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
+use clamp_api::{Error, InputKind, Location};
 use clamp_api::{FactorGraph, FactorStructure, MapSolver, Result, Solution, SolveReport};
 use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
 
 use crate::check::check_initial;
 
@@ -24,36 +26,41 @@ mod state;
 
 use state::Solve;
 
-/// Parameters of [`GaussNewton`].
-#[derive(Debug, Clone, PartialEq)]
+/// Parameters of [`GaussNewton`]: the same names as the plugin's (`gauss-newton:key=value`,
+/// `clamp plugins`); the defaults are [`GaussNewtonParams::default`], which the
+/// registry's table is tested against. In TOML or JSON, unknown fields are refused and
+/// missing ones take their default; [`GaussNewtonParams::validate`] checks the ranges
+/// (every solve does).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct GaussNewtonParams {
-    /// Iteration limit, counting rejected trial steps (default 100).
+    /// Iteration limit, counting rejected trial steps.
     pub max_iterations: usize,
     /// Stop when an accepted step lowers the cost, or the Gauss-Newton model predicted it
-    /// to lower the cost, by less than this fraction (default 1e-5).
+    /// to lower the cost, by less than this fraction (finite, `≥ 0`).
     pub relative_tolerance: f64,
-    /// Stop when `‖Δ‖ ≤ tol · (‖x‖ + tol)` (default 1e-10).
+    /// Stop when `‖Δ‖ ≤ tol · (‖x‖ + tol)` (finite, `≥ 0`).
     pub step_tolerance: f64,
-    /// Initial damping `λ`, relative to the damping metric (default 1e-8).
+    /// Initial damping `λ`, relative to the damping metric (finite, `≥ 0`).
     pub initial_damping: f64,
-    /// Factor `ν` by which `λ` grows after a rejected step; it doubles with every further
-    /// rejection in a row. After an accepted step with gain ratio `ρ`, `λ` is scaled by
-    /// `max(1/3, 1 − (2ρ − 1)³)` (Nielsen's rule) and `ν` reset (default 10).
+    /// Factor `ν` by which `λ` grows after a rejected step (finite, `> 1`); it doubles
+    /// with every further rejection in a row. After an accepted step with gain ratio
+    /// `ρ`, `λ` is scaled by `max(1/3, 1 − (2ρ − 1)³)` (Nielsen's rule) and `ν` reset.
     pub damping_factor: f64,
     /// When to bend each step by its geodesic acceleration (one more residual
-    /// evaluation of the nonlinear factors per iteration; default
-    /// [`Acceleration::Auto`]).
+    /// evaluation of the nonlinear factors per iteration).
     pub acceleration: Acceleration,
-    /// The metric `D` of the damping `λ D` (default [`Damping::Marquardt`]).
+    /// The metric `D` of the damping `λ D`.
     pub damping: Damping,
     /// After a rejected step, model the hinge rows it ran into one-sided
-    /// ([`clamp_api::FactorStructure::hinge_arguments`]) and solve again at the same damping
-    /// before backtracking or damping more (default `false`).
+    /// ([`clamp_api::FactorStructure::hinge_arguments`]) and solve again at the same
+    /// damping before backtracking or damping more.
     pub hinge_retry: bool,
 }
 
 /// The metric `D` of the Levenberg-Marquardt damping `λ D` of [`GaussNewton`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Damping {
     /// `D_i = 1 / (K σ_i²)`, `σ_i²` the marginal variance of unknown `i` under the
     /// affine factors alone (the prior and the quadratic events), `K` the number of
@@ -62,24 +69,26 @@ pub enum Damping {
     /// back to [`Damping::Marquardt`] when those factors' normal equations are not
     /// block tridiagonal or not positive definite. Costs a factorisation and the
     /// inverse's diagonal blocks per solve. Alone it lets long steps swing the path
-    /// through obstacles none of whose rows were on (N = 800: 33 iterations); with
-    /// [`GaussNewtonParams::hinge_retry`] the iteration counts are nearly flat in `N`.
+    /// through obstacles none of whose rows were on; with
+    /// [`GaussNewtonParams::hinge_retry`] the iteration counts are nearly flat in `N`
+    /// (the crate README's growth table).
     Variance,
     /// Marquardt's `D = diag(JᵀJ)` (the default). The prior's diagonal grows like
     /// `N³` (its precision between neighbouring states), so a given `λ` damps the
-    /// smooth deformations of the path ever more as `N` grows: on the growth bench 15
-    /// iterations at N = 800 against 11 at N = 100.
+    /// smooth deformations of the path ever more as `N` grows (more iterations at
+    /// large `N`: the crate README's growth table).
     Marquardt,
 }
 
 /// When [`GaussNewton`] bends its steps by their geodesic acceleration
-/// (Transtrum & Sethna's second-order correction, `crate::acceleration`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// (Transtrum & Sethna's second-order correction, `acceleration`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Acceleration {
     /// When the graph has a nonlinear factor that is not a hinge: residuals that curve
     /// smoothly (an arm's forward kinematics). A hinge on the task-space point curves
     /// only at obstacle edges, where its rows switch on and off; there the bend costs
-    /// iterations (measured: 13 instead of 11 at N = 100) as well as the evaluation.
+    /// iterations as well as the evaluation (the crate README).
     Auto,
     /// Always.
     On,
@@ -101,6 +110,35 @@ impl Acceleration {
     }
 }
 
+impl GaussNewtonParams {
+    /// Refuse values outside the documented ranges, naming the field: tolerances and
+    /// the initial damping finite and `≥ 0`, the damping factor finite and `> 1`.
+    pub fn validate(&self) -> Result<()> {
+        validate_fields(self).map_err(|(field, msg)| {
+            Error::input(
+                "gauss-newton parameters",
+                Location::Field(field.into()),
+                InputKind::InvalidValue,
+                msg,
+            )
+        })
+    }
+}
+
+/// The first field of `p` out of its range, and what was expected.
+fn validate_fields(p: &GaussNewtonParams) -> std::result::Result<(), (&'static str, String)> {
+    for (name, v) in [
+        ("relative_tolerance", p.relative_tolerance),
+        ("step_tolerance", p.step_tolerance),
+        ("initial_damping", p.initial_damping),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err((name, format!("found {v}, expected a finite value ≥ 0")));
+        }
+    }
+    crate::damping::check_factor(p.damping_factor)
+}
+
 impl Default for GaussNewtonParams {
     fn default() -> Self {
         GaussNewtonParams {
@@ -116,7 +154,8 @@ impl Default for GaussNewtonParams {
     }
 }
 
-const PARAMS: &[ParamSpec] = &[
+/// The plugin's parameter table (tested against [`GaussNewtonParams::default`]).
+pub const PARAMS: &[ParamSpec] = &[
     ParamSpec::new(
         "max_iterations",
         ParamType::Int,
@@ -175,26 +214,18 @@ pub struct GaussNewton {
 }
 
 fn build(p: &Params) -> Result<Box<dyn MapSolver>> {
-    let damping_factor = crate::check::damping_factor(p)?;
-    Ok(Box::new(GaussNewton {
-        params: GaussNewtonParams {
-            max_iterations: p.usize("max_iterations")?,
-            relative_tolerance: p.non_negative("relative_tolerance")?,
-            step_tolerance: p.non_negative("step_tolerance")?,
-            initial_damping: p.non_negative("initial_damping")?,
-            damping_factor,
-            acceleration: match p.str("acceleration")? {
-                "on" => Acceleration::On,
-                "off" => Acceleration::Off,
-                _ => Acceleration::Auto,
-            },
-            damping: match p.str("damping")? {
-                "variance" => Damping::Variance,
-                _ => Damping::Marquardt,
-            },
-            hinge_retry: p.bool("hinge_retry")?,
-        },
-    }))
+    let params = GaussNewtonParams {
+        max_iterations: p.usize("max_iterations")?,
+        relative_tolerance: p.f64("relative_tolerance")?,
+        step_tolerance: p.f64("step_tolerance")?,
+        initial_damping: p.f64("initial_damping")?,
+        damping_factor: p.f64("damping_factor")?,
+        acceleration: p.choice("acceleration")?,
+        damping: p.choice("damping")?,
+        hinge_retry: p.bool("hinge_retry")?,
+    };
+    validate_fields(&params).map_err(|(field, msg)| p.invalid(field, msg))?;
+    Ok(Box::new(GaussNewton { params }))
 }
 
 inventory::submit! {
@@ -208,6 +239,7 @@ inventory::submit! {
 
 impl MapSolver for GaussNewton {
     fn solve(&self, graph: &FactorGraph, initial: &DMatrix<f64>) -> Result<Solution> {
+        self.params.validate()?;
         check_initial(graph, initial)?;
         let start = Instant::now();
         let mut solve = Solve::new(graph, &self.params, initial)?;

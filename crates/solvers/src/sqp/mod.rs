@@ -16,9 +16,11 @@ use std::time::Instant;
 
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
 use clamp_api::{
-    ConstraintKind, FactorGraph, MapSolver, Result, Solution, SolveReport, Termination,
+    ConstraintKind, Error, FactorGraph, InputKind, Location, MapSolver, Result, Solution,
+    SolveReport, Termination,
 };
 use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
 
 use crate::check::check_initial;
 use crate::damping::{Nielsen, DIAGONAL_FLOOR};
@@ -39,43 +41,77 @@ mod subproblem;
 use merit::{Constraints, Role};
 use subproblem::{blocks_of, clearance_blocks, Subproblem};
 
-/// Parameters of [`ClarabelSqp`].
-#[derive(Debug, Clone, PartialEq)]
+/// Parameters of [`ClarabelSqp`]: the same names as the plugin's
+/// (`clarabel-sqp:key=value`, `clamp plugins`); the defaults are [`SqpParams::default`],
+/// which the registry's table is tested against. In TOML or JSON, unknown fields are
+/// refused and missing ones take their default; [`SqpParams::validate`] checks the
+/// ranges (every solve does).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct SqpParams {
-    /// Iteration limit, counting rejected trial steps (default 100).
+    /// Iteration limit, counting rejected trial steps.
     pub max_iterations: usize,
-    /// Hard clearance `ε_hard` (m): `sdf − r ≥ ε_hard` wanted (default 0.05).
+    /// Hard clearance `ε_hard` (m, finite, `≥ 0`): `sdf − r ≥ ε_hard` wanted.
     pub epsilon: f64,
-    /// Spheres whose clearance exceeds `ε_hard` by more than this (m) are left out of a
-    /// subproblem (default 0.2).
+    /// Spheres whose clearance exceeds `ε_hard` by more than this (m, finite, `≥ 0`) are
+    /// left out of a subproblem.
     pub activation: f64,
-    /// Hold equality factors (start, goal) exactly (`true`, default) or keep them as costs.
-    pub hard_endpoints: bool,
-    /// Initial damping `λ` of the Levenberg-Marquardt trust region `½ λ ΔᵀDΔ` added to
-    /// each subproblem, `D` the diagonal of the cost's Hessian (default 1e-8).
+    /// Hold equality factors (start, goal) exactly, or keep them as costs.
+    pub endpoints: Endpoints,
+    /// Initial damping `λ` (finite, `≥ 0`) of the Levenberg-Marquardt trust region
+    /// `½ λ ΔᵀDΔ` added to each subproblem, `D` the diagonal of the cost's Hessian.
     pub initial_damping: f64,
-    /// Factor `ν` by which `λ` grows after a rejected step, doubling while rejections
-    /// continue; after an accepted step with merit gain ratio `ρ`, `λ` is scaled by
-    /// `max(1/3, 1 − (2ρ − 1)³)` (default 10).
+    /// Factor `ν` (finite, `> 1`) by which `λ` grows after a rejected step, doubling
+    /// while rejections continue; after an accepted step with merit gain ratio `ρ`, `λ`
+    /// is scaled by `max(1/3, 1 − (2ρ − 1)³)`.
     pub damping_factor: f64,
-    /// Initial ℓ1 penalty `μ` (default 1e3); raised while the subproblems cannot meet
+    /// Initial ℓ1 penalty `μ` (finite, `> 0`); raised while the subproblems cannot meet
     /// their linearised constraints.
     pub penalty: f64,
-    /// Stop when `‖Δ‖∞ ≤ tol · (1 + ‖x‖∞)` and the iterate is feasible (default 1e-8).
+    /// Stop when `‖Δ‖∞ ≤ tol · (1 + ‖x‖∞)` and the iterate is feasible (finite, `≥ 0`).
     pub step_tolerance: f64,
     /// Stop when a step lowers the merit by less than this fraction and the iterate is
-    /// feasible (default 1e-9).
+    /// feasible (finite, `≥ 0`).
     pub relative_tolerance: f64,
-    /// Largest constraint violation counted as feasible (m, default 1e-7).
+    /// Largest constraint violation counted as feasible (m, finite, `≥ 0`).
     pub feasibility_tolerance: f64,
-    /// Start from the `gauss-newton` solution of the soft problem (the clearance
-    /// factors as hinge costs, default `true`) instead of the given initial guess, when
-    /// the graph has clearance factors: the active set is then nearly right and the SQP
-    /// only polishes the hard constraints.
-    pub warm_start: bool,
-    /// Add the clearances' curvature to each subproblem (the Lagrangian's Hessian,
-    /// convexified; default `true`); `false`: the Gauss-Newton model of the cost alone.
-    pub curvature: bool,
+    /// Where to start when the graph has clearance factors.
+    pub warm_start: WarmStart,
+    /// The subproblems' Hessian.
+    pub curvature: Curvature,
+}
+
+/// How [`ClarabelSqp`] treats the equality factors (start, goal).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Endpoints {
+    /// Held exactly, as equality constraints.
+    Equality,
+    /// Costs with their `sigma`, like any other factor.
+    Soft,
+}
+
+/// Where [`ClarabelSqp`] starts on a graph with clearance factors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WarmStart {
+    /// From the `gauss-newton` solution of the soft problem (the clearance factors as
+    /// hinge costs): the active set is then nearly right and the SQP only polishes the
+    /// hard constraints.
+    GaussNewton,
+    /// From the given initial guess.
+    None,
+}
+
+/// The Hessian of [`ClarabelSqp`]'s subproblems.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Curvature {
+    /// The Lagrangian's: the clearances' curvature with the last multipliers,
+    /// convexified.
+    Lagrangian,
+    /// The Gauss-Newton model of the cost alone.
+    None,
 }
 
 impl Default for SqpParams {
@@ -84,20 +120,58 @@ impl Default for SqpParams {
             max_iterations: 100,
             epsilon: 0.05,
             activation: 0.2,
-            hard_endpoints: true,
+            endpoints: Endpoints::Equality,
             initial_damping: 1e-8,
             damping_factor: 10.0,
             penalty: 1e3,
             step_tolerance: 1e-8,
             relative_tolerance: 1e-9,
             feasibility_tolerance: 1e-7,
-            warm_start: true,
-            curvature: true,
+            warm_start: WarmStart::GaussNewton,
+            curvature: Curvature::Lagrangian,
         }
     }
 }
 
-const PARAMS: &[ParamSpec] = &[
+impl SqpParams {
+    /// Refuse values outside the documented ranges, naming the field.
+    pub fn validate(&self) -> Result<()> {
+        validate_fields(self).map_err(|(field, msg)| {
+            Error::input(
+                "clarabel-sqp parameters",
+                Location::Field(field.into()),
+                InputKind::InvalidValue,
+                msg,
+            )
+        })
+    }
+}
+
+/// The first field of `p` out of its range, and what was expected.
+fn validate_fields(p: &SqpParams) -> std::result::Result<(), (&'static str, String)> {
+    for (name, v) in [
+        ("epsilon", p.epsilon),
+        ("activation", p.activation),
+        ("initial_damping", p.initial_damping),
+        ("step_tolerance", p.step_tolerance),
+        ("relative_tolerance", p.relative_tolerance),
+        ("feasibility_tolerance", p.feasibility_tolerance),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err((name, format!("found {v}, expected a finite value ≥ 0")));
+        }
+    }
+    if !(p.penalty.is_finite() && p.penalty > 0.0) {
+        return Err((
+            "penalty",
+            format!("found {}, expected a finite value > 0", p.penalty),
+        ));
+    }
+    crate::damping::check_factor(p.damping_factor)
+}
+
+/// The plugin's parameter table (tested against [`SqpParams::default`]).
+pub const PARAMS: &[ParamSpec] = &[
     ParamSpec::new(
         "max_iterations",
         ParamType::Int,
@@ -180,23 +254,22 @@ pub struct ClarabelSqp {
 }
 
 fn build(p: &Params) -> Result<Box<dyn MapSolver>> {
-    let damping_factor = crate::check::damping_factor(p)?;
-    Ok(Box::new(ClarabelSqp {
-        params: SqpParams {
-            max_iterations: p.usize("max_iterations")?,
-            epsilon: p.non_negative("epsilon")?,
-            activation: p.non_negative("activation")?,
-            hard_endpoints: p.str("endpoints")? == "equality",
-            initial_damping: p.non_negative("initial_damping")?,
-            damping_factor,
-            penalty: p.positive("penalty")?,
-            step_tolerance: p.non_negative("step_tolerance")?,
-            relative_tolerance: p.non_negative("relative_tolerance")?,
-            feasibility_tolerance: p.non_negative("feasibility_tolerance")?,
-            warm_start: p.str("warm_start")? == "gauss-newton",
-            curvature: p.str("curvature")? == "lagrangian",
-        },
-    }))
+    let params = SqpParams {
+        max_iterations: p.usize("max_iterations")?,
+        epsilon: p.f64("epsilon")?,
+        activation: p.f64("activation")?,
+        endpoints: p.choice("endpoints")?,
+        initial_damping: p.f64("initial_damping")?,
+        damping_factor: p.f64("damping_factor")?,
+        penalty: p.f64("penalty")?,
+        step_tolerance: p.f64("step_tolerance")?,
+        relative_tolerance: p.f64("relative_tolerance")?,
+        feasibility_tolerance: p.f64("feasibility_tolerance")?,
+        warm_start: p.choice("warm_start")?,
+        curvature: p.choice("curvature")?,
+    };
+    validate_fields(&params).map_err(|(field, msg)| p.invalid(field, msg))?;
+    Ok(Box::new(ClarabelSqp { params }))
 }
 
 inventory::submit! {
@@ -222,6 +295,7 @@ fn inf_norm(v: &[f64]) -> f64 {
 
 impl MapSolver for ClarabelSqp {
     fn solve(&self, graph: &FactorGraph, initial: &DMatrix<f64>) -> Result<Solution> {
+        self.params.validate()?;
         check_initial(graph, initial)?;
         let start = Instant::now();
         let p = &self.params;
@@ -230,7 +304,9 @@ impl MapSolver for ClarabelSqp {
             .iter()
             .map(|f| match f.structure().constraint_kind() {
                 Some(ConstraintKind::Clearance) => Role::Clearance,
-                Some(ConstraintKind::Equality) if p.hard_endpoints => Role::Equality,
+                Some(ConstraintKind::Equality) if p.endpoints == Endpoints::Equality => {
+                    Role::Equality
+                }
                 _ => Role::Cost,
             })
             .collect();
@@ -251,7 +327,7 @@ impl MapSolver for ClarabelSqp {
         let rows = (rows_of(Role::Equality), rows_of(Role::Clearance));
         let mut rho = 0.0f64;
         let warm;
-        let initial = if p.warm_start && has_clearance {
+        let initial = if p.warm_start == WarmStart::GaussNewton && has_clearance {
             // A failed or non-finite warm start falls back to the given guess.
             match GaussNewton::default().solve(graph, initial) {
                 Ok(s) if s.states.iter().all(|v| v.is_finite()) => {
@@ -309,7 +385,7 @@ impl MapSolver for ClarabelSqp {
             // A second pass sees every active factor stored (its blocks were just added).
             for _ in 0..2 {
                 uncovered.clear();
-                curved = p.curvature
+                curved = p.curvature == Curvature::Lagrangian
                     && sub
                         .lagrangian
                         .linearize(graph, &mut x, &z, p.epsilon, &mut uncovered);
