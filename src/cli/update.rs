@@ -115,7 +115,9 @@ pub fn run(args: Args) -> Result<ExitCode> {
         "update: learner {}; weight {}; {}",
         used_plugin(
             PluginKind::Learner,
-            &learner_spec(&value, name, &origin),
+            // The parameters as the learner read them (a state of an older version
+            // leaves out some, which read as that version's values).
+            &learner_spec(&inc.state(), name, &origin),
             Some("from the state"),
         )
         .unwrap_or_else(|_| format!("{name} (from the state)")),

@@ -39,7 +39,7 @@ use crate::report::{
     Report,
 };
 use crate::scale::CoordinateScale;
-use crate::state_check::{computed_problem, unassimilable, Scratch};
+use crate::state_check::{computed_problem, unassimilable, unassimilable_at, Scratch};
 use crate::structure::Structure;
 use clamp_api::budget::require;
 
@@ -423,8 +423,28 @@ fn block_pair(x: &[f64], x1: &[f64], idx: &[usize], xt: &mut [f64], y: &mut [f64
 
 /// Check that every block of `post` holds numbers a state file may hold: after an update
 /// what can go wrong is what [`computed_problem`] checks (the rest of
-/// [`numbers_problem`](crate::state_check::numbers_problem) holds by construction).
+/// [`numbers_problem`](crate::state_check::numbers_problem) holds by construction), and
+/// the running moments of the first states and of the scale staying finite (a state whose
+/// sums are already near the largest float, read from a file, overflows).
 fn check_blocks(post: &Posterior, params: &IncrementalParams) -> Result<()> {
+    let (im, sc) = (&post.initial, &post.scale);
+    let running: [(&str, &[f64]); 7] = [
+        ("initial.mean", &im.mean),
+        ("initial.scatter", &im.scatter),
+        ("initial.plain_mean", &im.plain_mean),
+        ("initial.plain_scatter", &im.plain_scatter),
+        ("scale.mean", &sc.mean),
+        ("scale.m2", &sc.m2),
+        ("scale.sq", &sc.sq),
+    ];
+    for (field, v) in running {
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(unassimilable_at(
+                &format!("posterior.{field}[{i}]"),
+                "would overflow",
+            ));
+        }
+    }
     let mut scratch = Scratch::default();
     for (i, step) in post.steps.iter().enumerate() {
         let uniform = step.uniform.iter().flatten().enumerate();

@@ -91,16 +91,23 @@ pub(crate) fn check_state(l: &Incremental, origin: &str) -> Result<()> {
 /// a state file may not hold ([`numbers_problem`]): named `demonstration` (the command
 /// names the file), the block by its state field.
 pub(crate) fn unassimilable(step: usize, part: &str, block: usize, p: Problem) -> Error {
+    unassimilable_at(
+        &format!("posterior.steps[{step}].{part}[{block}].{}", p.field),
+        &format!("{}: {}", p.kind, p.message),
+    )
+}
+
+/// The error of a demo whose assimilation would leave the state field `field`
+/// unusable (`what`: how).
+pub(crate) fn unassimilable_at(field: &str, what: &str) -> Error {
     Error::input(
         "demonstration",
         Location::Whole,
         InputKind::InvalidValue,
         format!(
             "assimilating it would leave the incremental learner's state unusable \
-             (posterior.steps[{step}].{part}[{block}].{}: {}: {}); its coordinates span more \
-             orders of magnitude than the running sums keep to rounding: rescale them, or \
-             learn with `batch`",
-            p.field, p.kind, p.message
+             ({field}: {what}); its coordinates span more orders of magnitude than the \
+             running sums keep to rounding: rescale them, or learn with `batch`"
         ),
     )
 }

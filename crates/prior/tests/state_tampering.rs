@@ -258,3 +258,37 @@ fn a_state_of_tiny_coordinates_reads_back() {
         assert_eq!(back.state(), s);
     }
 }
+
+/// A state whose first states' running moments are finite but near the largest double
+/// (the fuzzer's `learner_state` input of 2026-12-18: `plain_mean` 1.6e307, accepted on
+/// reading) does not overflow on the next demo: the demo is refused, naming the field,
+/// and the state stays as it was (before, `update` wrote `null` into `plain_scatter`).
+#[test]
+fn a_demo_that_would_overflow_the_first_states_moments_is_refused() {
+    use clamp_api::nalgebra::DMatrix;
+    use clamp_api::Trajectory;
+    let plugin = IncrementalLearnerPlugin::new(IncrementalParams::paper());
+    let times: Vec<f64> = (0..4).map(|i| i as f64).collect();
+    let demo = |k: f64| {
+        let at = |r: usize, c: usize| if r == 0 { 0.1 * k * c as f64 } else { 0.1 * k };
+        Trajectory::new(vec!["x".into()], times.clone(), DMatrix::from_fn(2, 4, at)).unwrap()
+    };
+    let mut l = plugin.incremental().unwrap();
+    for k in [1.0, 2.0] {
+        l.assimilate(&demo(k), &[1.0; 4]).unwrap();
+    }
+    let mut s = l.state();
+    s["posterior"]["initial"]["plain_mean"][1] = json!(1.6333334e307);
+    let mut resumed = plugin
+        .resume(&s, "s.json")
+        .unwrap()
+        .expect("finite moments read");
+    let before = resumed.state();
+    let e = resumed.assimilate(&demo(3.0), &[1.0; 4]).unwrap_err();
+    assert!(e.is_bad_input(), "{e}");
+    assert!(
+        e.to_string().contains("posterior.initial.plain_scatter"),
+        "{e}"
+    );
+    assert_eq!(resumed.state(), before, "a refused demo changed the state");
+}
