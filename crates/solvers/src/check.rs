@@ -1,7 +1,30 @@
-//! The check every solver makes on its input: the initial guess fits the graph and is
-//! finite.
+//! The checks every solver makes: the initial guess fits the graph and is finite, and
+//! its parameters are in their ranges.
 
 use clamp_api::{Error, FactorGraph, InputKind, Location, Result};
+
+/// A parameter out of its range: the field and what was expected.
+pub(crate) type FieldProblem = (&'static str, String);
+
+/// The first of `fields` that is not a finite value `≥ 0`.
+pub(crate) fn non_negative(
+    fields: &[(&'static str, f64)],
+) -> std::result::Result<(), FieldProblem> {
+    match fields.iter().find(|(_, v)| !(v.is_finite() && *v >= 0.0)) {
+        Some(&(name, v)) => Err((name, format!("found {v}, expected a finite value ≥ 0"))),
+        None => Ok(()),
+    }
+}
+
+/// A field problem of the parameters of `solver` made in code, as bad input.
+pub(crate) fn parameter_error(solver: &str, (field, msg): FieldProblem) -> Error {
+    Error::input(
+        format!("{solver} parameters"),
+        Location::Field(field.into()),
+        InputKind::InvalidValue,
+        msg,
+    )
+}
 use nalgebra::DMatrix;
 
 /// `initial` must be `D × (N+1)` and finite.

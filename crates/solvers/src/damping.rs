@@ -15,7 +15,7 @@ pub(crate) const DIAGONAL_FLOOR: f64 = 1e-12;
 
 /// `Ok` for a damping factor `ν` a solve can use (finite, `> 1`), else the field and
 /// what was expected.
-pub(crate) fn check_factor(nu: f64) -> Result<(), (&'static str, String)> {
+pub(crate) fn check_factor(nu: f64) -> Result<(), crate::check::FieldProblem> {
     if nu.is_finite() && nu > 1.0 {
         Ok(())
     } else {

@@ -11,12 +11,11 @@
 use std::time::Instant;
 
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
-use clamp_api::{Error, InputKind, Location};
 use clamp_api::{FactorGraph, FactorStructure, MapSolver, Result, Solution, SolveReport};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use crate::check::check_initial;
+use crate::check::{check_initial, non_negative, parameter_error, FieldProblem};
 
 mod acceleration;
 mod backtrack;
@@ -114,28 +113,17 @@ impl GaussNewtonParams {
     /// Refuse values outside the documented ranges, naming the field: tolerances and
     /// the initial damping finite and `≥ 0`, the damping factor finite and `> 1`.
     pub fn validate(&self) -> Result<()> {
-        validate_fields(self).map_err(|(field, msg)| {
-            Error::input(
-                "gauss-newton parameters",
-                Location::Field(field.into()),
-                InputKind::InvalidValue,
-                msg,
-            )
-        })
+        validate_fields(self).map_err(|p| parameter_error("gauss-newton", p))
     }
 }
 
 /// The first field of `p` out of its range, and what was expected.
-fn validate_fields(p: &GaussNewtonParams) -> std::result::Result<(), (&'static str, String)> {
-    for (name, v) in [
+fn validate_fields(p: &GaussNewtonParams) -> std::result::Result<(), FieldProblem> {
+    non_negative(&[
         ("relative_tolerance", p.relative_tolerance),
         ("step_tolerance", p.step_tolerance),
         ("initial_damping", p.initial_damping),
-    ] {
-        if !(v.is_finite() && v >= 0.0) {
-            return Err((name, format!("found {v}, expected a finite value ≥ 0")));
-        }
-    }
+    ])?;
     crate::damping::check_factor(p.damping_factor)
 }
 

@@ -16,13 +16,12 @@ use std::time::Instant;
 
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
 use clamp_api::{
-    ConstraintKind, Error, FactorGraph, InputKind, Location, MapSolver, Result, Solution,
-    SolveReport, Termination,
+    ConstraintKind, FactorGraph, MapSolver, Result, Solution, SolveReport, Termination,
 };
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use crate::check::check_initial;
+use crate::check::{check_initial, non_negative, parameter_error, FieldProblem};
 use crate::damping::{Nielsen, DIAGONAL_FLOOR};
 use crate::gauss_newton::GaussNewton;
 use crate::linear::NormalEquations;
@@ -136,31 +135,20 @@ impl Default for SqpParams {
 impl SqpParams {
     /// Refuse values outside the documented ranges, naming the field.
     pub fn validate(&self) -> Result<()> {
-        validate_fields(self).map_err(|(field, msg)| {
-            Error::input(
-                "clarabel-sqp parameters",
-                Location::Field(field.into()),
-                InputKind::InvalidValue,
-                msg,
-            )
-        })
+        validate_fields(self).map_err(|p| parameter_error("clarabel-sqp", p))
     }
 }
 
 /// The first field of `p` out of its range, and what was expected.
-fn validate_fields(p: &SqpParams) -> std::result::Result<(), (&'static str, String)> {
-    for (name, v) in [
+fn validate_fields(p: &SqpParams) -> std::result::Result<(), FieldProblem> {
+    non_negative(&[
         ("epsilon", p.epsilon),
         ("activation", p.activation),
         ("initial_damping", p.initial_damping),
         ("step_tolerance", p.step_tolerance),
         ("relative_tolerance", p.relative_tolerance),
         ("feasibility_tolerance", p.feasibility_tolerance),
-    ] {
-        if !(v.is_finite() && v >= 0.0) {
-            return Err((name, format!("found {v}, expected a finite value ≥ 0")));
-        }
-    }
+    ])?;
     if !(p.penalty.is_finite() && p.penalty > 0.0) {
         return Err((
             "penalty",
