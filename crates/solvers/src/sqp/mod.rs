@@ -15,30 +15,20 @@
 use std::time::Instant;
 
 use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
-use clamp_api::{
-    ConstraintKind, FactorGraph, MapSolver, Result, Solution, SolveReport, Termination,
-};
+use clamp_api::{FactorGraph, MapSolver, Result, Solution, SolveReport};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use crate::check::{check_initial, non_negative, parameter_error, FieldProblem};
-use crate::damping::{Nielsen, DIAGONAL_FLOOR};
-use crate::gauss_newton::GaussNewton;
-use crate::linear::NormalEquations;
-use crate::linearize::Linearization;
-use crate::memory::require_graph;
-use lagrangian::is_positive_definite;
-use pattern::QpPattern;
-use qp::Objective;
 
 mod lagrangian;
 mod merit;
 mod pattern;
 mod qp;
+mod state;
 mod subproblem;
 
-use merit::{Constraints, Role};
-use subproblem::{blocks_of, clearance_blocks, Subproblem};
+use state::Sqp;
 
 /// Parameters of [`ClarabelSqp`]: the same names as the plugin's
 /// (`clarabel-sqp:key=value`, `clamp plugins`); the defaults are [`SqpParams::default`],
@@ -269,257 +259,22 @@ inventory::submit! {
     )
 }
 
-/// Largest penalty the solver raises `μ` to.
-const MAX_PENALTY: f64 = 1e9;
-/// Range of the augmented-Lagrangian weight `ρ` tried to make a curved subproblem
-/// convex, relative to the largest diagonal entry of the cost's Hessian.
-const RHO_RANGE: (f64, f64) = (1e-4, 1e2);
-/// Acceptance threshold of the ratio of actual to predicted merit decrease.
-const ETA: f64 = 0.1;
-
-fn inf_norm(v: &[f64]) -> f64 {
-    v.iter().fold(0.0, |m, x| m.max(x.abs()))
-}
-
 impl MapSolver for ClarabelSqp {
     fn solve(&self, graph: &FactorGraph, initial: &DMatrix<f64>) -> Result<Solution> {
         self.params.validate()?;
         check_initial(graph, initial)?;
         let start = Instant::now();
-        let p = &self.params;
-        let roles: Vec<Role> = graph
-            .factors
-            .iter()
-            .map(|f| match f.structure().constraint_kind() {
-                Some(ConstraintKind::Clearance) => Role::Clearance,
-                Some(ConstraintKind::Equality) if p.endpoints == Endpoints::Equality => {
-                    Role::Equality
-                }
-                _ => Role::Cost,
-            })
-            .collect();
-        let has_clearance = roles.contains(&Role::Clearance);
-        let mask: Vec<bool> = roles.iter().map(|r| *r == Role::Cost).collect();
-        // The constraint rows cost far more than cost rows (Clarabel's KKT system).
-        require_graph(graph, &|k| roles[k] != Role::Cost)?;
-        let mut ne = NormalEquations::new(graph, mask.clone())?;
-        let mut lin = Linearization::new(graph);
-        let mut cons = Constraints::new(graph, roles, p.epsilon);
-        let (eq_cols, ineq_cols) = cons.row_columns();
-        let rows_of = |role: Role| -> Vec<(usize, usize)> {
-            (0..graph.factors.len())
-                .filter(|&k| cons.roles[k] == role)
-                .map(|k| (k, cons.first_row[k]))
-                .collect()
-        };
-        let rows = (rows_of(Role::Equality), rows_of(Role::Clearance));
-        let mut rho = 0.0f64;
-        let warm;
-        let initial = if p.warm_start == WarmStart::GaussNewton && has_clearance {
-            // A failed or non-finite warm start falls back to the given guess.
-            match GaussNewton::default().solve(graph, initial) {
-                Ok(s) if s.states.iter().all(|v| v.is_finite()) => {
-                    warm = s.states;
-                    &warm
-                }
-                _ => initial,
-            }
-        } else {
-            initial
-        };
-        // Multipliers of the clearance rows, from the last accepted subproblem (none
-        // before the first: its model is the Gauss-Newton one).
-        let mut z = vec![0.0; ineq_cols.len()];
-        let mut x = initial.clone();
-        let mut trial = initial.clone();
-        let mut damping = Nielsen::new(p.initial_damping, p.damping_factor);
-        let mut penalty = p.penalty;
-        let mut iterations = 0;
-        let mut f = lin.evaluate(graph, &x, Some(&mask), true);
-        ne.assemble(graph, &lin);
-        // Stored whole: the blocks of the nonlinear cost factors, of the equalities
-        // (their augmented term) and of the clearance factors violated at the start
-        // (likely active: their curvature); other clearance factors' blocks are added
-        // when their rows become active.
-        cons.evaluate(&x, None);
-        let dense = (0..graph.factors.len())
-            .filter(|&k| match cons.roles[k] {
-                Role::Cost => !graph.factors[k].structure().is_affine(),
-                Role::Equality => true,
-                Role::Clearance => cons.buf.residuals[k].iter().any(|&c| c <= p.epsilon),
-            })
-            .flat_map(|k| blocks_of(graph.factors[k].keys()))
-            .collect();
-        let (col_ptr, row_idx) = ne.pattern();
-        let pattern = QpPattern::new(
-            col_ptr,
-            row_idx,
-            ne.hessian_values(),
-            dense,
-            graph.state_dim,
-        );
-        let mut sub = Subproblem::new(graph, pattern, &eq_cols, &ineq_cols, &rows);
-        let (mut viol, mut viol_max) = cons.evaluate(&x, Some((&mut sub.qp, p.activation)));
-        let mut uncovered = Vec::new();
-        let mut costs = vec![f];
-        let mut violations = vec![viol_max];
-        let termination = 'outer: loop {
-            if !f.is_finite() || !viol.is_finite() {
-                break Termination::NumericalFailure("the cost is not finite".into());
-            }
-            ne.assemble(graph, &lin);
-            let (cp, ri) = ne.pattern();
-            let mut curved = false;
-            // A second pass sees every active factor stored (its blocks were just added).
-            for _ in 0..2 {
-                uncovered.clear();
-                curved = p.curvature == Curvature::Lagrangian
-                    && sub
-                        .lagrangian
-                        .linearize(graph, &mut x, &z, p.epsilon, &mut uncovered);
-                // Store the blocks of newly active clearance factors (and any nonzero of
-                // the cost left out): a new Clarabel problem, rows refilled.
-                let mut blocks = sub
-                    .pattern
-                    .dropped_nonzero_blocks(cp, ri, ne.hessian_values());
-                blocks.extend(
-                    uncovered
-                        .iter()
-                        .flat_map(|&k| clearance_blocks(graph.factors[k].keys())),
-                );
-                if !sub.pattern.add_dense(blocks, cp, ri) {
-                    break;
-                }
-                let pattern = std::mem::replace(&mut sub.pattern, QpPattern::empty());
-                sub = Subproblem::new(graph, pattern, &eq_cols, &ineq_cols, &rows);
-                cons.evaluate(&x, Some((&mut sub.qp, p.activation)));
-            }
-            sub.pattern.gather(ne.hessian_values(), &mut sub.h);
-            if curved {
-                // The smallest tried ρ (from a tenth of the last one) that makes the
-                // subproblem convex; none: the Gauss-Newton model alone.
-                let scale = ne
-                    .diagonal_slots()
-                    .iter()
-                    .fold(0.0f64, |m, &s| m.max(ne.hessian_values()[s]));
-                let (lo, hi) = (RHO_RANGE.0 * scale, RHO_RANGE.1 * scale);
-                let mut r = (rho / 10.0).max(lo);
-                let (sp, si) = sub.pattern.pattern();
-                curved = loop {
-                    sub.lagrangian
-                        .combine(&sub.h, ne.gradient(), r, &mut sub.p, &mut sub.q);
-                    match is_positive_definite(sp, si, &sub.p, graph.state_dim) {
-                        Some(true) => break true,
-                        Some(false) if r < hi => r *= 10.0,
-                        _ => break false,
-                    }
-                };
-                rho = if curved { r } else { 0.0 };
-            }
-            loop {
-                if iterations >= p.max_iterations {
-                    break 'outer Termination::MaxIterations;
-                }
-                iterations += 1;
-                let mut objective = Objective {
-                    h_values: &sub.h,
-                    subproblem: curved.then_some((&sub.p[..], &sub.q[..])),
-                    diagonal_slots: sub.pattern.diagonal_slots(),
-                    gradient: ne.gradient(),
-                    damping: damping.lambda,
-                    floor: DIAGONAL_FLOOR,
-                    penalty,
-                };
-                let mut step = match sub.qp.solve(&objective) {
-                    Ok(s) => s,
-                    Err(e) => {
-                        if !damping.rejected() {
-                            break 'outer Termination::NumericalFailure(e.0);
-                        }
-                        continue;
-                    }
-                };
-                // Raise the penalty while the model leaves constraints it could meet.
-                while step.slack_sum > p.feasibility_tolerance && penalty < MAX_PENALTY {
-                    penalty = (penalty * 10.0).min(MAX_PENALTY);
-                    objective.penalty = penalty;
-                    match sub.qp.solve(&objective) {
-                        Ok(s) => step = s,
-                        Err(_) => break,
-                    }
-                }
-                let merit = f + penalty * viol;
-                let predicted = penalty * viol - step.model;
-                let step_inf = inf_norm(&step.delta);
-                let feasible = viol_max <= p.feasibility_tolerance;
-                let small = step_inf <= p.step_tolerance * (1.0 + inf_norm(x.as_slice()));
-                if curved && !small && predicted <= 1e-14 * (1.0 + merit.abs()) {
-                    // The curved model's step does not lower the cost's model: retry
-                    // with the Gauss-Newton model alone before calling it converged.
-                    curved = false;
-                    continue;
-                }
-                if predicted <= 1e-14 * (1.0 + merit.abs()) {
-                    break 'outer if feasible {
-                        Termination::RelativeDecrease
-                    } else {
-                        Termination::Infeasible
-                    };
-                }
-                for ((t, xi), s) in trial.iter_mut().zip(x.iter()).zip(&step.delta) {
-                    *t = xi + s;
-                }
-                let f_trial = lin.evaluate(graph, &trial, Some(&mask), false);
-                let (v_trial, vmax_trial) = cons.evaluate(&trial, None);
-                let merit_trial = f_trial + penalty * v_trial;
-                let ratio = (merit - merit_trial) / predicted;
-                if ratio.is_finite() && ratio >= ETA {
-                    z.copy_from_slice(&step.duals);
-                    std::mem::swap(&mut x, &mut trial);
-                    let decrease = (merit - merit_trial) / merit.abs().max(f64::MIN_POSITIVE);
-                    f = f_trial;
-                    viol_max = vmax_trial;
-                    costs.push(f);
-                    violations.push(viol_max);
-                    // Nielsen's update of the damping on the gain ratio.
-                    damping.accepted(ratio);
-                    let feasible = viol_max <= p.feasibility_tolerance;
-                    if feasible && small {
-                        break 'outer Termination::SmallStep;
-                    }
-                    if feasible && decrease < p.relative_tolerance {
-                        break 'outer Termination::RelativeDecrease;
-                    }
-                    f = lin.evaluate(graph, &x, Some(&mask), true);
-                    let v = cons.evaluate(&x, Some((&mut sub.qp, p.activation)));
-                    viol = v.0;
-                    viol_max = v.1;
-                    continue 'outer;
-                }
-                if small {
-                    break 'outer if feasible {
-                        Termination::SmallStep
-                    } else {
-                        Termination::Infeasible
-                    };
-                }
-                if !damping.rejected() {
-                    break 'outer if feasible {
-                        Termination::DampingLimit
-                    } else {
-                        Termination::Infeasible
-                    };
-                }
-            }
-        };
+        let mut sqp = Sqp::new(graph, &self.params, initial)?;
+        let termination = sqp.run();
         let converged = termination.converged();
+        let (states, iterations, cost, constraint_violation) = sqp.finish();
         Ok(Solution {
-            states: x,
+            states,
             report: SolveReport {
                 solver: "clarabel-sqp".into(),
                 iterations,
-                cost: costs,
-                constraint_violation: violations,
+                cost,
+                constraint_violation,
                 seconds: start.elapsed().as_secs_f64(),
                 termination,
                 converged,
