@@ -2,7 +2,7 @@
 //! ([`crate::linear::NormalEquations`], the symbolic analysis done once per problem),
 //! in the shape of GTSAM's `LevenbergMarquardtOptimizer`: each iteration linearises at
 //! the iterate and tries dampings until a point is accepted (`state`, which owns the
-//! iterate and Nielsen's damping, [`crate::damping`]). What refines a step has a file of
+//! iterate and Nielsen's damping, `damping.rs`). What refines a step has a file of
 //! its own: `backtrack` (a rejected step tried shorter), `extend` (an accepted one
 //! tried longer when the cost fell much faster than the model said), `acceleration`
 //! (geodesic acceleration), `one_sided` (the hinge rows a rejected step ran into,

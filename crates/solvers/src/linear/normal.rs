@@ -464,7 +464,7 @@ impl NormalEquations {
     }
 
     /// Factor `JᵀJ + λ D`, `D` the damping metric when one is set
-    /// ([`Self::set_damping_metric`]), else `diag(max(JᵀJ_ii, floor))`
+    /// (`set_damping_metric`), else `diag(max(JᵀJ_ii, floor))`
     /// (Marquardt damping; `λ = 0`: plain
     /// Gauss-Newton). Returns `false` when it is not numerically positive definite.
     pub fn factor(&mut self, lambda: f64, floor: f64) -> bool {
