@@ -202,6 +202,22 @@ fn the_parameter_tables_are_the_structs_defaults() {
     assert!(gn.is_empty(), "{gn:?}");
     let sqp = default_mismatches(sqp::PARAMS, &SqpParams::default());
     assert!(sqp.is_empty(), "{sqp:?}");
+    // Every declared choice builds (the struct's enums know each of them).
+    use clamp_api::registry::ParamType;
+    for (plugin, table) in [
+        ("gauss-newton", gauss_newton::PARAMS),
+        ("clarabel-sqp", sqp::PARAMS),
+    ] {
+        for spec in table {
+            if let ParamType::Choice(choices) = spec.ty {
+                for c in choices {
+                    let word = format!("{plugin}:{}={c}", spec.name);
+                    let spec = PluginSpec::parse_word(&word, "test").unwrap();
+                    assert!(Registry::global().unwrap().solver(&spec).is_ok(), "{word}");
+                }
+            }
+        }
+    }
 }
 
 /// Parameters made in code are checked as words are: a solve with a damping factor
