@@ -68,6 +68,30 @@ pub struct SolveReport {
     pub coarse: Option<Box<CoarseStage>>,
 }
 
+impl SolveReport {
+    /// The report of a direct solve by `solver` that ended with `termination`: its
+    /// `converged` from [`Termination::converged`], no coarse stage.
+    pub fn new(
+        solver: &str,
+        termination: Termination,
+        iterations: usize,
+        cost: Vec<f64>,
+        constraint_violation: Vec<f64>,
+        seconds: f64,
+    ) -> Self {
+        SolveReport {
+            solver: solver.into(),
+            iterations,
+            cost,
+            constraint_violation,
+            seconds,
+            converged: termination.converged(),
+            termination,
+            coarse: None,
+        }
+    }
+}
+
 /// The first stage of a coarse-to-fine solve: the same problem on every `stride`-th
 /// state of the grid (and the last), under the prior's exact marginal there, whose
 /// solution, interpolated by the prior's conditional mean, started the fine solve.

@@ -232,20 +232,18 @@ impl MapSolver for GaussNewton {
         let start = Instant::now();
         let mut solve = Solve::new(graph, &self.params, initial)?;
         let termination = solve.run();
-        let converged = termination.converged();
         let (states, iterations, cost) = solve.finish();
+        let seconds = start.elapsed().as_secs_f64();
         Ok(Solution {
             states,
-            report: SolveReport {
-                solver: "gauss-newton".into(),
+            report: SolveReport::new(
+                "gauss-newton",
+                termination,
                 iterations,
                 cost,
-                constraint_violation: Vec::new(),
-                seconds: start.elapsed().as_secs_f64(),
-                termination,
-                converged,
-                coarse: None,
-            },
+                Vec::new(),
+                seconds,
+            ),
         })
     }
 }

@@ -266,20 +266,18 @@ impl MapSolver for ClarabelSqp {
         let start = Instant::now();
         let mut sqp = Sqp::new(graph, &self.params, initial)?;
         let termination = sqp.run();
-        let converged = termination.converged();
         let (states, iterations, cost, constraint_violation) = sqp.finish();
+        let seconds = start.elapsed().as_secs_f64();
         Ok(Solution {
             states,
-            report: SolveReport {
-                solver: "clarabel-sqp".into(),
+            report: SolveReport::new(
+                "clarabel-sqp",
+                termination,
                 iterations,
                 cost,
                 constraint_violation,
-                seconds: start.elapsed().as_secs_f64(),
-                termination,
-                converged,
-                coarse: None,
-            },
+                seconds,
+            ),
         })
     }
 }
