@@ -28,7 +28,6 @@ use nalgebra::{DMatrix, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::api::certificate::{Assessment, Limits};
-use crate::api::registry::{PluginSpec, Registry};
 use crate::api::{
     Error, EventContext, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location, MapSolver,
     Result, Scene, SolveReport, TaskMap, Trajectory,
@@ -37,6 +36,7 @@ use crate::jaco2::{
     mean_path_ik, straight_joint_path, ArmBody, Endpoint, Ik, IkOptions, IkTarget, JACO2_HOME,
 };
 use crate::reproduction::{finish, Checks};
+use crate::solvers::events::{GoalEvent, StartEvent, Target};
 use crate::solvers::problem::{assemble_arm, ArmParams, Joints};
 
 /// The initial guess of a whole-arm solve.
@@ -195,24 +195,13 @@ fn check_position(p: &Vector3<f64>, origin: &str) -> Result<()> {
     Ok(())
 }
 
-/// The `start` or `goal` event at `end`: the configuration or the end-effector position.
-fn endpoint_event(
-    registry: &Registry,
-    name: &str,
-    end: &Endpoint,
-    origin: &str,
-) -> Result<Box<dyn Likelihood>> {
-    let values: Vec<f64> = match end {
-        Endpoint::Configuration(q) => q.clone(),
-        Endpoint::Position(p) => p.iter().copied().collect(),
-    };
-    let mut spec = PluginSpec::named(name, origin);
-    spec.textual = false;
-    spec.table.insert(
-        "position".into(),
-        toml::Value::Array(values.into_iter().map(toml::Value::Float).collect()),
-    );
-    registry.likelihood(&spec)
+/// The typed target of `end`: a configuration is in the state's coordinates, an
+/// end-effector position in task space.
+fn target(end: &Endpoint) -> Target {
+    match end {
+        Endpoint::Configuration(q) => Target::State(q.clone()),
+        Endpoint::Position(p) => Target::Task(p.iter().copied().collect()),
+    }
 }
 
 /// The configuration of `end`: itself, or the IK of its position from `seed`.
@@ -251,10 +240,9 @@ impl ArmSetup {
             }
         }
         check_configuration(&ik_seed, &joints, "ik_seed")?;
-        let registry = Registry::global()?;
-        let mut events = vec![
-            endpoint_event(registry, "start", &start, &start_origin)?,
-            endpoint_event(registry, "goal", &goal, &goal_origin)?,
+        let mut events: Vec<Box<dyn Likelihood>> = vec![
+            Box::new(StartEvent::at(&target(&start), &start_origin, "")?),
+            Box::new(GoalEvent::at(&target(&goal), &goal_origin, "")?),
         ];
         events.extend(extra);
         let body = Arc::new(body);

@@ -17,6 +17,7 @@ use clamp::api::{
     Trajectory,
 };
 use clamp::reproduction::{obstacle_clearances, parse_thresholds, solve_task, Checks, Reproduced};
+use clamp::solvers::events::Target;
 use clamp::solvers::problem::assemble;
 use clamp::solvers::problem::coarse::Coarsening;
 use clamp::solvers::refine::RefineParams;
@@ -245,10 +246,10 @@ pub fn run(args: Args) -> Result<ExitCode> {
     };
     let mut events = Events::new(registry);
     if let Some(s) = &args.start {
-        events.endpoint("start", &parse_point(s, "--start")?, "--start")?;
+        events.start(&Target::State(parse_point(s, "--start")?), "--start")?;
     }
     if let Some(g) = &args.goal {
-        events.endpoint("goal", &parse_point(g, "--goal")?, "--goal")?;
+        events.goal(&Target::State(parse_point(g, "--goal")?), "--goal")?;
     }
     events.extend_from(&args)?;
     let added = events.collision_default(&scene, &args)?;

@@ -9,36 +9,11 @@ use super::config::{Experiment, Variant};
 use super::metrics::path_metrics;
 use super::outcome::{xyz, CaseOutcome};
 use super::pipeline::{case_field, PreparedCase};
-use crate::api::registry::{PluginSpec, Registry};
+use crate::api::registry::Registry;
 use crate::api::{Body, FactorGraph, GaussMarkovPrior, Likelihood, Result, Trajectory};
 use crate::reproduction::{obstacle_clearances, solve_task};
+use crate::solvers::events::{GoalEvent, StartEvent, Target, ViaPointEvent};
 use crate::solvers::problem::assemble;
-
-fn event(
-    name: &str,
-    table: toml::Table,
-    origin: &str,
-    field: &str,
-    registry: &Registry,
-) -> Result<Box<dyn Likelihood>> {
-    registry.likelihood(&PluginSpec {
-        name: name.into(),
-        table,
-        origin: origin.into(),
-        prefix: field.into(),
-        textual: false,
-    })
-}
-
-fn list(v: &[f64]) -> toml::Value {
-    toml::Value::Array(v.iter().map(|x| toml::Value::Float(*x)).collect())
-}
-
-fn position(p: &[f64]) -> toml::Table {
-    let mut t = toml::Table::new();
-    t.insert("position".into(), list(p));
-    t
-}
 
 /// The events of a task-space case: its start and goal (each when known), its
 /// via-points, the variant's events and the case's own. Their errors name the case's
@@ -52,20 +27,21 @@ pub(super) fn case_events(
     registry: &Registry,
 ) -> Result<Vec<Box<dyn Likelihood>>> {
     let field = case_field(variant, pc.index);
-    let mut events = Vec::new();
+    let mut events: Vec<Box<dyn Likelihood>> = Vec::new();
+    let origin = exp.origin.as_str();
     if let Some(s) = start {
-        let f = format!("{field}.start");
-        events.push(event("start", position(s), &exp.origin, &f, registry)?);
+        let target = Target::State(s.to_vec());
+        let event = StartEvent::at(&target, origin, &format!("{field}.start"))?;
+        events.push(Box::new(event));
     }
     if let Some(g) = goal {
-        let f = format!("{field}.goal");
-        events.push(event("goal", position(g), &exp.origin, &f, registry)?);
+        let target = Target::State(g.to_vec());
+        let event = GoalEvent::at(&target, origin, &format!("{field}.goal"))?;
+        events.push(Box::new(event));
     }
     for (k, (time, pos)) in pc.case.via.iter().enumerate() {
-        let mut t = position(pos);
-        t.insert("t".into(), toml::Value::Float(*time));
-        let f = format!("{field}.via[{k}]");
-        events.push(event("via-point", t, &exp.origin, &f, registry)?);
+        let event = ViaPointEvent::at(*time, pos, origin, &format!("{field}.via[{k}]"))?;
+        events.push(Box::new(event));
     }
     for e in variant.choices.events.iter().chain(&pc.case.events) {
         events.push(registry.likelihood(e)?);

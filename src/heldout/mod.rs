@@ -22,6 +22,7 @@ use crate::api::{
 use crate::experiment::weigh_in_rooms;
 use crate::prior::{preprocess, preprocess_onto, Preprocessing};
 use crate::reproduction::{solve_task, Checks};
+use crate::solvers::events::{GoalEvent, StartEvent, Target};
 use crate::solvers::problem::assemble;
 use crate::solvers::problem::coarse::Coarsening;
 use score::Score;
@@ -133,17 +134,14 @@ fn reproduce(
     goal: &[f64],
     registry: &Registry,
 ) -> Result<crate::api::nalgebra::DMatrix<f64>> {
-    let endpoint = |name: &str, p: &[f64]| {
-        let mut spec = PluginSpec::named(name, "heldout");
-        spec.textual = false;
-        spec.table.insert(
-            "position".into(),
-            toml::Value::Array(p.iter().map(|v| toml::Value::Float(*v)).collect()),
-        );
-        registry.likelihood(&spec)
-    };
-    let mut events: Vec<Box<dyn Likelihood>> =
-        vec![endpoint("start", start)?, endpoint("goal", goal)?];
+    let mut events: Vec<Box<dyn Likelihood>> = vec![
+        Box::new(StartEvent::at(
+            &Target::State(start.to_vec()),
+            "heldout",
+            "",
+        )?),
+        Box::new(GoalEvent::at(&Target::State(goal.to_vec()), "heldout", "")?),
+    ];
     if !room.is_empty() {
         events.push(registry.likelihood(&PluginSpec::named("collision-hinge", "heldout"))?);
     }

@@ -8,7 +8,8 @@ mod common;
 use std::sync::Arc;
 
 use clamp_api::jacobian_check::{check_jacobians, JacobianCheck};
-use clamp_api::{Body, Factor, MapSolver, Scene, TaskMap};
+use clamp_api::{Body, Factor, InputKind, Likelihood, MapSolver, Scene, TaskMap};
+use clamp_solvers::events::{GoalEvent, StartEvent, Target};
 use clamp_solvers::factors::{GP_PRIOR_KIND, JOINT_LIMIT_KIND};
 use clamp_solvers::problem::{assemble_arm, ArmParams, Joints};
 use clamp_solvers::{Acceleration, GaussNewton, GaussNewtonParams};
@@ -302,4 +303,117 @@ fn the_toy_arm_reaches_a_task_space_goal() {
         costs.push(*s.report.cost.last().unwrap());
     }
     assert!((costs[0] - costs[1]).abs() <= 1e-4 * costs[1], "{costs:?}");
+}
+
+/// The start and goal factors' residuals of `events` assembled on the toy arm, at `x`.
+fn endpoint_residuals(
+    events: &[Box<dyn Likelihood>],
+    x: &DMatrix<f64>,
+) -> clamp_api::Result<Vec<Vec<f64>>> {
+    let prior = constant_velocity(3, 4, &[0.5, 0.5, 0.0], &[0.0; 3], 1.0);
+    let g = assemble_arm(
+        &prior,
+        Arc::new(Scene::empty()),
+        Arc::new(ToyArm),
+        &joints(),
+        events,
+        &ArmParams::default(),
+    )?;
+    Ok(g.factors
+        .iter()
+        .filter(|f| matches!(f.kind(), "start" | "goal"))
+        .map(|f| {
+            let mut r = vec![0.0; f.dim()];
+            f.evaluate(x, &mut r, None);
+            r
+        })
+        .collect())
+}
+
+#[test]
+fn typed_targets_build_the_factors_their_words_do() {
+    let mut rng = StdRng::seed_from_u64(5);
+    let x = DMatrix::from_fn(4, 5, |_, _| rng.random_range(-2.0..2.0));
+    let tip = Target::Task(vec![0.6, 0.5, 0.1]);
+    let rest = Target::State(vec![0.3, 0.5]);
+    let typed: Vec<Box<dyn Likelihood>> = vec![
+        Box::new(StartEvent::at(&tip, "code", "start").unwrap()),
+        Box::new(GoalEvent::at(&rest, "code", "goal").unwrap()),
+    ];
+    let typed = endpoint_residuals(&typed, &x).unwrap();
+    for words in [
+        ["start:position=0.6;0.5;0.1", "goal:position=0.3;0.5"],
+        [
+            "start:position=0.6;0.5;0.1,space=task",
+            "goal:position=0.3;0.5,space=state",
+        ],
+    ] {
+        let from_words = endpoint_residuals(&[event(words[0]), event(words[1])], &x).unwrap();
+        assert_eq!(typed, from_words, "{words:?}");
+    }
+    // The task start measures the tip (3 rows), the state goal the joints (2 rows).
+    assert_eq!(typed[0].len(), 3);
+    assert_eq!(typed[1].len(), 2);
+    let (p, _) = ToyArm::tip(&[x[(0, 0)], x[(1, 0)]]);
+    assert!(
+        (typed[0][0] - (p[0] - 0.6)).abs() < 1e-12,
+        "{typed:?} {p:?}"
+    );
+    assert!((typed[1][1] - (x[(1, 4)] - 0.5)).abs() < 1e-12, "{typed:?}");
+    // With velocity and sigma given in code.
+    let moving = StartEvent::new(&tip, Some(&[0.0, 0.1, 0.0]), 0.01, "code", "start").unwrap();
+    let word = event("start:position=0.6;0.5;0.1,velocity=0;0.1;0,sigma=0.01");
+    assert_eq!(
+        endpoint_residuals(&[Box::new(moving)], &x).unwrap(),
+        endpoint_residuals(&[word], &x).unwrap()
+    );
+}
+
+#[test]
+fn a_target_is_never_reinterpreted_by_its_length() {
+    let x = DMatrix::zeros(4, 5);
+    let bad = |target: Target| {
+        let e: Vec<Box<dyn Likelihood>> = vec![Box::new(
+            StartEvent::at(&target, "case.toml", "case[0].start").unwrap(),
+        )];
+        endpoint_residuals(&e, &x).expect_err("refused")
+    };
+    // Three values in the state space of a two-joint arm: not silently the tip.
+    let e = bad(Target::State(vec![0.6, 0.5, 0.1]));
+    assert_eq!(e.input_kind(), Some(InputKind::DimensionMismatch), "{e}");
+    assert!(e.to_string().contains("case[0].start.position"), "{e}");
+    // Two values as a task position: the tip has three coordinates.
+    let e = bad(Target::Task(vec![0.3, 0.5]));
+    assert_eq!(e.input_kind(), Some(InputKind::DimensionMismatch), "{e}");
+    assert!(e.to_string().contains("3 task coordinates"), "{e}");
+    // A task target on a body without a task map names `space`.
+    let prior = constant_velocity(3, 4, &[0.5, 0.5, 0.0], &[0.0; 3], 1.0);
+    let start = StartEvent::at(&Target::Task(vec![0.1, 0.2, 0.3]), "case.toml", "s").unwrap();
+    let e = clamp_solvers::problem::assemble(
+        &prior,
+        Arc::new(Scene::empty()),
+        Arc::new(clamp_api::PointBody::new(3, 0.0)),
+        &[Box::new(start) as Box<dyn Likelihood>],
+    )
+    .err()
+    .unwrap();
+    assert!(e.is_bad_input() && e.to_string().contains("s.space"), "{e}");
+    // Values a file could not hold are refused in code too, naming the field.
+    for (target, kind) in [
+        (Target::State(vec![f64::NAN, 0.5]), InputKind::NonFinite),
+        (
+            Target::Task(vec![0.1, f64::INFINITY, 0.0]),
+            InputKind::NonFinite,
+        ),
+    ] {
+        let e = GoalEvent::at(&target, "case.toml", "case[0].goal")
+            .err()
+            .unwrap();
+        assert_eq!(e.input_kind(), Some(kind), "{e}");
+        assert!(e.to_string().contains("case[0].goal.position"), "{e}");
+    }
+    let e = GoalEvent::new(&Target::State(vec![0.0, 0.0]), false, -1.0, "code", "")
+        .err()
+        .unwrap();
+    assert!(e.is_bad_input() && e.to_string().contains("sigma"), "{e}");
 }

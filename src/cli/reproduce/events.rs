@@ -7,6 +7,7 @@ use std::path::Path;
 
 use clamp::api::registry::{spec_word, PluginKind, PluginSpec, Registry};
 use clamp::api::{io, Error, InputKind, Likelihood, Location, Result, Scene};
+use clamp::solvers::events::{GoalEvent, StartEvent, Target};
 
 use super::Args;
 
@@ -36,15 +37,20 @@ impl<'r> Events<'r> {
         Ok(())
     }
 
-    /// A `start` or `goal` event at `position`, given to `flag`.
-    pub fn endpoint(&mut self, name: &str, position: &[f64], flag: &str) -> Result<()> {
-        let mut spec = PluginSpec::named(name, flag);
-        spec.textual = false;
-        spec.table.insert(
-            "position".into(),
-            toml::Value::Array(position.iter().map(|v| toml::Value::Float(*v)).collect()),
-        );
-        self.push(&spec)
+    /// The `start` event at `target`, given to `flag`.
+    pub fn start(&mut self, target: &Target, flag: &str) -> Result<()> {
+        let event = StartEvent::at(target, flag, "")?;
+        self.used.push(spec_word(event.params()));
+        self.list.push(Box::new(event));
+        Ok(())
+    }
+
+    /// The `goal` event at `target`, given to `flag`.
+    pub fn goal(&mut self, target: &Target, flag: &str) -> Result<()> {
+        let event = GoalEvent::at(target, flag, "")?;
+        self.used.push(spec_word(event.params()));
+        self.list.push(Box::new(event));
+        Ok(())
     }
 
     /// The `--event` words and the `--events` file of `args`.

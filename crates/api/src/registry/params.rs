@@ -148,63 +148,135 @@ fn default_value(d: &ParamDefault) -> Option<ParamValue> {
     }
 }
 
+/// A typed value as the TOML value a file would hold, so that code's values pass the
+/// same checks ([`convert`], [`mismatch`]) as a file's.
+fn as_toml(v: &ParamValue) -> toml::Value {
+    match v {
+        ParamValue::Float(f) => toml::Value::Float(*f),
+        ParamValue::Int(i) => toml::Value::Integer(*i),
+        ParamValue::Bool(b) => toml::Value::Boolean(*b),
+        ParamValue::Str(s) => toml::Value::String(s.clone()),
+        ParamValue::FloatList(l) => {
+            toml::Value::Array(l.iter().map(|f| toml::Value::Float(*f)).collect())
+        }
+    }
+}
+
 impl Params {
     /// Check `spec`'s parameters against `plugin`'s declaration: unknown names, wrong types
     /// and missing required parameters are errors that list what is accepted.
     pub fn resolve(plugin: &'static Plugin, spec: &PluginSpec) -> Result<Params> {
-        let field = |k: &str| Location::Field(spec.field(k));
-        for (key, _) in spec.table.iter() {
-            if !plugin.params.iter().any(|p| p.name == key) {
-                return Err(Error::input(
+        let keys: Vec<&str> = spec.table.keys().map(String::as_str).collect();
+        Params::collect(plugin, &keys, &spec.origin, &spec.prefix, |p| {
+            let Some(v) = spec.table.get(p.name) else {
+                return Ok(None);
+            };
+            convert(p.ty, v, spec.textual).map(Some).ok_or_else(|| {
+                let (kind, why) = mismatch(p.ty, v);
+                Error::input(
                     spec.origin.clone(),
-                    field(key),
-                    InputKind::UnknownParameter,
-                    format!(
-                        "{} `{}` has no parameter `{key}`; {}",
-                        plugin.kind(),
-                        plugin.name,
-                        accepted(plugin.params)
-                    ),
-                ));
-            }
+                    Location::Field(spec.field(p.name)),
+                    kind,
+                    format!("found `{v}`{why}, expected {}", p.ty.describe()),
+                )
+            })
+        })
+    }
+
+    /// Parameters of `plugin` given as typed values by code rather than by a file or a
+    /// word (an event built from a typed target): checked as [`Params::resolve`] checks a
+    /// spec's — an undeclared name, a value of another type or out of range (a number
+    /// that is not finite, a choice not offered), a missing required one are errors
+    /// naming `origin` and the field under `prefix` — and the defaults filled in.
+    pub fn from_values(
+        plugin: &'static Plugin,
+        values: &[(&str, ParamValue)],
+        origin: &str,
+        prefix: &str,
+    ) -> Result<Params> {
+        let keys: Vec<&str> = values.iter().map(|(k, _)| *k).collect();
+        Params::collect(plugin, &keys, origin, prefix, |p| {
+            let Some((_, v)) = values.iter().find(|(k, _)| *k == p.name) else {
+                return Ok(None);
+            };
+            let v = as_toml(v);
+            convert(p.ty, &v, false).map(Some).ok_or_else(|| {
+                let (kind, why) = mismatch(p.ty, &v);
+                let field = if prefix.is_empty() {
+                    p.name.to_string()
+                } else {
+                    format!("{prefix}.{}", p.name)
+                };
+                Error::input(
+                    origin,
+                    Location::Field(field),
+                    kind,
+                    format!("found `{v}`{why}, expected {}", p.ty.describe()),
+                )
+            })
+        })
+    }
+
+    /// The parameters of `plugin` from `given` (the value of a declared parameter, `None`
+    /// when not given), after refusing `keys` the plugin does not declare; defaults fill
+    /// what is not given, a missing required one is an error.
+    fn collect(
+        plugin: &'static Plugin,
+        keys: &[&str],
+        origin: &str,
+        prefix: &str,
+        mut given: impl FnMut(&ParamSpec) -> Result<Option<ParamValue>>,
+    ) -> Result<Params> {
+        let field = |k: &str| {
+            Location::Field(if prefix.is_empty() {
+                k.to_string()
+            } else {
+                format!("{prefix}.{k}")
+            })
+        };
+        if let Some(key) = keys
+            .iter()
+            .find(|k| !plugin.params.iter().any(|p| p.name == **k))
+        {
+            return Err(Error::input(
+                origin,
+                field(key),
+                InputKind::UnknownParameter,
+                format!(
+                    "{} `{}` has no parameter `{key}`; {}",
+                    plugin.kind(),
+                    plugin.name,
+                    accepted(plugin.params)
+                ),
+            ));
         }
         let mut values = Vec::with_capacity(plugin.params.len());
         for p in plugin.params {
-            let value = match spec.table.get(p.name) {
-                Some(v) => Some(convert(p.ty, v, spec.textual).ok_or_else(|| {
-                    let (kind, why) = mismatch(p.ty, v);
-                    Error::input(
-                        spec.origin.clone(),
+            let value = match given(p)? {
+                Some(v) => Some(v),
+                None if p.default == ParamDefault::Required => {
+                    return Err(Error::input(
+                        origin,
                         field(p.name),
-                        kind,
-                        format!("found `{v}`{why}, expected {}", p.ty.describe()),
-                    )
-                })?),
-                None => {
-                    if p.default == ParamDefault::Required {
-                        return Err(Error::input(
-                            spec.origin.clone(),
-                            field(p.name),
-                            InputKind::MissingField,
-                            format!(
-                                "{} `{}` needs `{}` ({}): {}",
-                                plugin.kind(),
-                                plugin.name,
-                                p.name,
-                                p.ty.describe(),
-                                p.doc
-                            ),
-                        ));
-                    }
-                    default_value(&p.default)
+                        InputKind::MissingField,
+                        format!(
+                            "{} `{}` needs `{}` ({}): {}",
+                            plugin.kind(),
+                            plugin.name,
+                            p.name,
+                            p.ty.describe(),
+                            p.doc
+                        ),
+                    ));
                 }
+                None => default_value(&p.default),
             };
             values.push((p.name, value));
         }
         Ok(Params {
             plugin: plugin.name,
-            origin: spec.origin.clone(),
-            prefix: spec.prefix.clone(),
+            origin: origin.to_string(),
+            prefix: prefix.to_string(),
             values,
         })
     }
@@ -350,5 +422,74 @@ impl Params {
         } else {
             Err(self.invalid(name, format!("found {v}, expected ≥ 0")))
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::registry::plugin::Builder;
+    use crate::Likelihood;
+
+    fn never(_: &Params) -> Result<Box<dyn Likelihood>> {
+        Err(Error::Registry("not built in this test".into()))
+    }
+
+    const SPECS: &[ParamSpec] = &[
+        ParamSpec::new("x", ParamType::FloatList, ParamDefault::Required, "a list"),
+        ParamSpec::new(
+            "mode",
+            ParamType::Choice(&["a", "b"]),
+            ParamDefault::Str("a"),
+            "m",
+        ),
+        ParamSpec::new("s", ParamType::Float, ParamDefault::Float(0.5), "a float"),
+    ];
+    const PLUGIN: Plugin = Plugin::new("test", "a test plugin", SPECS, Builder::Likelihood(never));
+
+    fn kind(values: &[(&str, ParamValue)]) -> Option<InputKind> {
+        let e = Params::from_values(&PLUGIN, values, "code", "case").unwrap_err();
+        assert!(e.to_string().contains("case."), "{e}");
+        e.input_kind()
+    }
+
+    #[test]
+    fn typed_values_are_checked_as_a_file_s_are() {
+        let list = ParamValue::FloatList(vec![1.0, 2.0]);
+        let p = Params::from_values(&PLUGIN, &[("x", list.clone())], "code", "").unwrap();
+        assert_eq!(p.list("x").unwrap(), &[1.0, 2.0]);
+        assert_eq!(p.str("mode").unwrap(), "a");
+        assert_eq!(p.f64("s").unwrap(), 0.5);
+        // The same values through a spec resolve to the same parameters.
+        let spec = PluginSpec::parse_word("test:x=1;2", "code").unwrap();
+        assert_eq!(
+            Params::resolve(&PLUGIN, &spec).unwrap().values(),
+            p.values()
+        );
+        assert_eq!(kind(&[]), Some(InputKind::MissingField));
+        let nan = ParamValue::FloatList(vec![f64::NAN]);
+        assert_eq!(kind(&[("x", nan)]), Some(InputKind::NonFinite));
+        let inf = ParamValue::Float(f64::INFINITY);
+        assert_eq!(
+            kind(&[("x", list.clone()), ("s", inf)]),
+            Some(InputKind::NonFinite)
+        );
+        let c = ParamValue::Str("c".into());
+        assert_eq!(
+            kind(&[("x", list.clone()), ("mode", c)]),
+            Some(InputKind::InvalidValue)
+        );
+        let big = ParamValue::FloatList(vec![1e300]);
+        assert_eq!(kind(&[("x", big)]), Some(InputKind::InvalidValue));
+        let text = ParamValue::Str("1".into());
+        assert_eq!(
+            kind(&[("x", list.clone()), ("s", text)]),
+            Some(InputKind::WrongType)
+        );
+        let y = ParamValue::Bool(true);
+        assert_eq!(
+            kind(&[("x", list), ("y", y)]),
+            Some(InputKind::UnknownParameter)
+        );
     }
 }

@@ -1,11 +1,14 @@
 //! The `start` event: the first state's position (and optionally velocity) is measured
 //! with standard deviation `sigma`. A constrained solver may hold it exactly.
 
-use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
+use clamp_api::registry::{
+    Builder, ParamDefault, ParamSpec, ParamType, ParamValue, Params, Plugin,
+};
 use clamp_api::{EventContext, Factor, Likelihood, NoiseModel, Result};
 use nalgebra::{DMatrix, DVector};
 
 use super::common::{check_dim, check_outside, check_scaled, sigma};
+use super::target::{Space, Target, SPACE_CHOICES};
 use super::task_endpoint::task_endpoint;
 use crate::factors::{selection, LinearFactor};
 
@@ -17,7 +20,7 @@ const PARAMS: &[ParamSpec] = &[
         "position",
         ParamType::FloatList,
         ParamDefault::Required,
-        "start position, one value per coordinate (m or rad); with a robot body also an end-effector position x;y;z",
+        "start position, one value per coordinate of its space (m or rad)",
     ),
     ParamSpec::new(
         "velocity",
@@ -31,17 +34,65 @@ const PARAMS: &[ParamSpec] = &[
         ParamDefault::Float(1e-3),
         "standard deviation of the measurement (> 0)",
     ),
+    ParamSpec::new(
+        "space",
+        ParamType::Choice(SPACE_CHOICES),
+        ParamDefault::Str("auto"),
+        "the position's coordinates: state (a point's x;y;z, an arm's joint angles), task (an arm's end effector x;y;z), auto (task when the body is an arm and the length is its task dimension, not its joint count)",
+    ),
 ];
 
 /// The start event: `‖[p_0; v_0] − [p; v]‖² / σ²` (velocity part only when given).
 pub struct StartEvent {
     params: Params,
+    space: Space,
     position: Vec<f64>,
     velocity: Option<Vec<f64>>,
     sigma: f64,
 }
 
+/// The `start` plugin's declaration.
+const PLUGIN: Plugin = Plugin::new(
+    "start",
+    "start state: position (and optionally velocity) with standard deviation sigma",
+    PARAMS,
+    Builder::Likelihood(build),
+);
+
 impl StartEvent {
+    /// The start at `target` with the default `sigma`, no velocity; errors name `origin`
+    /// and the fields under `prefix` (`variant[0].case[1].start`).
+    pub fn at(target: &Target, origin: &str, prefix: &str) -> Result<Self> {
+        Self::from_params(&Params::from_values(
+            &PLUGIN,
+            &target.values(),
+            origin,
+            prefix,
+        )?)
+    }
+
+    /// The start at `target` with `velocity` (in the target's space) and standard
+    /// deviation `sigma`; errors as [`StartEvent::at`].
+    pub fn new(
+        target: &Target,
+        velocity: Option<&[f64]>,
+        sigma: f64,
+        origin: &str,
+        prefix: &str,
+    ) -> Result<Self> {
+        let mut values = target.values().to_vec();
+        values.push(("sigma", ParamValue::Float(sigma)));
+        if let Some(v) = velocity {
+            values.push(("velocity", ParamValue::FloatList(v.to_vec())));
+        }
+        Self::from_params(&Params::from_values(&PLUGIN, &values, origin, prefix)?)
+    }
+
+    /// The event's checked parameters (for the word that says what was used).
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
     /// Build from checked parameters.
     /// `sigma` must square to a normal, finite number, and the position and velocity
     /// divided by it too ([`crate::sigma`]).
@@ -58,6 +109,7 @@ impl StartEvent {
         )?;
         Ok(StartEvent {
             params: params.clone(),
+            space: params.choice("space")?,
             position,
             velocity,
             sigma,
@@ -69,20 +121,14 @@ fn build(params: &Params) -> Result<Box<dyn Likelihood>> {
     Ok(Box::new(StartEvent::from_params(params)?))
 }
 
-inventory::submit! {
-    Plugin::new(
-        "start",
-        "start state: position (and optionally velocity) with standard deviation sigma",
-        PARAMS,
-        Builder::Likelihood(build),
-    )
-}
+inventory::submit! { PLUGIN }
 
 impl Likelihood for StartEvent {
     fn factors(&self, ctx: &EventContext<'_>) -> Result<Vec<Box<dyn Factor>>> {
         let d = ctx.names.len();
         if let Some(f) = task_endpoint(
             &self.params,
+            self.space,
             START_KIND,
             0,
             &self.position,

@@ -1,22 +1,26 @@
-//! Start and goal events of a joint-space problem given in task space: when the body of
-//! the context has a [`TaskMap`](clamp_api::TaskMap) (a robot arm) and an event's
-//! position has the map's task dimension rather than the joint count, the event measures
-//! the end effector — `‖m(x)_p − p‖² / σ²` (and the task velocity when given) — instead
-//! of the configuration.
+//! Start and goal events of a joint-space problem given in task space: when the event's
+//! [`Space`] is `task` (or `auto`, the body has a [`TaskMap`](clamp_api::TaskMap) — a
+//! robot arm — and the position has the map's task dimension rather than the joint
+//! count), the event measures the end effector — `‖m(x)_p − p‖² / σ²` (and the task
+//! velocity when given) — instead of the configuration.
 
 use clamp_api::registry::Params;
 use clamp_api::{EventContext, Factor, InputKind, NoiseModel, PointBody, Result};
 use nalgebra::{DMatrix, DVector};
 
 use super::common::{check_dim, param_error};
+use super::target::Space;
 use crate::factors::{selection, LinearFactor, MappedFactor};
 
 /// The task-space factor of a start or goal event at state `key`, or `None` when the
-/// event is a configuration (no task map, or `position` has the joint count). A task
-/// position inside an obstacle, or a velocity of the wrong length, is an `Err`.
+/// event is in the state's own coordinates (`space = state`; with `auto`: no task map, or
+/// `position` has the joint count). A task position inside an obstacle, of the wrong
+/// length, a velocity of the wrong length, or `space = task` on a body without a task
+/// map is an `Err`.
 #[allow(clippy::too_many_arguments)]
 pub fn task_endpoint(
     params: &Params,
+    space: Space,
     kind: &str,
     key: usize,
     position: &[f64],
@@ -25,12 +29,33 @@ pub fn task_endpoint(
     sigma: f64,
     ctx: &EventContext<'_>,
 ) -> Result<Option<Box<dyn Factor>>> {
-    let Some(map) = ctx.body.task_map() else {
-        return Ok(None);
+    let map = match (space, ctx.body.task_map()) {
+        (Space::State, _) | (Space::Auto, None) => return Ok(None),
+        (Space::Task, None) => {
+            return Err(param_error(
+                params,
+                "space",
+                InputKind::InvalidValue,
+                "`task` needs a body with a task map (a robot arm); this body has none: \
+                 give the position in the state's coordinates (space = state)",
+            ))
+        }
+        (_, Some(map)) => map,
     };
     let m = map.task_position_dim();
-    if position.len() == ctx.names.len() || position.len() != m {
+    if space == Space::Auto && (position.len() == ctx.names.len() || position.len() != m) {
         return Ok(None);
+    }
+    if position.len() != m {
+        return Err(param_error(
+            params,
+            "position",
+            InputKind::DimensionMismatch,
+            format!(
+                "{} coordinates, but the end effector has {m} task coordinates",
+                position.len()
+            ),
+        ));
     }
     let clearance = ctx.sdf.distance(&PointBody::point(position));
     if clearance < 0.0 {

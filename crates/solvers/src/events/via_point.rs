@@ -4,7 +4,9 @@
 //! checks use), so the factor stays affine; a `t` within 1e-9 of the interval length from
 //! a grid time is snapped onto that state.
 
-use clamp_api::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
+use clamp_api::registry::{
+    Builder, ParamDefault, ParamSpec, ParamType, ParamValue, Params, Plugin,
+};
 use clamp_api::{EventContext, Factor, InputKind, Likelihood, NoiseModel, Result};
 use nalgebra::{DMatrix, DVector};
 
@@ -43,7 +45,36 @@ pub struct ViaPointEvent {
     sigma: f64,
 }
 
+/// The `via-point` plugin's declaration.
+const PLUGIN: Plugin = Plugin::new(
+    "via-point",
+    "position at time t (Hermite-interpolated between grid states) with standard deviation sigma",
+    PARAMS,
+    Builder::Likelihood(build),
+);
+
 impl ViaPointEvent {
+    /// The via-point at `position` (the state's coordinates) at time `t` with the
+    /// default `sigma`; errors name `origin` and the fields under `prefix`.
+    pub fn at(t: f64, position: &[f64], origin: &str, prefix: &str) -> Result<Self> {
+        let values = [
+            ("t", ParamValue::Float(t)),
+            ("position", ParamValue::FloatList(position.to_vec())),
+        ];
+        Self::from_params(&Params::from_values(&PLUGIN, &values, origin, prefix)?)
+    }
+
+    /// The via-point at `position` at time `t` with standard deviation `sigma`; errors
+    /// as [`ViaPointEvent::at`].
+    pub fn new(t: f64, position: &[f64], sigma: f64, origin: &str, prefix: &str) -> Result<Self> {
+        let values = [
+            ("t", ParamValue::Float(t)),
+            ("position", ParamValue::FloatList(position.to_vec())),
+            ("sigma", ParamValue::Float(sigma)),
+        ];
+        Self::from_params(&Params::from_values(&PLUGIN, &values, origin, prefix)?)
+    }
+
     /// Build from checked parameters.
     /// `sigma` must square to a normal, finite number, and the position divided by it
     /// too ([`crate::sigma`]).
@@ -64,14 +95,7 @@ fn build(params: &Params) -> Result<Box<dyn Likelihood>> {
     Ok(Box::new(ViaPointEvent::from_params(params)?))
 }
 
-inventory::submit! {
-    Plugin::new(
-        "via-point",
-        "position at time t (Hermite-interpolated between grid states) with standard deviation sigma",
-        PARAMS,
-        Builder::Likelihood(build),
-    )
-}
+inventory::submit! { PLUGIN }
 
 /// `(i, s)`: the grid interval `[t_i, t_{i+1}]` holding `t` and the fraction `s` in it;
 /// `s = 0` means exactly state `i`.
