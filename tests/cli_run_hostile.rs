@@ -439,3 +439,29 @@ fn shards_without_out_get_a_folder_each_and_an_empty_name_none() {
         "{err}"
     );
 }
+
+#[test]
+fn the_point_body_is_checked_as_any_plugin_is() {
+    let with_body = |body: &str| {
+        SMALL.replace(
+            "weight = \"uniform\"",
+            &format!("weight = \"uniform\"\nbody = {body}"),
+        )
+    };
+    refused(
+        &with_body("{ name = \"point\", radius = -0.1 }"),
+        &["variant[2].body.radius", "found -0.1, expected ≥ 0"],
+    );
+    refused(
+        &with_body("{ name = \"point\", size = 1 }"),
+        &[
+            "variant[2].body.size",
+            "no parameter `size`",
+            "radius (float)",
+        ],
+    );
+    refused(
+        &with_body("{ name = \"point\", radius = \"wide\" }"),
+        &["variant[2].body.radius", "expected float"],
+    );
+}

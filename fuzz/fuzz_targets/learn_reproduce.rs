@@ -23,8 +23,8 @@ use clamp_api::io::{
 use clamp_api::registry::PluginSpec;
 use clamp_api::{Body, Likelihood, PointBody, Scene, Trajectory};
 use clamp_prior::{Align, Duration, Preprocessing, VelocitySource};
-use clamp_solvers::problem::coarse::Coarsening;
 use clamp_solvers::problem::assemble;
+use clamp_solvers::problem::coarse::Coarsening;
 use clamp_solvers::refine::RefineParams;
 
 /// A number: mostly small and ordinary, sometimes anything.

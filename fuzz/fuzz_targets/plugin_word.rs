@@ -19,9 +19,9 @@ use clamp::reproduction::{solve_task, Checks};
 use clamp_api::io::parse_scene;
 use clamp_api::nalgebra::DMatrix;
 use clamp_api::registry::{spec_word, ParamValue, Params, PluginKind, PluginSpec, Registry};
-use clamp_api::{Body, GaussMarkovPrior, Likelihood, PointBody, Scene, Trajectory};
-use clamp_solvers::problem::coarse::Coarsening;
+use clamp_api::{Body, BodyContext, GaussMarkovPrior, Likelihood, PointBody, Scene, Trajectory};
 use clamp_solvers::problem::assemble;
+use clamp_solvers::problem::coarse::Coarsening;
 use clamp_solvers::refine::RefineParams;
 
 const ORIGIN: &str = "--fuzz";
@@ -247,7 +247,7 @@ fuzz_target!(|data: &[u8]| {
                 }
             }
             PluginKind::Body => {
-                let _ = registry.body(&spec);
+                let _ = registry.body(&spec, &BodyContext { position_dim: 3 });
             }
         }
     }

@@ -13,8 +13,8 @@ use std::sync::Arc;
 
 use clamp::api::registry::{spec_word, PluginKind, PluginSpec, Registry};
 use clamp::api::{
-    io, Body, Error, GaussMarkovPrior, InputKind, Location, MapSolver, PointBody, Result, Scene,
-    Trajectory,
+    io, Body, BodyContext, Error, GaussMarkovPrior, InputKind, Location, MapSolver, PointBody,
+    Result, Scene, Trajectory,
 };
 use clamp::reproduction::{obstacle_clearances, parse_thresholds, solve_task, Checks, Reproduced};
 use clamp::solvers::events::Target;
@@ -241,7 +241,13 @@ pub fn run(args: Args) -> Result<ExitCode> {
         None => Scene::empty(),
     };
     let body: Arc<dyn Body> = match &args.body {
-        Some(word) => Arc::from(registry.body(&PluginSpec::parse_word(word, "--body")?)?),
+        Some(word) => {
+            let spec = PluginSpec::parse_word(word, "--body")?;
+            let ctx = BodyContext {
+                position_dim: prior.position_dim(),
+            };
+            Arc::from(registry.body(&spec, &ctx)?)
+        }
         None => Arc::new(PointBody::new(prior.position_dim(), args.radius)),
     };
     let mut events = Events::new(registry);

@@ -17,7 +17,7 @@ use std::sync::Arc;
 
 use clamp::api::registry::{PluginKind, PluginSpec};
 use clamp::api::{io, Body, Demonstration, Error, InputKind, Location, PointBody, Result, Scene};
-use clamp::api::{Weight, WeightFunction};
+use clamp::api::{BodyContext, Weight, WeightFunction};
 use clamp::weights::{weigh_demonstration_with, WeightSummary};
 
 use super::learn::{default_weight, used_plugin};
@@ -128,10 +128,9 @@ pub fn run(args: Args) -> Result<ExitCode> {
         .as_deref()
         .map(|word| PluginSpec::parse_word(word, "--body"))
         .transpose()?;
-    let body: Option<Box<dyn Body>> = match &body_spec {
-        Some(spec) => Some(registry.body(spec)?),
-        None => None,
-    };
+    if let Some(spec) = &body_spec {
+        registry.check(PluginKind::Body, spec)?;
+    }
     let demos: Vec<Demonstration> = args
         .demos
         .iter()
@@ -149,15 +148,14 @@ pub fn run(args: Args) -> Result<ExitCode> {
 
     let mut rows = Vec::with_capacity(demos.len());
     for ((path, demo), scene) in args.demos.iter().zip(&demos).zip(&scenes) {
-        let point;
-        let body: &dyn Body = match &body {
-            Some(b) => b.as_ref(),
-            None => {
-                point = PointBody::new(demo.position_dim(), args.radius);
-                &point
-            }
+        let ctx = BodyContext {
+            position_dim: demo.position_dim(),
         };
-        let w = weigh_demonstration_with(weight.as_ref(), demo, scene.as_ref(), body)?;
+        let body: Box<dyn Body> = match &body_spec {
+            Some(spec) => registry.body(spec, &ctx)?,
+            None => Box::new(PointBody::new(ctx.position_dim, args.radius)),
+        };
+        let w = weigh_demonstration_with(weight.as_ref(), demo, scene.as_ref(), body.as_ref())?;
         rows.push((label(path), demo, w));
     }
 

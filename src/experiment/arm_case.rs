@@ -4,10 +4,10 @@
 
 use std::sync::Arc;
 
+use super::case::{case_field, PreparedCase};
 use super::config::{err, Experiment, Variant};
 use super::metrics::path_metrics;
 use super::outcome::CaseOutcome;
-use super::pipeline::{case_field, PreparedCase};
 use crate::api::nalgebra::Vector3;
 use crate::api::registry::Registry;
 use crate::api::{GaussMarkovPrior, InputKind, Likelihood, Result};

@@ -32,6 +32,7 @@ use std::path::{Path, PathBuf};
 use crate::api::io::{deny_unknown, parse_toml, read_text, string, table};
 use crate::api::registry::{PluginSpec, Registry};
 use crate::api::{Error, InputKind, Location, Result};
+use crate::prior::Preprocessing;
 use crate::reproduction::Checks;
 use crate::solvers::problem::coarse::Coarsening;
 
@@ -340,4 +341,18 @@ impl Experiment {
         let base = path.parent().unwrap_or(Path::new("."));
         Experiment::parse(&read_text(path)?, &origin, base, registry)
     }
+}
+
+/// Preprocessing options from a `[preprocess]` table.
+pub fn preprocessing(t: &toml::Table, origin: &str) -> Result<Preprocessing> {
+    toml::Value::Table(t.clone())
+        .try_into()
+        .map_err(|e: toml::de::Error| {
+            err(
+                origin,
+                "preprocess",
+                InputKind::InvalidValue,
+                e.message().to_string(),
+            )
+        })
 }

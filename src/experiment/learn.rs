@@ -3,9 +3,8 @@
 //! were recorded in, and learned (recording the prior after every update of an
 //! incremental learner).
 
-use super::config::{Experiment, Variant};
+use super::config::{preprocessing, Experiment, Variant};
 use super::data::Data;
-use super::pipeline::preprocessing;
 use crate::api::registry::Registry;
 use crate::api::{
     Demonstration, Error, GaussMarkovPrior, LearnReport, Location, PointBody, Result, Scene,

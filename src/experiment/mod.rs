@@ -3,8 +3,8 @@
 //! same data and cases, and the outputs compare them.
 
 mod arm_case;
-mod body;
 mod builtin;
+mod case;
 mod config;
 mod data;
 mod figures;
@@ -20,9 +20,11 @@ mod resolved;
 mod run;
 mod task_case;
 
-pub use body::{build_body, point_radius};
 pub use builtin::{BUILTIN_NAME, BUILTIN_REACHING};
-pub use config::{Case, Choices, DataSource, Experiment, Outputs, Variant, TOP_KEYS, VARIANT_KEYS};
+pub use case::PreparedCase;
+pub use config::{
+    preprocessing, Case, Choices, DataSource, Experiment, Outputs, Variant, TOP_KEYS, VARIANT_KEYS,
+};
 pub use data::Data;
 pub use figures::{write_figures, Drawn, DrawnCase};
 pub use folder::{Folder, MARKER_FORMAT};
@@ -34,6 +36,5 @@ pub use merge::merge;
 pub use metrics::{path_metrics, PathMetrics};
 pub use outcome::{CaseOutcome, PriorMetrics, VariantOutcome};
 pub use outputs::{metrics_json, slug, summary_md, weights_csv, write_outputs, METRICS_FORMAT};
-pub use pipeline::{preprocessing, PreparedCase};
 pub use resolved::resolved_toml;
 pub use run::{run, RunOutcome, Shard};

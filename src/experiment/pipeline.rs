@@ -3,48 +3,16 @@
 //! before learning ([`check_case`]), its set-up on the learned prior ([`setup`]: every
 //! event built and assembled, the arm's initial guess computed) and its reproduction.
 
-use std::sync::Arc;
-
-use super::body::build_body;
-use super::config::{err, Case, Experiment, Variant};
+use super::case::{case_field, PreparedCase};
+use super::config::{Case, Experiment, Variant};
 use super::data::Data;
 use super::outcome::CaseOutcome;
 use super::{arm_case, task_case};
 use crate::api::registry::Registry;
 use crate::api::{
-    Error, EventContext, GaussMarkovPrior, InputKind, Location, Result, Scene, Trajectory,
+    BodyContext, Error, EventContext, GaussMarkovPrior, Location, Result, Trajectory,
 };
-use crate::prior::{rollout, Preprocessing};
-
-/// Preprocessing options from a `[preprocess]` table.
-pub fn preprocessing(t: &toml::Table, origin: &str) -> Result<Preprocessing> {
-    toml::Value::Table(t.clone())
-        .try_into()
-        .map_err(|e: toml::de::Error| {
-            err(
-                origin,
-                "preprocess",
-                InputKind::InvalidValue,
-                e.message().to_string(),
-            )
-        })
-}
-
-/// A case ready to run: its index in the experiment, the case and its scene.
-pub struct PreparedCase<'a> {
-    /// Index in the experiment's case list.
-    pub index: usize,
-    /// The case.
-    pub case: &'a Case,
-    /// Its scene.
-    pub scene: Arc<Scene>,
-}
-
-/// How errors name case `index` (0-based) as reproduced by `variant`:
-/// `variant[2].case[1]`, or `case[1]` for the base variant.
-pub(super) fn case_field(variant: &Variant, index: usize) -> String {
-    variant.field(&format!("case[{}]", index + 1))
-}
+use crate::prior::rollout;
 
 /// The goal of a case without one, when the data says it before learning: the goal all
 /// demos share (3-D data of the reaching scenario).
@@ -100,7 +68,9 @@ pub(super) fn check_case(
         names: grid.names(),
         state_dim: 2 * d,
         sdf: pc.scene.clone(),
-        body: build_body(&variant.choices.body, d, registry)?,
+        body: registry
+            .body(&variant.choices.body, &BodyContext { position_dim: d })?
+            .into(),
     };
     for e in &events {
         e.factors(&ctx)?;

@@ -4,8 +4,7 @@
 
 use std::path::Path;
 
-use super::config::{Case, DataSource, Experiment};
-use super::pipeline::preprocessing;
+use super::config::{preprocessing, Case, DataSource, Experiment};
 use crate::api::registry::{ParamValue, PluginKind, PluginSpec, Registry};
 use crate::api::{Error, Result};
 use crate::solvers::problem::coarse::Coarsening;
@@ -28,14 +27,9 @@ fn list(l: &[f64]) -> toml::Value {
 fn plugin(kind: PluginKind, spec: &PluginSpec, registry: &Registry) -> Result<toml::Value> {
     let mut t = toml::Table::new();
     t.insert("name".into(), toml::Value::String(spec.name.clone()));
-    if kind == PluginKind::Body && spec.name == "point" {
-        let r = super::body::point_radius(spec)?;
-        t.insert("radius".into(), toml::Value::Float(r));
-    } else {
-        for (k, v) in registry.check(kind, spec)?.values() {
-            if let Some(v) = v {
-                t.insert((*k).into(), value(v));
-            }
+    for (k, v) in registry.check(kind, spec)?.values() {
+        if let Some(v) = v {
+            t.insert((*k).into(), value(v));
         }
     }
     Ok(toml::Value::Table(t))

@@ -9,6 +9,7 @@ use std::sync::Mutex;
 
 use rayon::prelude::*;
 
+use super::case::PreparedCase;
 use super::config::Experiment;
 use super::data::Data;
 use super::figures::{write_figures, Drawn};
@@ -17,7 +18,7 @@ use super::layout::{Facts, Layout};
 use super::learn::{learn, preprocessed};
 use super::outcome::{all_prior_metrics, VariantOutcome};
 use super::outputs::{metrics_json, write_outputs};
-use super::pipeline::{check_case, reproduce, setup, PreparedCase};
+use super::pipeline::{check_case, reproduce, setup};
 use crate::api::io::FilePlan;
 use crate::api::registry::Registry;
 use crate::api::{Error, InputKind, Location, Result, Scene, Trajectory};

@@ -4,13 +4,14 @@
 
 use std::sync::Arc;
 
-use super::body::build_body;
+use super::case::{case_field, PreparedCase};
 use super::config::{Experiment, Variant};
 use super::metrics::path_metrics;
 use super::outcome::{xyz, CaseOutcome};
-use super::pipeline::{case_field, PreparedCase};
 use crate::api::registry::Registry;
-use crate::api::{Body, FactorGraph, GaussMarkovPrior, Likelihood, Result, Trajectory};
+use crate::api::{
+    Body, BodyContext, FactorGraph, GaussMarkovPrior, Likelihood, Result, Trajectory,
+};
 use crate::reproduction::{obstacle_clearances, solve_task};
 use crate::solvers::events::{GoalEvent, StartEvent, Target, ViaPointEvent};
 use crate::solvers::problem::assemble;
@@ -70,7 +71,10 @@ pub(super) fn setup(
     registry: &Registry,
 ) -> Result<TaskSetup> {
     let events = case_events(exp, variant, pc, Some(&start), Some(&goal), registry)?;
-    let body = build_body(&variant.choices.body, prior.position_dim(), registry)?;
+    let ctx = BodyContext {
+        position_dim: prior.position_dim(),
+    };
+    let body: Arc<dyn Body> = registry.body(&variant.choices.body, &ctx)?.into();
     let graph = assemble(prior, pc.scene.clone(), body.clone(), &events)?;
     Ok(TaskSetup {
         graph,

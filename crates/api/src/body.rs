@@ -5,6 +5,8 @@ use std::sync::Arc;
 
 use nalgebra::{DMatrix, Vector3};
 
+use crate::error::Result;
+use crate::registry::{Builder, ParamDefault, ParamSpec, ParamType, Params, Plugin};
 use crate::task_map::TaskMap;
 
 /// The collision geometry of a robot as spheres whose centres depend on the position
@@ -93,6 +95,36 @@ impl PointBody {
         }
         v
     }
+}
+
+/// What a body plugin is built for: the position coordinates of the prior it will move
+/// along. A body of fixed dimension (an arm of its joint count) may ignore it: assembly
+/// refuses a body whose [`Body::position_dim`] differs from the prior's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BodyContext {
+    /// Position coordinates `d` of the prior.
+    pub position_dim: usize,
+}
+
+const POINT_PARAMS: &[ParamSpec] = &[ParamSpec::new(
+    "radius",
+    ParamType::Float,
+    ParamDefault::Float(0.0),
+    "radius of the end effector's sphere (m, ≥ 0)",
+)];
+
+fn build_point(params: &Params, ctx: &BodyContext) -> Result<Box<dyn Body>> {
+    let radius = params.non_negative("radius")?;
+    Ok(Box::new(PointBody::new(ctx.position_dim, radius)))
+}
+
+inventory::submit! {
+    Plugin::new(
+        "point",
+        "the end effector as one sphere of radius at the task-space position",
+        POINT_PARAMS,
+        Builder::Body(build_point),
+    )
 }
 
 impl Body for PointBody {

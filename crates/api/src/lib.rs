@@ -46,7 +46,7 @@ pub mod task_map;
 pub mod trajectory;
 pub mod weight;
 
-pub use body::{Body, PointBody};
+pub use body::{Body, BodyContext, PointBody};
 pub use demonstration::Demonstration;
 pub use error::{Error, InputError, InputKind, Location, Result};
 pub use factor::{ClearanceRows, ConstraintKind, Factor, FactorRole, FactorStructure, HingeRows};

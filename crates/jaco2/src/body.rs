@@ -167,7 +167,7 @@ impl Body for ArmBody {
     }
 }
 
-fn build(_: &Params) -> Result<Box<dyn Body>> {
+fn build(_: &Params, _: &clamp_api::BodyContext) -> Result<Box<dyn Body>> {
     Ok(Box::new(ArmBody::jaco2()))
 }
 

@@ -160,7 +160,10 @@ fn the_jaco2_body_plugin_is_registered() {
     let reg = Registry::global().unwrap();
     assert!(reg.names(PluginKind::Body).contains(&"jaco2"));
     let body = reg
-        .body(&PluginSpec::parse_word("jaco2", "--body").unwrap())
+        .body(
+            &PluginSpec::parse_word("jaco2", "--body").unwrap(),
+            &clamp_api::BodyContext { position_dim: 7 },
+        )
         .unwrap();
     assert_eq!(body.sphere_count(), 35);
     assert_eq!(body.position_dim(), 7);

@@ -143,12 +143,8 @@ impl Choices {
         for e in &self.events {
             registry.likelihood(e)?;
         }
-        if self.body.name == "point" {
-            crate::experiment::point_radius(&self.body)?;
-        } else {
-            registry.check(PluginKind::Body, &self.body)?;
-        }
-        crate::experiment::preprocessing(&self.preprocess, &self.learner.origin)?;
+        registry.check(PluginKind::Body, &self.body)?;
+        super::preprocessing(&self.preprocess, &self.learner.origin)?;
         Ok(())
     }
 }

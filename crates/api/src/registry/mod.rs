@@ -19,7 +19,7 @@ pub use plugin::{Builder, ParamDefault, ParamSpec, ParamType, Plugin, PluginKind
 pub use spec::PluginSpec;
 pub use word::spec_word;
 
-use crate::body::Body;
+use crate::body::{Body, BodyContext};
 use crate::error::{Error, InputKind, Location, Result};
 use crate::learner::PriorLearner;
 use crate::likelihood::Likelihood;
@@ -144,10 +144,10 @@ impl Registry {
         }
     }
 
-    /// Build a robot body.
-    pub fn body(&self, spec: &PluginSpec) -> Result<Box<dyn Body>> {
+    /// Build a body for the prior `ctx` describes.
+    pub fn body(&self, spec: &PluginSpec, ctx: &BodyContext) -> Result<Box<dyn Body>> {
         match self.resolve(PluginKind::Body, spec)? {
-            (Builder::Body(b), p) => b(&p),
+            (Builder::Body(b), p) => b(&p, ctx),
             _ => unreachable!("the kind selects the builder"),
         }
     }

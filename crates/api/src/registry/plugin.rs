@@ -3,7 +3,7 @@
 use serde::Serialize;
 
 use super::params::Params;
-use crate::body::Body;
+use crate::body::{Body, BodyContext};
 use crate::error::Result;
 use crate::learner::PriorLearner;
 use crate::likelihood::Likelihood;
@@ -175,8 +175,8 @@ pub enum Builder {
     Likelihood(fn(&Params) -> Result<Box<dyn Likelihood>>),
     /// Builds a MAP solver.
     Solver(fn(&Params) -> Result<Box<dyn MapSolver>>),
-    /// Builds a robot body.
-    Body(fn(&Params) -> Result<Box<dyn Body>>),
+    /// Builds a body for the prior its context describes.
+    Body(fn(&Params, &BodyContext) -> Result<Box<dyn Body>>),
 }
 
 impl Builder {
