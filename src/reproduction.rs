@@ -13,7 +13,7 @@ use crate::api::{
 };
 use crate::solvers::assess::{assess, AssessContext};
 use crate::solvers::linearize::cost_by_kind;
-use crate::solvers::problem::coarse::{self, Coarsening};
+use crate::solvers::problem::coarse::{self, CoarseStage, Coarsening, StagedReport};
 use crate::solvers::refine::{refine, RefineParams, RefineReport};
 use serde::Serialize;
 
@@ -31,6 +31,8 @@ pub struct Checks {
 pub struct Reproduced {
     /// The solution (its report covers every solve of the refinement).
     pub solution: Solution,
+    /// The coarse stage that started the first solve; `None` when solved directly.
+    pub coarse: Option<CoarseStage>,
     /// What the refinement added.
     pub refine: RefineReport,
     /// Certificate and verdict.
@@ -53,7 +55,7 @@ pub fn solve_task(
     coarsening: Coarsening,
     checks: &Checks,
 ) -> Result<Reproduced> {
-    let solution = coarse::solve(
+    let staged = coarse::solve(
         &graph,
         prior,
         scene.clone(),
@@ -69,9 +71,29 @@ pub fn solve_task(
         sdf: scene.clone(),
         body: body.clone(),
     };
-    finish(
-        &mut graph, solution, solver, &scene, &ctx, events, None, checks,
-    )
+    let mut done = finish(
+        &mut graph,
+        staged.solution,
+        solver,
+        &scene,
+        &ctx,
+        events,
+        None,
+        checks,
+    )?;
+    done.coarse = staged.stage;
+    Ok(done)
+}
+
+impl Reproduced {
+    /// The solve report with its coarse stage, as reports write it (`solve` of
+    /// `clamp reproduce`'s report, `report` of a case in `metrics.json`).
+    pub fn report(&self) -> StagedReport {
+        StagedReport {
+            solve: self.solution.report.clone(),
+            coarse: self.coarse.clone(),
+        }
+    }
 }
 
 /// Refine `solution` of `graph` and assess it: the shared end of every reproduction.
@@ -105,6 +127,7 @@ pub(crate) fn finish(
         Ok(Reproduced {
             cost_by_kind: cost_by_kind(graph, &solution.states),
             solution,
+            coarse: None,
             refine: refined,
             assessment,
         })

@@ -36,7 +36,7 @@ fn check_seed(seed: u64) {
     for v in &o.variants {
         for c in &v.cases {
             assert!(
-                c.report.converged && c.metrics.goal_error < 0.01,
+                c.report.solve.converged && c.metrics.goal_error < 0.01,
                 "seed {seed}: {}/{}",
                 v.name,
                 c.case

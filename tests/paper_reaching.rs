@@ -67,7 +67,7 @@ fn check_seed(seed: u64) {
                 c.metrics.min_clearance
             );
             assert!(
-                c.report.converged,
+                c.report.solve.converged,
                 "seed {seed}, {}/{}: not converged",
                 v.name, c.case
             );

@@ -19,7 +19,7 @@ use clamp::api::{
 use clamp::reproduction::{obstacle_clearances, parse_thresholds, solve_task, Checks, Reproduced};
 use clamp::solvers::events::Target;
 use clamp::solvers::problem::assemble;
-use clamp::solvers::problem::coarse::Coarsening;
+use clamp::solvers::problem::coarse::{Coarsening, StagedReport};
 use clamp::solvers::refine::RefineParams;
 use serde_json::json;
 
@@ -300,7 +300,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
     let a = &done.assessment;
     let report = report_json(
         &Outcome {
-            report: &done.solution.report,
+            report: done.report(),
             refine: &done.refine,
             assessment: a,
             cost_by_kind: &done.cost_by_kind,
@@ -318,7 +318,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
     } else {
         "NOT converged"
     };
-    let stage = r
+    let stage = done
         .coarse
         .as_ref()
         .map_or(String::new(), |c| match &c.report {
@@ -371,8 +371,8 @@ pub(crate) fn certified_line(a: &clamp::api::certificate::Assessment) -> String 
 
 /// What a reproduction's report is made of.
 pub(crate) struct Outcome<'a> {
-    /// The solve report.
-    pub report: &'a clamp::api::SolveReport,
+    /// The solve report with its coarse stage.
+    pub report: StagedReport,
     /// The refinement's report.
     pub refine: &'a clamp::solvers::refine::RefineReport,
     /// Certificate and verdict.
@@ -400,7 +400,7 @@ pub(crate) fn report_json(
     report.extend(extra);
     let rest = json!({
         "valid": a.verdict.valid,
-        "converged": o.report.converged,
+        "converged": o.report.solve.converged,
         "verdict": a.verdict,
         "solve": o.report,
         "refine": o.refine,

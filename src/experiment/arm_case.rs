@@ -14,6 +14,7 @@ use crate::api::{GaussMarkovPrior, InputKind, Likelihood, Result};
 use crate::arm::{ArmProblem, ArmSetup};
 use crate::jaco2::{ArmBody, Endpoint};
 use crate::reproduction::obstacle_clearances;
+use crate::solvers::problem::coarse::StagedReport;
 
 fn endpoint(v: &[f64], origin: &str, field: &str) -> Result<Endpoint> {
     match v.len() {
@@ -137,7 +138,10 @@ pub(super) fn solve(
         case: pc.case.name.clone(),
         start,
         goal,
-        report: r.report,
+        report: StagedReport {
+            solve: r.report,
+            coarse: None,
+        },
         metrics,
         cost_by_kind: r.cost_by_kind,
         refine: r.refine,

@@ -6,8 +6,9 @@ use serde::Serialize;
 use super::metrics::{path_metrics, PathMetrics};
 use crate::api::certificate::Assessment;
 use crate::api::nalgebra::{DMatrix, Vector3};
-use crate::api::{GaussMarkovPrior, LearnReport, PointBody, SolveReport, Trajectory};
+use crate::api::{GaussMarkovPrior, LearnReport, PointBody, Trajectory};
 use crate::prior::rollout;
+use crate::solvers::problem::coarse::StagedReport;
 use crate::solvers::refine::RefineReport;
 
 /// The prior's mean path and how it compares with the straight path between its ends.
@@ -29,8 +30,8 @@ pub struct CaseOutcome {
     pub start: Vec<f64>,
     /// Goal used (m).
     pub goal: Vec<f64>,
-    /// The solve report.
-    pub report: SolveReport,
+    /// The solve report, with the coarse stage that started the solve.
+    pub report: StagedReport,
     /// Path metrics in the case's room.
     pub metrics: PathMetrics,
     /// Final cost by factor kind.

@@ -115,6 +115,7 @@ pub(super) fn solve(
         &clearances,
         Some(&done.assessment),
     );
+    let report = done.report();
     let trajectory = Trajectory::new(
         prior.names().to_vec(),
         prior.times().to_vec(),
@@ -124,7 +125,7 @@ pub(super) fn solve(
         case: pc.case.name.clone(),
         start: s.start,
         goal: s.goal,
-        report: done.solution.report,
+        report,
         metrics,
         cost_by_kind: done.cost_by_kind,
         refine: done.refine,

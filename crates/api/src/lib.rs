@@ -56,7 +56,7 @@ pub use noise::NoiseModel;
 pub use prior::{GaussMarkovPrior, Transition};
 pub use scene::{Obstacle, Scene, Shape};
 pub use sdf::SignedDistance;
-pub use solver::{CoarseStage, FactorGraph, MapSolver, Solution, SolveReport, Termination};
+pub use solver::{FactorGraph, MapSolver, Solution, SolveReport, Termination};
 pub use task_map::TaskMap;
 pub use trajectory::Trajectory;
 pub use weight::{Weight, WeightContext, WeightFunction};

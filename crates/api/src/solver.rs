@@ -61,16 +61,11 @@ pub struct SolveReport {
     pub termination: Termination,
     /// Whether it converged.
     pub converged: bool,
-    /// A coarse-to-fine solve's first stage (`None`, and left out of the JSON, when the
-    /// problem was solved directly). Solvers set `None`; the caller that ran the stage
-    /// fills it in.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub coarse: Option<Box<CoarseStage>>,
 }
 
 impl SolveReport {
-    /// The report of a direct solve by `solver` that ended with `termination`: its
-    /// `converged` from [`Termination::converged`], no coarse stage.
+    /// The report of a solve by `solver` that ended with `termination`: its `converged`
+    /// from [`Termination::converged`].
     pub fn new(
         solver: &str,
         termination: Termination,
@@ -87,29 +82,8 @@ impl SolveReport {
             seconds,
             converged: termination.converged(),
             termination,
-            coarse: None,
         }
     }
-}
-
-/// The first stage of a coarse-to-fine solve: the same problem on every `stride`-th
-/// state of the grid (and the last), under the prior's exact marginal there, whose
-/// solution, interpolated by the prior's conditional mean, started the fine solve.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct CoarseStage {
-    /// Every `stride`-th state of the fine grid was kept.
-    pub stride: usize,
-    /// Number of states of the coarse grid.
-    pub states: usize,
-    /// Wall-clock time of the stage (s): the coarse problem's assembly, its initial
-    /// guess, its solve and the interpolation onto the fine grid.
-    pub seconds: f64,
-    /// The coarse solve's report; `None` when the stage was skipped.
-    pub report: Option<SolveReport>,
-    /// Why the stage was skipped and the fine problem solved from the conditional mean
-    /// instead (the coarse problem could not be built or solved).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub skipped: Option<String>,
 }
 
 /// A solved trajectory and its report.

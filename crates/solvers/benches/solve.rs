@@ -185,8 +185,9 @@ fn growth(c: &mut Criterion) {
             )
             .unwrap()
         };
-        let r = run().report;
-        let stage = r.coarse.as_ref().and_then(|c| c.report.as_ref());
+        let staged = run();
+        let r = staged.solution.report;
+        let stage = staged.stage.as_ref().and_then(|c| c.report.as_ref());
         eprintln!(
             "coarse-to-fine-growth N={n}: coarse {} iterations, fine {} iterations, {:?}, cost {:.4}",
             stage.map_or(0, |c| c.iterations),

@@ -52,5 +52,5 @@ pub mod sqp;
 
 pub use clamp_api::GaussMarkovPrior;
 pub use gauss_newton::{Acceleration, Damping, GaussNewton, GaussNewtonParams};
-pub use problem::coarse::{CoarseGrid, Coarsening};
+pub use problem::coarse::{CoarseGrid, CoarseStage, Coarsening, Staged, StagedReport};
 pub use sqp::{ClarabelSqp, Curvature, Endpoints, SqpParams, WarmStart};

@@ -241,9 +241,6 @@ fn merged(before: Solution, mut after: Solution) -> Solution {
     let mut violation = before.report.constraint_violation;
     violation.extend(r.constraint_violation.iter().copied());
     r.constraint_violation = violation;
-    if r.coarse.is_none() {
-        r.coarse = before.report.coarse;
-    }
     after
 }
 

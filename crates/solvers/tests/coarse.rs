@@ -10,7 +10,7 @@ use clamp_api::{
     Body, EventContext, Factor, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location,
     MapSolver, PointBody, Result, Scene, SignedDistance, Solution, Transition,
 };
-use clamp_solvers::problem::coarse::{self, CoarseGrid, Coarsening};
+use clamp_solvers::problem::coarse::{self, CoarseGrid, CoarseStage, Coarsening};
 use clamp_solvers::problem::initial::conditional_mean;
 use common::*;
 use nalgebra::{DMatrix, DVector};
@@ -202,10 +202,11 @@ fn solve_c2f(
     events: &[Box<dyn Likelihood>],
     solver: &dyn MapSolver,
     coarsening: Coarsening,
-) -> Solution {
+) -> (Solution, Option<CoarseStage>) {
     let sdf: Arc<dyn SignedDistance> = Arc::new(scene.clone());
     let body: Arc<dyn Body> = Arc::new(PointBody::new(prior.position_dim(), 0.0));
-    coarse::solve(graph, prior, sdf, body, events, solver, coarsening).unwrap()
+    let staged = coarse::solve(graph, prior, sdf, body, events, solver, coarsening).unwrap();
+    (staged.solution, staged.stage)
 }
 
 /// A problem whose hinges stay off everywhere is quadratic: the coarse-to-fine solve
@@ -226,7 +227,7 @@ fn a_problem_clear_of_obstacles_ends_at_the_closed_form() {
         ("clarabel-sqp:endpoints=soft", 1e-8),
     ] {
         let s = solver(word);
-        let sol = solve_c2f(
+        let (sol, stage) = solve_c2f(
             &g,
             &prior,
             &scene,
@@ -234,7 +235,7 @@ fn a_problem_clear_of_obstacles_ends_at_the_closed_form() {
             s.as_ref(),
             Coarsening::Stride(4),
         );
-        let stage = sol.report.coarse.as_ref().expect("a coarse stage ran");
+        let stage = stage.expect("a coarse stage ran");
         assert_eq!((stage.stride, stage.states), (4, 16), "{word}");
         assert!(stage.report.as_ref().unwrap().converged, "{word}");
         assert!(sol.report.converged, "{word}: {:?}", sol.report);
@@ -283,11 +284,11 @@ fn coarse_to_fine_reaches_the_direct_minimum_in_fewer_fine_iterations() {
         "the prior mean must collide"
     );
     let direct = gn.solve(&g, &x0).unwrap();
-    let sol = solve_c2f(&g, &prior, &scene, &events, gn.as_ref(), Coarsening::Auto);
+    let (sol, stage) = solve_c2f(&g, &prior, &scene, &events, gn.as_ref(), Coarsening::Auto);
     let r = &sol.report;
     assert!(r.converged, "{r:?}");
     assert!(r.cost.windows(2).all(|w| w[1] <= w[0]), "{:?}", r.cost);
-    let stage = r.coarse.as_ref().unwrap();
+    let stage = stage.unwrap();
     assert_eq!((stage.stride, stage.states), (4, 101));
     assert!(stage.report.as_ref().unwrap().converged);
     assert!(stage.seconds <= r.seconds);
@@ -312,7 +313,7 @@ fn the_sqp_solves_coarse_to_fine_with_hard_clearance() {
     let scene = three_boxes();
     let g = graph(&prior, scene.clone(), 0.0, &events);
     let sqp = solver("clarabel-sqp:epsilon=0.05");
-    let sol = solve_c2f(
+    let (sol, stage) = solve_c2f(
         &g,
         &prior,
         &scene,
@@ -321,7 +322,7 @@ fn the_sqp_solves_coarse_to_fine_with_hard_clearance() {
         Coarsening::Stride(2),
     );
     assert!(sol.report.converged, "{:?}", sol.report);
-    assert_eq!(sol.report.coarse.as_ref().unwrap().states, 51);
+    assert_eq!(stage.unwrap().states, 51);
     let c = min_clearance(&scene, &sol.states, 3);
     assert!(c >= 0.05 - 1e-6, "clearance {c}");
 }
@@ -352,8 +353,8 @@ fn a_coarse_stage_that_cannot_be_built_falls_back_to_the_direct_solve() {
     let g = graph(&prior, scene.clone(), 0.0, &events);
     let gn = solver("gauss-newton");
     let direct = gn.solve(&g, &conditional_mean(&g).unwrap()).unwrap();
-    let sol = solve_c2f(&g, &prior, &scene, &events, gn.as_ref(), Coarsening::Auto);
-    let stage = sol.report.coarse.as_ref().unwrap();
+    let (sol, stage) = solve_c2f(&g, &prior, &scene, &events, gn.as_ref(), Coarsening::Auto);
+    let stage = stage.unwrap();
     assert!(stage.report.is_none());
     assert_eq!((stage.stride, stage.states), (2, 101));
     let why = stage.skipped.as_deref().unwrap();
@@ -364,8 +365,8 @@ fn a_coarse_stage_that_cannot_be_built_falls_back_to_the_direct_solve() {
         let p = constant_velocity(3, n, &[0.0; 3], &[1.0, 0.0, 0.0], 1.0);
         let ev = growth_events();
         let g = graph(&p, three_boxes(), 0.0, &ev);
-        let s = solve_c2f(&g, &p, &three_boxes(), &ev, gn.as_ref(), c);
-        assert!(s.report.coarse.is_none());
+        let (s, stage) = solve_c2f(&g, &p, &three_boxes(), &ev, gn.as_ref(), c);
+        assert!(stage.is_none());
         assert!(s.report.converged);
     }
 }

@@ -15,6 +15,7 @@ use clamp::api::{io, Error, InputKind, Location, Result, Scene};
 use clamp::arm::{ArmProblem, ArmReproduction, ArmSetup, InitialGuess};
 use clamp::jaco2::{robot_by_name, Endpoint};
 use clamp::reproduction::obstacle_clearances;
+use clamp::solvers::problem::coarse::StagedReport;
 use clamp::solvers::problem::ArmParams;
 use nalgebra::Vector3;
 use serde_json::json;
@@ -198,7 +199,10 @@ pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
     );
     let report = report_json(
         &Outcome {
-            report: &out.report,
+            report: StagedReport {
+                solve: out.report.clone(),
+                coarse: None,
+            },
             refine: &out.refine,
             assessment: a,
             cost_by_kind: &out.cost_by_kind,

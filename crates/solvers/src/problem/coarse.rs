@@ -4,25 +4,68 @@
 //! reproduction first on every `s`-th state, under the prior's exact marginal on those
 //! states and the same events ([`CoarseGrid`]), finds the path's shape for a fraction of
 //! the cost; interpolated by the prior's conditional mean between those states, it starts
-//! the fine solve, which is then left with local corrections (2–4 iterations on the
-//! growth bench against 15 from the conditional mean at N = 800).
+//! the fine solve, which is then left with local corrections (the solvers README has
+//! the iteration counts of the growth bench).
 //!
 //! The answer is the fine problem's: the fine solve runs to its own stopping rule. It
 //! is a local optimum of a non-convex problem, so it may differ from the one reached
-//! from the conditional mean (on the bench scenes the costs agree to 1e-4).
+//! from the conditional mean.
 
 use std::sync::Arc;
 use std::time::Instant;
 
 use clamp_api::linalg::symmetrise;
 use clamp_api::{
-    Body, CoarseStage, Error, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location,
-    MapSolver, Result, SignedDistance, Solution, Transition,
+    Body, Error, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location, MapSolver, Result,
+    SignedDistance, Solution, SolveReport, Transition,
 };
 use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
+use serde::Serialize;
 
 use super::assemble;
 use super::initial::conditional_mean;
+
+/// The first stage of a coarse-to-fine solve: the same problem on every `stride`-th
+/// state of the grid (and the last), under the prior's exact marginal there, whose
+/// solution, interpolated by the prior's conditional mean, started the fine solve.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CoarseStage {
+    /// Every `stride`-th state of the fine grid was kept.
+    pub stride: usize,
+    /// Number of states of the coarse grid.
+    pub states: usize,
+    /// Wall-clock time of the stage (s): the coarse problem's assembly, its initial
+    /// guess, its solve and the interpolation onto the fine grid.
+    pub seconds: f64,
+    /// The coarse solve's report; `None` when the stage was skipped.
+    pub report: Option<SolveReport>,
+    /// Why the stage was skipped and the fine problem solved from the conditional mean
+    /// instead (the coarse problem could not be built or solved).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub skipped: Option<String>,
+}
+
+/// A coarse-to-fine solve's answer: the fine solution and the stage that started it.
+#[derive(Debug, Clone)]
+pub struct Staged {
+    /// The fine problem's solution; its report's `seconds` covers the whole (initial
+    /// guess, coarse stage and fine solve).
+    pub solution: Solution,
+    /// The coarse stage; `None` when the problem was solved directly.
+    pub stage: Option<CoarseStage>,
+}
+
+/// A solve report with the coarse stage that started the solve, serialised as the
+/// report with a `coarse` field (left out when the problem was solved directly).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StagedReport {
+    /// The fine solve's report.
+    #[serde(flatten)]
+    pub solve: SolveReport,
+    /// The coarse stage.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coarse: Option<CoarseStage>,
+}
 
 /// Whether and how coarsely to solve a reproduction on a coarser grid first.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -279,8 +322,8 @@ fn mul_transposed(a: &[f64], b: &[f64], out: &mut [f64], d: usize) {
 /// events on the marginal prior, from its conditional mean), then the fine problem from
 /// the interpolated coarse solution. A problem without nonlinear factors, or a grid too
 /// small to coarsen, is solved directly from the conditional mean, as is one whose coarse
-/// stage fails (the report's `coarse.skipped` says why). The report's `seconds` is the
-/// whole: initial guess, coarse stage and fine solve.
+/// stage fails (its [`CoarseStage::skipped`] says why). The fine report's `seconds` is
+/// the whole: initial guess, coarse stage and fine solve.
 pub fn solve(
     graph: &FactorGraph,
     prior: &GaussMarkovPrior,
@@ -289,7 +332,7 @@ pub fn solve(
     events: &[Box<dyn Likelihood>],
     solver: &dyn MapSolver,
     coarsening: Coarsening,
-) -> Result<Solution> {
+) -> Result<Staged> {
     let start = Instant::now();
     let stride = coarsening
         .stride(prior.steps())
@@ -312,8 +355,7 @@ pub fn solve(
     };
     let mut solution = solver.solve(graph, &initial)?;
     solution.report.seconds = start.elapsed().as_secs_f64();
-    solution.report.coarse = stage.map(Box::new);
-    Ok(solution)
+    Ok(Staged { solution, stage })
 }
 
 /// The coarse solve and its interpolation onto the fine grid.
