@@ -1,18 +1,25 @@
-//! `clamp fk --robot jaco2 IN.csv -o OUT.csv [--frames tip|all]`: joint-space recordings
-//! to end-effector (and link) positions.
+//! `clamp fk --robot jaco2|PATH.urdf [--base LINK] [--tip LINK] IN.csv -o OUT.csv
+//! [--frames tip|all]`: joint-space recordings to end-effector (and link) positions.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clamp::api::{io, Result};
-use clamp::jaco2::{robot_by_name, to_task_space, FrameSet};
+use clamp::jaco2::{load_robot, to_task_space, FrameSet};
 
 /// Arguments of `clamp fk`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The robot whose kinematics to use.
+    /// The robot: `jaco2`, or the path of a URDF file (its chain from `--base` to
+    /// `--tip`).
     #[arg(long, default_value = "jaco2")]
     robot: String,
+    /// The chain's base link; default the JACO2's `root`, a URDF's root link.
+    #[arg(long)]
+    base: Option<String>,
+    /// The chain's tip link; default the JACO2's end effector, a URDF's only leaf link.
+    #[arg(long)]
+    tip: Option<String>,
     /// Joint-space CSV `t,q1..q7` (optionally `dq1..dq7`, which give `dx,dy,dz`).
     input: PathBuf,
     /// Output CSV: `t,x,y,z` of the end effector (and `dx,dy,dz` for given velocities).
@@ -26,7 +33,12 @@ pub struct Args {
 
 /// Map every row through forward kinematics and write the task-space CSV.
 pub fn run(args: Args) -> Result<ExitCode> {
-    let body = robot_by_name(&args.robot, "--robot")?;
+    let robot = load_robot(
+        &args.robot,
+        args.base.as_deref(),
+        args.tip.as_deref(),
+        "--robot",
+    )?;
     io::FilePlan::new()
         .input("the input", &args.input)
         .output("-o", &args.output)
@@ -37,7 +49,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
     } else {
         FrameSet::Tip
     };
-    let out = to_task_space(body.robot(), &demo, frames)?;
+    let out = to_task_space(&robot, &demo, frames)?;
     io::write_atomic(&args.output, io::format_demonstration(&out).as_bytes())?;
     println!(
         "{}: {} rows, columns t,{}",

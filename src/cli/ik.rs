@@ -1,34 +1,46 @@
-//! `clamp ik --robot jaco2 IN.csv -o OUT.csv [--initial q1,...,q7]`: a task-space path to
-//! joint angles, each row seeded with the previous row's solution.
+//! `clamp ik --robot jaco2|PATH.urdf [--base LINK] [--tip LINK] IN.csv -o OUT.csv
+//! [--initial q1,...]`: a task-space path to joint angles, each row seeded with the
+//! previous row's solution.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clamp::api::{io, Error, InputKind, Location, Result};
-use clamp::jaco2::{robot_by_name, to_joint_space, IkOptions, JACO2_HOME};
+use clamp::jaco2::{home_configuration, load_robot, to_joint_space, IkOptions};
 
 /// Arguments of `clamp ik`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The robot whose kinematics to use.
+    /// The robot: `jaco2`, or the path of a URDF file (its chain from `--base` to
+    /// `--tip`).
     #[arg(long, default_value = "jaco2")]
     robot: String,
+    /// The chain's base link; default the JACO2's `root`, a URDF's root link.
+    #[arg(long)]
+    base: Option<String>,
+    /// The chain's tip link; default the JACO2's end effector, a URDF's only leaf link.
+    #[arg(long)]
+    tip: Option<String>,
     /// Task-space CSV `t,x,y,z` of end-effector positions (optionally `dx,dy,dz`).
     input: PathBuf,
     /// Output CSV `t,q1..q7` (and `dq1..dq7` when velocities are given).
     #[arg(short, long)]
     output: PathBuf,
     /// Joint angles (comma-separated, rad) the first row's IK starts from; default the
-    /// robot's home pose.
+    /// JACO2's home pose, for another chain the middle of its joint ranges.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     initial: Option<Vec<f64>>,
 }
 
 /// Solve IK along the path and write the joint-space CSV.
 pub fn run(args: Args) -> Result<ExitCode> {
-    let body = robot_by_name(&args.robot, "--robot")?;
-    let robot = body.robot();
-    let initial = args.initial.unwrap_or_else(|| JACO2_HOME.to_vec());
+    let robot = &load_robot(
+        &args.robot,
+        args.base.as_deref(),
+        args.tip.as_deref(),
+        "--robot",
+    )?;
+    let initial = args.initial.unwrap_or_else(|| home_configuration(robot));
     if initial.len() != robot.dof() {
         return Err(Error::input(
             "--initial",

@@ -95,7 +95,57 @@ pub fn robot_by_name(name: &str, origin: &str) -> clamp_api::Result<ArmBody> {
             origin,
             clamp_api::Location::Whole,
             clamp_api::InputKind::InvalidValue,
-            format!("unknown robot `{other}`; known: jaco2"),
+            format!(
+                "unknown robot `{other}`; whole-arm reproduction knows `jaco2` only so far \
+                 (`clamp fk` and `clamp ik` take any URDF file)"
+            ),
         )),
+    }
+}
+
+/// The kinematic chain `robot` names: `jaco2` (its URDF, embedded), or the path of a
+/// URDF file; from link `base` (default: the JACO2's `root`, a file's root link) to link
+/// `tip` (default: the JACO2's end effector, a file's only leaf link). Errors name
+/// `origin` (the flag or field) for a name that is neither.
+pub fn load_robot(
+    robot: &str,
+    base: Option<&str>,
+    tip: Option<&str>,
+    origin: &str,
+) -> clamp_api::Result<Robot> {
+    if robot == "jaco2" {
+        return match (base, tip) {
+            (None, None) => Ok(jaco2()),
+            _ => Robot::load_urdf(
+                JACO2_URDF,
+                Some(base.unwrap_or(JACO2_BASE)),
+                Some(tip.unwrap_or(JACO2_TIP)),
+            ),
+        };
+    }
+    let path = std::path::Path::new(robot);
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
+        || path.is_file()
+    {
+        return Robot::load_urdf(robot, base, tip);
+    }
+    Err(clamp_api::Error::input(
+        origin,
+        clamp_api::Location::Whole,
+        clamp_api::InputKind::InvalidValue,
+        format!("unknown robot `{robot}`; expected `jaco2` or the path of a URDF file"),
+    ))
+}
+
+/// The configuration IK starts from when the user gives none: the JACO2's home pose
+/// ([`JACO2_HOME`]) for the whole JACO2 chain, the middle of the joint ranges
+/// ([`Robot::mid_configuration`]) for any other.
+pub fn home_configuration(robot: &Robot) -> Vec<f64> {
+    if *robot == jaco2() {
+        JACO2_HOME.to_vec()
+    } else {
+        robot.mid_configuration()
     }
 }

@@ -156,6 +156,18 @@ impl Robot {
         q.len() == self.dof() && self.joints.iter().zip(q).all(|(j, &x)| j.within(x))
     }
 
+    /// The middle of every joint's range (0 for a side without a limit): a configuration
+    /// within the limits, the IK seed of a robot without a home pose of its own.
+    pub fn mid_configuration(&self) -> Vec<f64> {
+        self.joints
+            .iter()
+            .map(|j| match (j.lower.is_finite(), j.upper.is_finite()) {
+                (true, true) => 0.5 * (j.lower + j.upper),
+                _ => j.clamp(0.0),
+            })
+            .collect()
+    }
+
     /// An upper bound of the distance from the first joint's origin to the tip, when
     /// no joint is prismatic: the sum of the link lengths after the first joint.
     pub fn reach(&self) -> Option<f64> {

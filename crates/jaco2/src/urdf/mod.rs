@@ -1,13 +1,16 @@
-//! [`Robot::from_urdf`]: build a serial chain from URDF text or a URDF file, with
-//! urdf-rs.
+//! [`Robot::load_urdf`]: build a serial chain from URDF text or a URDF file, with
+//! urdf-rs, after checking that the file describes one tree ([`tree`]).
 
-use std::collections::HashMap;
 use std::path::Path;
 
 use clamp_api::{io, Error, InputKind, Location, Result};
 use nalgebra::{Rotation3, Translation3, Unit, Vector3};
 
 use crate::robot::{Joint, JointKind, Pose, Robot, MAX_DOF};
+
+mod tree;
+
+use tree::Tree;
 
 /// The pose of a URDF `<origin xyz rpy>` (rpy: fixed-axis roll, pitch, yaw).
 fn pose_of(origin: &urdf_rs::Pose) -> Pose {
@@ -19,15 +22,43 @@ fn pose_of(origin: &urdf_rs::Pose) -> Pose {
     )
 }
 
+/// Refuse a joint origin that is not finite (a `nan` or `inf` the XML parser accepts).
+fn check_origin(j: &urdf_rs::Joint, origin: &str) -> Result<()> {
+    let values = j.origin.xyz.0.iter().chain(&j.origin.rpy.0);
+    if values.clone().all(|v| v.is_finite()) {
+        return Ok(());
+    }
+    let text: Vec<String> = values.map(|v| v.to_string()).collect();
+    Err(Error::input(
+        origin,
+        Location::Field(format!("joint `{}`.origin", j.name)),
+        InputKind::NonFinite,
+        format!(
+            "xyz rpy [{}] is not finite; expected metres and radians",
+            text.join(", ")
+        ),
+    ))
+}
+
 impl Robot {
     /// Build the chain from link `base` to link `tip` of a URDF. `source` is either URDF
-    /// text (it starts with `<`) or the path of a URDF file.
-    ///
-    /// Fixed joints are folded into the origin of the next moving joint (or into the tip
-    /// offset). Continuous joints, and limits the URDF leaves out (infinite in URDF ≥ 1.2),
-    /// have no position limits; a missing or zero velocity limit is `+∞`. Floating,
-    /// planar and spherical joints are refused.
+    /// text (it starts with `<`) or the path of a URDF file. As [`Robot::load_urdf`]
+    /// with both ends named.
     pub fn from_urdf(source: &str, base: &str, tip: &str) -> Result<Robot> {
+        Robot::load_urdf(source, Some(base), Some(tip))
+    }
+
+    /// Build the chain from link `base` (default: the URDF's root) to link `tip`
+    /// (default: its only leaf; a tree that branches needs it named) of a URDF. `source`
+    /// is either URDF text (it starts with `<`) or the path of a URDF file.
+    ///
+    /// The links and joints must form one tree (every joint's links defined, one parent
+    /// joint per link, one root, no cycle). Fixed joints are folded into the origin of
+    /// the next moving joint (or into the tip offset). Continuous joints, and limits the
+    /// URDF leaves out (infinite in URDF ≥ 1.2), have no position limits; a missing or
+    /// zero velocity limit is `+∞`. Floating, planar and spherical joints, and `mimic`
+    /// joints on the chain, are refused, as are origins and axes that are not finite.
+    pub fn load_urdf(source: &str, base: Option<&str>, tip: Option<&str>) -> Result<Robot> {
         let (text, origin) = if source.trim_start().starts_with('<') {
             (source.to_string(), "URDF text".to_string())
         } else {
@@ -43,6 +74,12 @@ impl Robot {
                 format!("not a valid URDF: {e}"),
             )
         })?;
+        let tree = Tree::of(&urdf, &origin)?;
+        let base = base.unwrap_or(tree.root);
+        let tip = match tip {
+            Some(t) => t,
+            None => tree.only_leaf(&urdf, &origin)?,
+        };
         for (what, link) in [("base", base), ("tip", tip)] {
             if !urdf.links.iter().any(|l| l.name == link) {
                 return Err(bad(
@@ -52,38 +89,40 @@ impl Robot {
                 ));
             }
         }
-        let by_child: HashMap<&str, &urdf_rs::Joint> = urdf
-            .joints
-            .iter()
-            .map(|j| (j.child.link.as_str(), j))
-            .collect();
-        // Walk from the tip up to the base.
-        let mut path = Vec::new();
-        let mut link = tip;
-        while link != base {
-            let joint = by_child.get(link).ok_or_else(|| {
-                bad(
-                    Location::Whole,
+        // The joints from the root to the tip, cut at the base.
+        let from_root = tree.path_to_root(tip, &origin)?;
+        let start = if base == tree.root {
+            0
+        } else {
+            from_root
+                .iter()
+                .position(|j| j.parent.link == base)
+                .ok_or_else(|| {
+                    bad(
+                        Location::Whole,
+                        InputKind::InvalidValue,
+                        format!("link `{tip}` is not below link `{base}`"),
+                    )
+                })?
+        };
+        let path = &from_root[start..];
+        for j in path {
+            check_origin(j, &origin)?;
+            if let Some(m) = &j.mimic {
+                return Err(bad(
+                    Location::Field(format!("joint `{}`.mimic", j.name)),
                     InputKind::InvalidValue,
                     format!(
-                        "link `{tip}` is not below link `{base}`: `{link}` has no parent joint"
+                        "joint `{}` mimics `{}`: mimic joints on the chain are not supported; \
+                         cut the chain above it (`--tip`) or make it fixed",
+                        j.name, m.joint
                     ),
-                )
-            })?;
-            if path.len() > urdf.joints.len() {
-                return Err(bad(
-                    Location::Whole,
-                    InputKind::InvalidValue,
-                    "the joints form a cycle".into(),
                 ));
             }
-            path.push(*joint);
-            link = joint.parent.link.as_str();
         }
-        path.reverse();
         let mut joints = Vec::new();
         let mut pending = Pose::identity();
-        for j in path {
+        for j in path.iter().copied() {
             let field = |f: &str| Location::Field(format!("joint `{}`.{f}", j.name));
             let kind = match j.joint_type {
                 urdf_rs::JointType::Fixed => {
@@ -150,7 +189,7 @@ impl Robot {
             ));
         }
         Ok(Robot {
-            name: urdf.name,
+            name: urdf.name.clone(),
             base: base.to_string(),
             tip: tip.to_string(),
             joints,

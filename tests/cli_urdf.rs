@@ -1,0 +1,177 @@
+//! Any serial arm from its URDF in `clamp fk` and `clamp ik` (issue 17): a chain's ends
+//! by default and by `--base`/`--tip`, an IK round trip on an arm that is not the JACO2,
+//! and bad URDFs — a cycle, two roots, a joint naming a missing link, a link with two
+//! parents, a zero axis, a NaN origin, a mimic joint, a branching tree without `--tip` —
+//! each a clear error with exit code 2 that names the file and writes nothing.
+
+use std::path::Path;
+mod common;
+use common::{clamp, write};
+
+/// A three-joint arm (revolute, prismatic, continuous) with a fixed tool link.
+const ARM: &str = r#"<robot name="arm">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="l3"/><link name="tool"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" velocity="2"/></joint>
+  <joint name="j2" type="prismatic"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.1 0 0" rpy="0 1.5707963267948966 0"/><axis xyz="0 0 1"/>
+    <limit lower="0" upper="0.4" velocity="0.5"/></joint>
+  <joint name="j3" type="continuous"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0 0 0.2"/><axis xyz="0 1 0"/></joint>
+  <joint name="flange" type="fixed"><parent link="l3"/><child link="tool"/>
+    <origin xyz="0 0 0.1"/></joint>
+</robot>"#;
+
+fn joints_csv(dof: usize, rows: &[Vec<f64>]) -> String {
+    let names: Vec<String> = (1..=dof).map(|k| format!("q{k}")).collect();
+    let mut s = format!("t,{}\n", names.join(","));
+    for (i, q) in rows.iter().enumerate() {
+        let q: Vec<String> = q.iter().map(|v| v.to_string()).collect();
+        s += &format!("{},{}\n", i as f64 * 0.1, q.join(","));
+    }
+    s
+}
+
+fn rows(path: &str) -> Vec<Vec<f64>> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').map(|c| c.trim().parse().unwrap()).collect())
+        .collect()
+}
+
+fn run(dir: &Path, args: &[&str]) -> (Option<i32>, String) {
+    let o = clamp(args);
+    let _ = dir;
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn fk_and_ik_of_a_urdf_arm_round_trip() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = write(dir.path(), "arm.urdf", ARM);
+    let q: Vec<Vec<f64>> = (0..5)
+        .map(|i| {
+            vec![
+                0.2 + 0.1 * i as f64,
+                0.1 + 0.02 * i as f64,
+                -0.3 + 0.2 * i as f64,
+            ]
+        })
+        .collect();
+    let input = write(dir.path(), "q.csv", &joints_csv(3, &q));
+    let ee = dir.path().join("ee.csv").display().to_string();
+    let (code, err) = run(dir.path(), &["fk", "--robot", &urdf, &input, "-o", &ee]);
+    assert_eq!(code, Some(0), "{err}");
+    let tips = rows(&ee);
+    // The tip by hand at q = 0: base z 0.3; j2 frame turned about y by 90°, so its z
+    // (the slide) and the 0.2 + 0.1 m of l3 and the tool point along the base x.
+    let (c1, s1) = (q[0][0].cos(), q[0][0].sin());
+    let reach = 0.1 + q[0][1] + 0.2 + 0.1 * q[0][2].cos();
+    let expected = [c1 * reach, s1 * reach, 0.3 - 0.1 * q[0][2].sin()];
+    for k in 0..3 {
+        assert!(
+            (tips[0][k + 1] - expected[k]).abs() < 1e-12,
+            "{:?} vs {expected:?}",
+            tips[0]
+        );
+    }
+    // A shorter chain by --tip: two joints, the tip at l2's origin.
+    let short = dir.path().join("short.csv").display().to_string();
+    let q2: Vec<Vec<f64>> = q.iter().map(|r| r[..2].to_vec()).collect();
+    let input2 = write(dir.path(), "q2.csv", &joints_csv(2, &q2));
+    let (code, err) = run(
+        dir.path(),
+        &["fk", "--robot", &urdf, "--tip", "l2", &input2, "-o", &short],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    let r = rows(&short);
+    assert!((r[0][1] - c1 * (0.1 + q[0][1])).abs() < 1e-12, "{r:?}");
+    // IK of the tip path, seeded at the middle of the ranges, reproduces the tip path.
+    let back = dir.path().join("back.csv").display().to_string();
+    let (code, err) = run(dir.path(), &["ik", "--robot", &urdf, &ee, "-o", &back]);
+    assert_eq!(code, Some(0), "{err}");
+    let again = dir.path().join("again.csv").display().to_string();
+    let (code, err) = run(dir.path(), &["fk", "--robot", &urdf, &back, "-o", &again]);
+    assert_eq!(code, Some(0), "{err}");
+    for (a, b) in rows(&again).iter().zip(&tips) {
+        for k in 1..4 {
+            assert!((a[k] - b[k]).abs() < 1e-6, "{a:?} vs {b:?}");
+        }
+    }
+}
+
+/// `text` as a URDF is refused by `clamp fk` with exit 2, naming the file and `expect`.
+fn refused(text: &str, extra: &[&str], expect: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = write(dir.path(), "bad.urdf", text);
+    let input = write(dir.path(), "q.csv", &joints_csv(3, &[vec![0.0; 3]]));
+    let out = dir.path().join("out.csv");
+    let mut args = vec!["fk", "--robot", &urdf, &input, "-o", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let (code, err) = run(dir.path(), &args);
+    assert_eq!(code, Some(2), "{expect}: {err}");
+    assert!(err.contains("bad.urdf"), "names the file: {err}");
+    assert!(err.contains(expect), "expected `{expect}` in: {err}");
+    assert!(!out.exists(), "{expect}: wrote output");
+}
+
+#[test]
+fn bad_urdfs_are_refused_naming_the_file_and_the_fault() {
+    let cycle = ARM.replace(
+        "</robot>",
+        r#"<link name="x"/><link name="y"/>
+  <joint name="xy" type="fixed"><parent link="x"/><child link="y"/></joint>
+  <joint name="yx" type="fixed"><parent link="y"/><child link="x"/></joint></robot>"#,
+    );
+    refused(&cycle, &[], "form a cycle");
+    let two_roots = ARM.replace("</robot>", r#"<link name="stray"/></robot>"#);
+    refused(&two_roots, &[], "2 links have no parent joint");
+    let missing = ARM.replace(r#"<parent link="l2"/>"#, r#"<parent link="ghost"/>"#);
+    refused(
+        &missing,
+        &[],
+        "names parent link `ghost`, which the URDF does not define",
+    );
+    let two_parents = ARM.replace(
+        "</robot>",
+        r#"<joint name="again" type="fixed"><parent link="base"/><child link="l2"/></joint></robot>"#,
+    );
+    refused(&two_parents, &[], "link `l2` has two parent joints");
+    let zero_axis = ARM.replace(r#"<axis xyz="0 1 0"/>"#, r#"<axis xyz="0 0 0"/>"#);
+    refused(&zero_axis, &[], "is not a direction");
+    let nan = ARM.replace(r#"<origin xyz="0 0 0.2"/>"#, r#"<origin xyz="nan 0 0.2"/>"#);
+    refused(&nan, &[], "joint `j3`.origin");
+    let mimic = ARM.replace(
+        r#"<axis xyz="0 1 0"/>"#,
+        r#"<axis xyz="0 1 0"/><mimic joint="j1" multiplier="1"/>"#,
+    );
+    refused(&mimic, &[], "mimic joints on the chain are not supported");
+    let branching = ARM.replace(
+        "</robot>",
+        r#"<link name="finger"/><joint name="f" type="fixed"><parent link="l3"/><child link="finger"/></joint></robot>"#,
+    );
+    refused(&branching, &[], "name the chain's tip link");
+    refused(ARM, &["--tip", "nowhere"], "no link `nowhere`");
+    refused(
+        ARM,
+        &["--base", "l2", "--tip", "l1"],
+        "is not below link `l2`",
+    );
+    refused("<robot name=\"r\"><link", &[], "not a valid URDF");
+}
+
+#[test]
+fn an_unknown_robot_word_says_what_is_accepted() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = write(dir.path(), "q.csv", &joints_csv(3, &[vec![0.0; 3]]));
+    let out = dir.path().join("out.csv").display().to_string();
+    let (code, err) = run(dir.path(), &["fk", "--robot", "panda", &input, "-o", &out]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("`jaco2` or the path of a URDF file"), "{err}");
+}
