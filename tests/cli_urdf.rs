@@ -4,7 +4,6 @@
 //! parents, a zero axis, a NaN origin, a mimic joint, a branching tree without `--tip` —
 //! each a clear error with exit code 2 that names the file and writes nothing.
 
-use std::path::Path;
 mod common;
 use common::{clamp, write};
 
@@ -42,9 +41,9 @@ fn rows(path: &str) -> Vec<Vec<f64>> {
         .collect()
 }
 
-fn run(dir: &Path, args: &[&str]) -> (Option<i32>, String) {
+/// `clamp` with `args`: its exit code and stderr.
+fn run(args: &[&str]) -> (Option<i32>, String) {
     let o = clamp(args);
-    let _ = dir;
     (
         o.status.code(),
         String::from_utf8_lossy(&o.stderr).into_owned(),
@@ -66,7 +65,7 @@ fn fk_and_ik_of_a_urdf_arm_round_trip() {
         .collect();
     let input = write(dir.path(), "q.csv", &joints_csv(3, &q));
     let ee = dir.path().join("ee.csv").display().to_string();
-    let (code, err) = run(dir.path(), &["fk", "--robot", &urdf, &input, "-o", &ee]);
+    let (code, err) = run(&["fk", "--robot", &urdf, &input, "-o", &ee]);
     assert_eq!(code, Some(0), "{err}");
     let tips = rows(&ee);
     // The tip by hand at q = 0: base z 0.3; j2 frame turned about y by 90°, so its z
@@ -85,19 +84,16 @@ fn fk_and_ik_of_a_urdf_arm_round_trip() {
     let short = dir.path().join("short.csv").display().to_string();
     let q2: Vec<Vec<f64>> = q.iter().map(|r| r[..2].to_vec()).collect();
     let input2 = write(dir.path(), "q2.csv", &joints_csv(2, &q2));
-    let (code, err) = run(
-        dir.path(),
-        &["fk", "--robot", &urdf, "--tip", "l2", &input2, "-o", &short],
-    );
+    let (code, err) = run(&["fk", "--robot", &urdf, "--tip", "l2", &input2, "-o", &short]);
     assert_eq!(code, Some(0), "{err}");
     let r = rows(&short);
     assert!((r[0][1] - c1 * (0.1 + q[0][1])).abs() < 1e-12, "{r:?}");
     // IK of the tip path, seeded at the middle of the ranges, reproduces the tip path.
     let back = dir.path().join("back.csv").display().to_string();
-    let (code, err) = run(dir.path(), &["ik", "--robot", &urdf, &ee, "-o", &back]);
+    let (code, err) = run(&["ik", "--robot", &urdf, &ee, "-o", &back]);
     assert_eq!(code, Some(0), "{err}");
     let again = dir.path().join("again.csv").display().to_string();
-    let (code, err) = run(dir.path(), &["fk", "--robot", &urdf, &back, "-o", &again]);
+    let (code, err) = run(&["fk", "--robot", &urdf, &back, "-o", &again]);
     assert_eq!(code, Some(0), "{err}");
     for (a, b) in rows(&again).iter().zip(&tips) {
         for k in 1..4 {
@@ -114,7 +110,7 @@ fn refused(text: &str, extra: &[&str], expect: &str) {
     let out = dir.path().join("out.csv");
     let mut args = vec!["fk", "--robot", &urdf, &input, "-o", out.to_str().unwrap()];
     args.extend_from_slice(extra);
-    let (code, err) = run(dir.path(), &args);
+    let (code, err) = run(&args);
     assert_eq!(code, Some(2), "{expect}: {err}");
     assert!(err.contains("bad.urdf"), "names the file: {err}");
     assert!(err.contains(expect), "expected `{expect}` in: {err}");
@@ -171,7 +167,47 @@ fn an_unknown_robot_word_says_what_is_accepted() {
     let dir = tempfile::tempdir().unwrap();
     let input = write(dir.path(), "q.csv", &joints_csv(3, &[vec![0.0; 3]]));
     let out = dir.path().join("out.csv").display().to_string();
-    let (code, err) = run(dir.path(), &["fk", "--robot", "panda", &input, "-o", &out]);
+    let (code, err) = run(&["fk", "--robot", "panda", &input, "-o", &out]);
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("`jaco2` or the path of a URDF file"), "{err}");
+}
+
+#[test]
+fn every_link_of_a_urdf_chain_and_ik_within_its_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = write(dir.path(), "arm.urdf", ARM);
+    let q = vec![vec![0.2, 0.1, -0.3]; 4];
+    let input = write(dir.path(), "q.csv", &joints_csv(3, &q));
+    let all = dir.path().join("all.csv").display().to_string();
+    let (code, err) = run(&[
+        "fk", "--robot", &urdf, &input, "-o", &all, "--frames", "all",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let text = std::fs::read_to_string(&all).unwrap();
+    let header = text.lines().find(|l| !l.starts_with('#')).unwrap();
+    assert_eq!(
+        header,
+        "t,x,y,z,l1_x,l1_y,l1_z,l2_x,l2_y,l2_z,l3_x,l3_y,l3_z"
+    );
+    // l2's origin: j2's origin 0.1 m along x plus the slide q2, turned by q1, at z 0.3.
+    let r = &rows(&all)[0];
+    let (c1, s1) = (0.2f64.cos(), 0.2f64.sin());
+    let expected = [0.2 * c1, 0.2 * s1, 0.3];
+    for k in 0..3 {
+        assert!((r[7 + k] - expected[k]).abs() < 1e-12, "{r:?}");
+    }
+    // 2 m away needs the slide beyond its 0.4 m limit: refused, nothing written.
+    let far = write(
+        dir.path(),
+        "far.csv",
+        "t,x,y,z\n0,2,0,0.3\n0.1,2,0,0.3\n0.2,2,0,0.3\n0.3,2,0,0.3\n",
+    );
+    let out = dir.path().join("qf.csv");
+    let (code, err) = run(&["ik", "--robot", &urdf, &far, "-o", out.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("not reachable within the joint limits"),
+        "{err}"
+    );
+    assert!(!out.exists());
 }
