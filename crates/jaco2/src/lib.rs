@@ -42,6 +42,7 @@
 #![warn(missing_docs)]
 
 mod body;
+pub mod collision;
 mod convert;
 mod fk;
 mod ik;
@@ -59,7 +60,7 @@ pub use body::{ArmBody, Jaco2Body};
 pub use convert::{check_columns, joint_names, to_joint_space, to_task_space, FrameSet};
 pub use ik::{Ik, IkOptions, IkSolution, IkTarget};
 pub use initial::{mean_path_ik, straight_joint_path, Endpoint};
-pub use robot::{Joint, JointKind, Pose, Robot, MAX_DOF};
+pub use robot::{ChainLink, Joint, JointKind, Pose, Robot, MAX_DOF};
 pub use spheres::{Sphere, JACO2_SPHERES};
 pub use weight::BodyHinge;
 

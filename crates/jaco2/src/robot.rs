@@ -79,6 +79,20 @@ pub struct Robot {
     pub(crate) tip: String,
     pub(crate) joints: Vec<Joint>,
     pub(crate) tip_offset: Pose,
+    pub(crate) links: Vec<ChainLink>,
+}
+
+/// A link of the chain and where it rides: the frame of [`Robot::fk`] that carries it
+/// (`0` the base, `k` the link moved by joint `k`, 1-based) and its fixed pose in that
+/// frame (the fixed joints between them folded in).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainLink {
+    /// The link's name in the URDF.
+    pub name: String,
+    /// The frame that carries it.
+    pub frame: usize,
+    /// Its pose in that frame.
+    pub pose: Pose,
 }
 
 impl Robot {
@@ -154,6 +168,11 @@ impl Robot {
     /// Whether every joint position lies within its limits.
     pub fn within_limits(&self, q: &[f64]) -> bool {
         q.len() == self.dof() && self.joints.iter().zip(q).all(|(j, &x)| j.within(x))
+    }
+
+    /// Every link from the base to the tip, base first, with the frame that carries it.
+    pub fn links(&self) -> &[ChainLink] {
+        &self.links
     }
 
     /// The middle of every joint's range (0 for a side without a limit): a configuration

@@ -1,19 +1,42 @@
 //! [`Robot::load_urdf`]: build a serial chain from URDF text or a URDF file, with
 //! urdf-rs, after checking that the file describes one tree ([`tree`]).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use clamp_api::{io, Error, InputKind, Location, Result};
 use nalgebra::{Rotation3, Translation3, Unit, Vector3};
 
-use crate::robot::{Joint, JointKind, Pose, Robot, MAX_DOF};
+use crate::robot::{ChainLink, Joint, JointKind, Pose, Robot, MAX_DOF};
 
 mod tree;
 
 use tree::Tree;
 
+/// URDF text and where it came from: `source` itself when it starts with `<`, else the
+/// file at that path; the folder of that file (for the meshes' relative paths).
+pub(crate) fn read_source(source: &str) -> Result<(String, String, Option<PathBuf>)> {
+    if source.trim_start().starts_with('<') {
+        return Ok((source.to_string(), "URDF text".to_string(), None));
+    }
+    let path = Path::new(source);
+    let dir = path.parent().map(Path::to_path_buf);
+    Ok((io::read_text(path)?, path.display().to_string(), dir))
+}
+
+/// URDF text parsed; a syntax error is bad input naming `origin`.
+pub(crate) fn parse(text: &str, origin: &str) -> Result<urdf_rs::Robot> {
+    urdf_rs::read_from_string(text).map_err(|e| {
+        Error::input(
+            origin,
+            Location::Whole,
+            InputKind::Syntax,
+            format!("not a valid URDF: {e}"),
+        )
+    })
+}
+
 /// The pose of a URDF `<origin xyz rpy>` (rpy: fixed-axis roll, pitch, yaw).
-fn pose_of(origin: &urdf_rs::Pose) -> Pose {
+pub(crate) fn pose_of(origin: &urdf_rs::Pose) -> Pose {
     let [x, y, z] = origin.xyz.0;
     let [r, p, yaw] = origin.rpy.0;
     Pose::from_parts(
@@ -59,21 +82,10 @@ impl Robot {
     /// zero velocity limit is `+∞`. Floating, planar and spherical joints, and `mimic`
     /// joints on the chain, are refused, as are origins and axes that are not finite.
     pub fn load_urdf(source: &str, base: Option<&str>, tip: Option<&str>) -> Result<Robot> {
-        let (text, origin) = if source.trim_start().starts_with('<') {
-            (source.to_string(), "URDF text".to_string())
-        } else {
-            let path = Path::new(source);
-            (io::read_text(path)?, path.display().to_string())
-        };
+        let (text, origin, _) = read_source(source)?;
         let bad =
             |loc: Location, kind: InputKind, msg: String| Error::input(&origin, loc, kind, msg);
-        let urdf = urdf_rs::read_from_string(&text).map_err(|e| {
-            bad(
-                Location::Whole,
-                InputKind::Syntax,
-                format!("not a valid URDF: {e}"),
-            )
-        })?;
+        let urdf = parse(&text, &origin)?;
         let tree = Tree::of(&urdf, &origin)?;
         let base = base.unwrap_or(tree.root);
         let tip = match tip {
@@ -122,11 +134,21 @@ impl Robot {
         }
         let mut joints = Vec::new();
         let mut pending = Pose::identity();
+        let mut links = vec![ChainLink {
+            name: base.to_string(),
+            frame: 0,
+            pose: Pose::identity(),
+        }];
         for j in path.iter().copied() {
             let field = |f: &str| Location::Field(format!("joint `{}`.{f}", j.name));
             let kind = match j.joint_type {
                 urdf_rs::JointType::Fixed => {
                     pending *= pose_of(&j.origin);
+                    links.push(ChainLink {
+                        name: j.child.link.clone(),
+                        frame: joints.len(),
+                        pose: pending,
+                    });
                     continue;
                 }
                 urdf_rs::JointType::Revolute => JointKind::Revolute,
@@ -177,6 +199,11 @@ impl Robot {
                 velocity,
             });
             pending = Pose::identity();
+            links.push(ChainLink {
+                name: j.child.link.clone(),
+                frame: joints.len(),
+                pose: Pose::identity(),
+            });
         }
         if joints.is_empty() || joints.len() > MAX_DOF {
             return Err(bad(
@@ -194,6 +221,7 @@ impl Robot {
             tip: tip.to_string(),
             joints,
             tip_offset: pending,
+            links,
         })
     }
 }
