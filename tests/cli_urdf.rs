@@ -211,3 +211,105 @@ fn every_link_of_a_urdf_chain_and_ik_within_its_limits() {
     );
     assert!(!out.exists());
 }
+
+/// `examples/ur5.urdf`: the UR5 written from its DH table, with collision cylinders.
+fn ur5() -> String {
+    concat!(env!("CARGO_MANIFEST_DIR"), "/examples/ur5.urdf").to_string()
+}
+
+#[test]
+fn spheres_are_written_per_link_and_read_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.toml");
+    let o = clamp(&["spheres", "--robot", &ur5(), "-o", out.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    for link in ["base_link", "link1", "link2", "link6"] {
+        assert!(
+            stdout.contains(&format!("{link}: 1 collision elements")),
+            "{stdout}"
+        );
+    }
+    let spheres = clamp::jaco2::collision::read_spheres(&out).unwrap();
+    assert!(
+        spheres.len() > 7 && spheres.len() < 200,
+        "{}",
+        spheres.len()
+    );
+    // Too fine a protrusion for the budget of spheres is refused, naming the link.
+    let o = clamp(&[
+        "spheres",
+        "--robot",
+        &ur5(),
+        "--protrusion",
+        "0.00001",
+        "-o",
+        dir.path().join("fine.toml").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("collision[0]") && err.contains("spheres"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_ur5_from_its_urdf_reproduces_the_reaching_skill_whole_arm() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let syn = d.join("syn");
+    let o = clamp(&["synth", "reaching", "-o", syn.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    let demos: Vec<String> = (1..=8)
+        .map(|k| syn.join(format!("demo_0{k}.csv")).display().to_string())
+        .collect();
+    let prior = d.join("prior.json").display().to_string();
+    let room = syn.join("room.toml").display().to_string();
+    let mut learn = vec!["learn"];
+    learn.extend(demos.iter().map(String::as_str));
+    learn.extend(["--scene", &room, "-o", &prior]);
+    let o = clamp(&learn);
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    let report = d.join("r.json");
+    let o = clamp(&[
+        "reproduce",
+        "--robot",
+        &ur5(),
+        "--prior",
+        &prior,
+        "--scene",
+        &room,
+        "--start=-0.3,-0.05,0.17",
+        "--goal=0,-0.69,0.07",
+        "-o",
+        d.join("ur5.csv").to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(r["valid"], true, "{r}");
+    assert!(
+        r["clearance"]["certified"]["lower_bound"]
+            .as_f64()
+            .unwrap_or(1.0)
+            > 0.0,
+        "{r}"
+    );
+    // Six joints, and the end effector at the goal.
+    let ee = rows(d.join("ur5_ee.csv").to_str().unwrap());
+    let last = ee.last().unwrap();
+    let miss =
+        ((last[1] - 0.0).powi(2) + (last[2] + 0.69).powi(2) + (last[3] - 0.07).powi(2)).sqrt();
+    assert!(miss < 1e-3, "{last:?}");
+    let joints = std::fs::read_to_string(d.join("ur5.csv")).unwrap();
+    assert!(
+        joints
+            .lines()
+            .any(|l| l.starts_with("t,q1,q2,q3,q4,q5,q6,")),
+        "{joints:.200}"
+    );
+}

@@ -9,6 +9,7 @@ mod merge;
 mod plugins;
 mod reproduce;
 mod run;
+mod spheres;
 mod synth;
 mod update;
 mod weights;
@@ -46,6 +47,8 @@ enum Command {
     Fk(fk::Args),
     /// Inverse kinematics of a task-space path: joint angles, continuous along the path.
     Ik(ik::Args),
+    /// Collision spheres of a robot's chain, fitted to its URDF's collision geometry.
+    Spheres(spheres::Args),
     /// Leave-one-out benchmark on synthetic skills: learn from K−1 demos, reproduce the
     /// held-out one's start and goal, score RMSE and DTW against it, beside two baselines.
     Heldout(heldout::Args),
@@ -101,6 +104,7 @@ pub fn main() -> ExitCode {
         Command::Inspect(a) => inspect::run(a),
         Command::Fk(a) => fk::run(a),
         Command::Ik(a) => ik::run(a),
+        Command::Spheres(a) => spheres::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Heldout(a) => heldout::run(a),
         Command::Learn(a) => learn::run(a),

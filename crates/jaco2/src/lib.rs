@@ -88,22 +88,6 @@ pub fn jaco2() -> Robot {
         .clone()
 }
 
-/// The robots `--robot` may name, with their body models.
-pub fn robot_by_name(name: &str, origin: &str) -> clamp_api::Result<ArmBody> {
-    match name {
-        "jaco2" => Ok(ArmBody::jaco2()),
-        other => Err(clamp_api::Error::input(
-            origin,
-            clamp_api::Location::Whole,
-            clamp_api::InputKind::InvalidValue,
-            format!(
-                "unknown robot `{other}`; whole-arm reproduction knows `jaco2` only so far \
-                 (`clamp fk` and `clamp ik` take any URDF file)"
-            ),
-        )),
-    }
-}
-
 /// The kinematic chain `robot` names: `jaco2` (its URDF, embedded), or the path of a
 /// URDF file; from link `base` (default: the JACO2's `root`, a file's root link) to link
 /// `tip` (default: the JACO2's end effector, a file's only leaf link). Errors name
@@ -138,6 +122,64 @@ pub fn load_robot(
         clamp_api::InputKind::InvalidValue,
         format!("unknown robot `{robot}`; expected `jaco2` or the path of a URDF file"),
     ))
+}
+
+/// Where a whole arm comes from: the robot (`jaco2` or a URDF path) with its chain's
+/// ends, and its collision spheres (a spheres file, else the JACO2's hand-made set for
+/// the whole JACO2, else fitted to the URDF's collision geometry).
+#[derive(Debug, Clone, Default)]
+pub struct ArmSpec {
+    /// `jaco2`, or the path of a URDF file.
+    pub robot: String,
+    /// The chain's base link (default: the root).
+    pub base: Option<String>,
+    /// The chain's tip link (default: the only leaf; the JACO2's end effector).
+    pub tip: Option<String>,
+    /// A spheres file ([`collision::read_spheres`]) to use instead.
+    pub spheres: Option<std::path::PathBuf>,
+    /// How spheres are fitted when they are.
+    pub fit: collision::FitOptions,
+}
+
+/// The arm `spec` describes. Errors name `origin` for an unknown robot; a chain without
+/// collision geometry and no spheres file is bad input saying how to give them.
+pub fn load_arm(spec: &ArmSpec, origin: &str) -> clamp_api::Result<ArmBody> {
+    let (base, tip) = (spec.base.as_deref(), spec.tip.as_deref());
+    if spec.robot == "jaco2" && base.is_none() && tip.is_none() && spec.spheres.is_none() {
+        return Ok(ArmBody::jaco2());
+    }
+    let robot = load_robot(&spec.robot, base, tip, origin)?;
+    let (placed, from) = if let Some(file) = &spec.spheres {
+        let spheres = collision::read_spheres(file)?;
+        let from = file.display().to_string();
+        (collision::on_frames(&robot, &spheres, &from)?, from)
+    } else if spec.robot == "jaco2" {
+        return Err(clamp_api::Error::input(
+            origin,
+            clamp_api::Location::Whole,
+            clamp_api::InputKind::MissingField,
+            "the JACO2's hand-made spheres are for its whole chain; for another chain give \
+             a spheres file (--spheres)",
+        ));
+    } else {
+        let fitted = collision::fit_spheres(&spec.robot, &robot, &spec.fit)?;
+        let placed = collision::on_frames(&robot, &fitted.spheres, &spec.robot)?;
+        (placed, spec.robot.clone())
+    };
+    if placed.is_empty() {
+        return Err(clamp_api::Error::input(
+            &from,
+            clamp_api::Location::Whole,
+            clamp_api::InputKind::MissingField,
+            format!(
+                "no collision spheres on the chain `{}` → `{}`: the URDF has no <collision> \
+                 there; give a spheres file (--spheres; `clamp spheres` writes one)",
+                robot.base(),
+                robot.tip()
+            ),
+        ));
+    }
+    ArmBody::new(robot, placed)
 }
 
 /// The configuration IK starts from when the user gives none: the JACO2's home pose

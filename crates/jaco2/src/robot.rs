@@ -170,6 +170,16 @@ impl Robot {
         q.len() == self.dof() && self.joints.iter().zip(q).all(|(j, &x)| j.within(x))
     }
 
+    /// The chain's base link.
+    pub fn base(&self) -> &str {
+        &self.base
+    }
+
+    /// The chain's tip link.
+    pub fn tip(&self) -> &str {
+        &self.tip
+    }
+
     /// Every link from the base to the tip, base first, with the frame that carries it.
     pub fn links(&self) -> &[ChainLink] {
         &self.links

@@ -6,7 +6,9 @@
 //! meshes are found through `package://` search paths, and a missing one names the URI
 //! and where it looked.
 
-use clamp_jaco2::collision::{fit_spheres, FitOptions, PackagePath};
+use clamp_jaco2::collision::{
+    fit_spheres, on_frames, read_spheres, spheres_toml, FitOptions, LinkSphere, PackagePath,
+};
 use clamp_jaco2::{Pose, Robot, Sphere};
 use nalgebra::{Point3, Rotation3, Translation3, Vector3};
 use parry3d_f64::math::Vector;
@@ -183,8 +185,9 @@ fn fit(urdf: &str, protrusion: f64) -> Vec<Sphere> {
     let l1 = fitted.links.iter().find(|l| l.link == "l1").unwrap();
     assert_eq!(l1.spheres, fitted.spheres.len());
     assert!(l1.protrusion <= protrusion);
-    assert!(fitted.spheres.iter().all(|s| s.frame == 1));
-    fitted.spheres
+    let spheres = on_frames(&robot, &fitted.spheres, "test").unwrap();
+    assert!(spheres.iter().all(|s| s.frame == 1));
+    spheres
 }
 
 #[test]
@@ -287,6 +290,30 @@ fn primitives_are_covered_at_every_surface_point() {
             }),
         ),
         (
+            r#"<capsule radius="0.03" length="0.2"/>"#,
+            Box::new(|p: &Vector3<f64>| {
+                let on_axis = Vector3::new(0.0, 0.0, p.z.clamp(-0.1, 0.1));
+                ((p - on_axis).norm() - 0.03).max(0.0)
+            }),
+            Box::new(|r: &mut StdRng| {
+                let d = Vector3::new(
+                    r.random_range(-1.0..1.0),
+                    r.random_range(-1.0..1.0),
+                    r.random_range(-1.0..1.0),
+                )
+                .normalize()
+                    * 0.03;
+                let z: f64 = r.random_range(-0.13..0.13);
+                if z.abs() <= 0.1 {
+                    let radial = Vector3::new(d.x, d.y, 0.0).normalize() * 0.03;
+                    radial + Vector3::new(0.0, 0.0, z)
+                } else {
+                    d + Vector3::new(0.0, 0.0, 0.1 * z.signum())
+                        - Vector3::new(0.0, 0.0, if d.z * z < 0.0 { 2.0 * d.z } else { 0.0 })
+                }
+            }),
+        ),
+        (
             r#"<sphere radius="0.07"/>"#,
             Box::new(|p: &Vector3<f64>| (p.norm() - 0.07).max(0.0)),
             Box::new(|r: &mut StdRng| {
@@ -368,4 +395,48 @@ fn meshes_are_found_through_package_paths_or_named_when_missing() {
         e.is_bad_input() && e.to_string().contains("link.stl"),
         "{e}"
     );
+}
+
+#[test]
+fn a_spheres_file_round_trips_and_places_spheres_on_their_links() {
+    let urdf = arm(r#"<collision><geometry><sphere radius="0.05"/></geometry></collision>"#);
+    let robot = Robot::load_urdf(&urdf, None, None).unwrap();
+    let spheres = vec![
+        LinkSphere {
+            link: "l1".into(),
+            centre: [0.1, -0.2, 0.3],
+            radius: 0.05,
+        },
+        LinkSphere {
+            link: "tool".into(),
+            centre: [0.0, 0.01, 0.02],
+            radius: 0.04,
+        },
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("spheres.toml");
+    std::fs::write(&file, spheres_toml(&spheres)).unwrap();
+    assert_eq!(read_spheres(&file).unwrap(), spheres);
+    // The tool rides on frame 1, 0.4 m up its z.
+    let placed = on_frames(&robot, &spheres, "s").unwrap();
+    assert_eq!(placed[0], Sphere::new(1, [0.1, -0.2, 0.3], 0.05));
+    assert_eq!(placed[1].frame, 1);
+    assert!((Vector3::from(placed[1].centre) - Vector3::new(0.0, 0.01, 0.42)).norm() < 1e-15);
+    let off = [LinkSphere {
+        link: "elsewhere".into(),
+        centre: [0.0; 3],
+        radius: 0.1,
+    }];
+    let e = on_frames(&robot, &off, "s.toml").unwrap_err();
+    assert!(e.to_string().contains("sphere[0].link"), "{e}");
+    for (text, field) in [
+        ("format = \"clamp-spheres\"\n[[sphere]]\nlink = \"l1\"\ncentre = [0, 0]\nradius = 0.1\n", "sphere[0].centre"),
+        ("format = \"clamp-spheres\"\n[[sphere]]\nlink = \"l1\"\ncentre = [0, 0, 0]\nradius = -1\n", "sphere[0].radius"),
+        ("format = \"clamp-spheres\"\n[[sphere]]\ncentre = [0, 0, 0]\nradius = 1\n", "sphere[0].link"),
+        ("[[sphere]]\nlink = \"l1\"\n", "format"),
+    ] {
+        std::fs::write(&file, text).unwrap();
+        let e = read_spheres(&file).unwrap_err();
+        assert!(e.is_bad_input() && e.to_string().contains(field), "{field}: {e}");
+    }
 }

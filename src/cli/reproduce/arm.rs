@@ -13,7 +13,8 @@ use std::sync::Arc;
 use clamp::api::registry::Registry;
 use clamp::api::{io, Error, InputKind, Location, Result, Scene};
 use clamp::arm::{ArmProblem, ArmReproduction, ArmSetup, InitialGuess};
-use clamp::jaco2::{robot_by_name, Endpoint};
+use clamp::jaco2::collision::FitOptions;
+use clamp::jaco2::{home_configuration, load_arm, ArmSpec, Endpoint};
 use clamp::reproduction::obstacle_clearances;
 use clamp::solvers::problem::coarse::StagedReport;
 use clamp::solvers::problem::ArmParams;
@@ -27,10 +28,27 @@ use super::{
 /// The whole-arm options of `clamp reproduce`.
 #[derive(clap::Args)]
 pub struct ArmArgs {
-    /// Reproduce with this robot's whole arm (`jaco2`): the prior acts on its end
-    /// effector through forward kinematics, every body sphere avoids the obstacles.
+    /// Reproduce with this robot's whole arm (`jaco2`, or the path of a URDF file): the
+    /// prior acts on its end effector through forward kinematics, every body sphere
+    /// avoids the obstacles.
     #[arg(long, conflicts_with_all = ["body", "radius"])]
     robot: Option<String>,
+    /// The chain's base link; default the JACO2's `root`, a URDF's root link.
+    #[arg(long, requires = "robot")]
+    base: Option<String>,
+    /// The chain's tip link; default the JACO2's end effector, a URDF's only leaf link.
+    #[arg(long, requires = "robot")]
+    tip: Option<String>,
+    /// The arm's collision spheres from a spheres file (`clamp spheres` writes one);
+    /// default the JACO2's hand-made set, or spheres fitted to the URDF's geometry.
+    #[arg(long, requires = "robot")]
+    spheres: Option<PathBuf>,
+    /// How far a fitted sphere may reach beyond the geometry it covers (m).
+    #[arg(long, default_value_t = 0.02, requires = "robot")]
+    protrusion: f64,
+    /// A folder searched first for a URDF's `package://` meshes (repeatable).
+    #[arg(long = "package-path", requires = "robot")]
+    package_path: Vec<PathBuf>,
     /// Start configuration `q1,..,q7` (rad), instead of an end-effector `--start`.
     #[arg(
         long,
@@ -123,7 +141,17 @@ fn default_ee_path(output: &Path) -> PathBuf {
 pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
     let registry = Registry::global()?;
     let arm = &args.arm;
-    let body = robot_by_name(robot, "--robot")?;
+    let spec = ArmSpec {
+        robot: robot.to_string(),
+        base: arm.base.clone(),
+        tip: arm.tip.clone(),
+        spheres: arm.spheres.clone(),
+        fit: FitOptions {
+            protrusion: arm.protrusion,
+            package_dirs: arm.package_path.clone(),
+        },
+    };
+    let body = load_arm(&spec, "--robot")?;
     let ee_out = arm
         .ee_out
         .clone()
@@ -166,6 +194,7 @@ pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
     );
     let events = events.list;
     let mut problem = ArmProblem::new(start, goal);
+    problem.ik_seed = home_configuration(body.robot());
     problem.body = body;
     problem.start_origin = start_origin;
     problem.goal_origin = goal_origin;
