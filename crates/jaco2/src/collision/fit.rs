@@ -47,7 +47,7 @@ impl Polytope {
         }
         let vertices: Vec<Vector3<f64>> = v.iter().map(|p| Vector3::new(p.x, p.y, p.z)).collect();
         let centroid = vertices.iter().sum::<Vector3<f64>>() / vertices.len() as f64;
-        let mut edges = Vec::new();
+        let mut edges = std::collections::BTreeSet::new();
         let mut planes = Vec::new();
         for t in &tris {
             let [a, b, c] = t.map(|i| vertices[i as usize]);
@@ -62,15 +62,12 @@ impl Polytope {
             }
             planes.push((n, n.dot(&a)));
             for (i, j) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                let e = (i.min(j) as usize, i.max(j) as usize);
-                if !edges.contains(&e) {
-                    edges.push(e);
-                }
+                edges.insert((i.min(j) as usize, i.max(j) as usize));
             }
         }
         (planes.len() >= 4).then_some(Polytope {
             vertices,
-            edges,
+            edges: edges.into_iter().collect(),
             planes,
         })
     }
@@ -113,10 +110,6 @@ impl Polytope {
             .iter()
             .map(|(n, d)| d - n.dot(p))
             .fold(f64::INFINITY, f64::min)
-    }
-
-    fn contains(&self, p: &Vector3<f64>) -> bool {
-        self.depth(p) >= -EPS
     }
 
     /// The vertices of `self ∩ [lo, hi]` (and possibly more points of it).
@@ -177,7 +170,8 @@ impl Polytope {
                 }
             }
         }
-        out.retain(|p| self.contains(p));
+        // Every candidate is in the polytope by construction: a vertex, a point of an
+        // edge, or the end of a cell edge clipped to every face.
         out
     }
 }
