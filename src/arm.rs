@@ -91,6 +91,9 @@ pub struct ArmProblem {
     /// Seed of the inverse kinematics when the start is an end-effector position.
     /// Default [`JACO2_HOME`].
     pub ik_seed: Vec<f64>,
+    /// Factor on the URDF's velocity limits (finite, > 0), for the solve's velocity
+    /// hinge and the verdict alike: `0.5` asks for half the rated speeds. Default `1`.
+    pub velocity_scale: f64,
 }
 
 impl ArmProblem {
@@ -106,6 +109,7 @@ impl ArmProblem {
             params: ArmParams::default(),
             initial: InitialGuess::default(),
             ik_seed: JACO2_HOME.to_vec(),
+            velocity_scale: 1.0,
         }
     }
 }
@@ -145,6 +149,20 @@ pub struct ArmSetup {
     events: Vec<Box<dyn Likelihood>>,
     joints: Joints,
     times: Vec<f64>,
+}
+
+/// Refuse a velocity-limit factor that is not finite and > 0; errors name `origin`.
+pub fn check_velocity_scale(scale: f64, origin: &str) -> Result<()> {
+    if scale.is_finite() && scale > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::input(
+            origin,
+            Location::Whole,
+            InputKind::InvalidValue,
+            format!("found {scale}, expected a finite factor > 0"),
+        ))
+    }
 }
 
 /// The joint table of `body`'s chain: names `q1..qn`, limits from the URDF.
@@ -231,8 +249,14 @@ impl ArmSetup {
             params,
             initial,
             ik_seed,
+            velocity_scale,
         } = problem;
-        let joints = joints_of(&body);
+        check_velocity_scale(velocity_scale, "velocity_scale")?;
+        let mut joints = joints_of(&body);
+        joints
+            .velocity
+            .iter_mut()
+            .for_each(|v| *v *= velocity_scale);
         for (end, origin) in [(&start, &start_origin), (&goal, &goal_origin)] {
             match end {
                 Endpoint::Configuration(q) => check_configuration(q, &joints, origin)?,

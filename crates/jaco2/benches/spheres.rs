@@ -51,7 +51,11 @@ fn spheres(c: &mut Criterion) {
         } else {
             format!("link{}", k - 1)
         };
-        let rise = if k == 1 { 0.1 } else { 0.3 - 0.025 * (k - 1) as f64 };
+        let rise = if k == 1 {
+            0.1
+        } else {
+            0.3 - 0.025 * (k - 1) as f64
+        };
         urdf += &format!(
             "<link name=\"link{k}\"><collision><geometry><mesh filename=\"{}\"/></geometry></collision></link>\n\
              <joint name=\"j{k}\" type=\"revolute\"><parent link=\"{parent}\"/><child link=\"link{k}\"/>\

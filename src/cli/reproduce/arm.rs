@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 use clamp::api::registry::Registry;
 use clamp::api::{io, Error, InputKind, Location, Result, Scene};
-use clamp::arm::{ArmProblem, ArmReproduction, ArmSetup, InitialGuess};
+use clamp::arm::{check_velocity_scale, ArmProblem, ArmReproduction, ArmSetup, InitialGuess};
 use clamp::jaco2::collision::FitOptions;
 use clamp::jaco2::{home_configuration, load_arm, ArmSpec, Endpoint};
 use clamp::reproduction::obstacle_clearances;
@@ -81,6 +81,15 @@ pub struct ArmArgs {
     /// always hinged); the verdict checks both either way.
     #[arg(long, requires = "robot")]
     velocity_limits: bool,
+    /// Multiply the URDF's joint velocity limits by this factor (> 0) for the solve and
+    /// the verdict: `0.5` asks for half the rated speeds.
+    #[arg(
+        long,
+        default_value_t = 1.0,
+        requires = "robot",
+        allow_hyphen_values = true
+    )]
+    velocity_scale: f64,
 }
 
 impl ArmArgs {
@@ -173,6 +182,7 @@ pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
         ..ArmParams::default()
     };
     params.validate().map_err(|e| e.with_origin("--qc"))?;
+    check_velocity_scale(arm.velocity_scale, "--velocity-scale")?;
     let initial = InitialGuess::parse(arm.initial.as_deref().unwrap_or("ik"), "--initial")?;
 
     let prior = super::read_prior(&args.prior)?;
@@ -195,6 +205,7 @@ pub fn run(args: Args, robot: &str) -> Result<ExitCode> {
     let events = events.list;
     let mut problem = ArmProblem::new(start, goal);
     problem.ik_seed = home_configuration(body.robot());
+    problem.velocity_scale = arm.velocity_scale;
     problem.body = body;
     problem.start_origin = start_origin;
     problem.goal_origin = goal_origin;
