@@ -62,7 +62,11 @@ fn spheres(c: &mut Criterion) {
              <origin xyz=\"0 0 {rise}\" rpy=\"{} 0 0\"/><axis xyz=\"0 0 1\"/>\
              <limit lower=\"-3\" upper=\"3\" velocity=\"1\"/></joint>\n",
             file.display(),
-            if k % 2 == 0 { 1.5707963267948966 } else { 0.0 }
+            if k % 2 == 0 {
+                std::f64::consts::FRAC_PI_2
+            } else {
+                0.0
+            }
         );
     }
     urdf += "</robot>\n";
