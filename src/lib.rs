@@ -25,6 +25,7 @@ pub use clamp_solvers as solvers;
 pub use clamp_weights as weights;
 
 pub mod arm;
+pub mod arm_tasks;
 pub mod experiment;
 pub mod heldout;
 pub mod plot;
