@@ -12,6 +12,7 @@ use crate::api::{
     Solution,
 };
 use crate::solvers::assess::{assess, AssessContext};
+use crate::solvers::hold::{Held, HoldParams};
 use crate::solvers::linearize::cost_by_kind;
 use crate::solvers::problem::coarse::{self, CoarseStage, Coarsening, StagedReport};
 use crate::solvers::refine::{refine, RefineParams, RefineReport};
@@ -24,6 +25,8 @@ pub struct Checks {
     pub refine: RefineParams,
     /// The verdict's thresholds.
     pub thresholds: Thresholds,
+    /// Holding the start and goal at their targets when the solver lets them slip.
+    pub hold: HoldParams,
 }
 
 /// A solved, refined and assessed reproduction.
@@ -110,7 +113,16 @@ pub(crate) fn finish(
     checks: &Checks,
 ) -> Result<Reproduced> {
     let base = graph.factors.len();
-    let refined = refine(graph, solution, solver, scene, ctx, events, &checks.refine);
+    let mut held = Held::new(graph);
+    let refined = held
+        .enforce(graph, solution, solver, &checks.hold)
+        .and_then(|solution| refine(graph, solution, solver, scene, ctx, events, &checks.refine))
+        .and_then(|(solution, refined)| {
+            // The refinement's re-solves may let the events slip again.
+            let solution = held.enforce(graph, solution, solver, &checks.hold)?;
+            Ok((solution, refined))
+        });
+    held.release(graph);
     let done = refined.and_then(|(solution, refined)| {
         let assessment = assess(
             graph,

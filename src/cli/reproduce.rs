@@ -454,5 +454,6 @@ pub(crate) fn checks(args: &Args) -> Result<Checks> {
             ..Default::default()
         },
         thresholds,
+        ..Checks::default()
     })
 }

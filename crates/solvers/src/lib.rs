@@ -42,6 +42,7 @@ mod damping;
 pub mod events;
 pub mod factors;
 pub mod gauss_newton;
+pub mod hold;
 pub mod linear;
 pub mod linearize;
 pub mod memory;

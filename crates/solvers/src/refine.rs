@@ -231,7 +231,7 @@ fn least_clearance(
 /// The later solve's solution with the earlier one's history in front of its report
 /// (each pass's history whole: its first cost is that of the enlarged problem at the
 /// solution before it, [`RefineReport::pass_starts`] says where).
-fn merged(before: Solution, mut after: Solution) -> Solution {
+pub(crate) fn merged(before: Solution, mut after: Solution) -> Solution {
     let r = &mut after.report;
     r.iterations += before.report.iterations;
     r.seconds += before.report.seconds;
