@@ -5,21 +5,15 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clamp::api::{io, Result};
-use clamp::jaco2::{load_robot, to_task_space, FrameSet};
+use clamp::jaco2::{to_task_space, FrameSet};
+
+use super::chain::ChainArgs;
 
 /// Arguments of `clamp fk`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The robot: `jaco2`, or the path of a URDF file (its chain from `--base` to
-    /// `--tip`).
-    #[arg(long, default_value = "jaco2")]
-    robot: String,
-    /// The chain's base link; default the JACO2's `root`, a URDF's root link.
-    #[arg(long)]
-    base: Option<String>,
-    /// The chain's tip link; default the JACO2's end effector, a URDF's only leaf link.
-    #[arg(long)]
-    tip: Option<String>,
+    #[command(flatten)]
+    chain: ChainArgs,
     /// Joint-space CSV `t,q1..q7` (optionally `dq1..dq7`, which give `dx,dy,dz`).
     input: PathBuf,
     /// Output CSV: `t,x,y,z` of the end effector (and `dx,dy,dz` for given velocities).
@@ -33,12 +27,7 @@ pub struct Args {
 
 /// Map every row through forward kinematics and write the task-space CSV.
 pub fn run(args: Args) -> Result<ExitCode> {
-    let robot = load_robot(
-        &args.robot,
-        args.base.as_deref(),
-        args.tip.as_deref(),
-        "--robot",
-    )?;
+    let robot = args.chain.load()?;
     io::FilePlan::new()
         .input("the input", &args.input)
         .output("-o", &args.output)

@@ -6,21 +6,15 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clamp::api::{io, Error, InputKind, Location, Result};
-use clamp::jaco2::{home_configuration, load_robot, to_joint_space, IkOptions};
+use clamp::jaco2::{home_configuration, to_joint_space, IkOptions};
+
+use super::chain::ChainArgs;
 
 /// Arguments of `clamp ik`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The robot: `jaco2`, or the path of a URDF file (its chain from `--base` to
-    /// `--tip`).
-    #[arg(long, default_value = "jaco2")]
-    robot: String,
-    /// The chain's base link; default the JACO2's `root`, a URDF's root link.
-    #[arg(long)]
-    base: Option<String>,
-    /// The chain's tip link; default the JACO2's end effector, a URDF's only leaf link.
-    #[arg(long)]
-    tip: Option<String>,
+    #[command(flatten)]
+    chain: ChainArgs,
     /// Task-space CSV `t,x,y,z` of end-effector positions (optionally `dx,dy,dz`).
     input: PathBuf,
     /// Output CSV `t,q1..q7` (and `dq1..dq7` when velocities are given).
@@ -34,12 +28,7 @@ pub struct Args {
 
 /// Solve IK along the path and write the joint-space CSV.
 pub fn run(args: Args) -> Result<ExitCode> {
-    let robot = &load_robot(
-        &args.robot,
-        args.base.as_deref(),
-        args.tip.as_deref(),
-        "--robot",
-    )?;
+    let robot = &args.chain.load()?;
     let initial = args.initial.unwrap_or_else(|| home_configuration(robot));
     if initial.len() != robot.dof() {
         return Err(Error::input(

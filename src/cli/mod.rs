@@ -1,5 +1,6 @@
 //! Command-line verbs. Each verb lives in its own file with its clap `Args` and `run`.
 
+mod chain;
 mod fk;
 mod heldout;
 mod ik;

@@ -8,20 +8,15 @@ use std::process::ExitCode;
 
 use clamp::api::{io, Result};
 use clamp::jaco2::collision::{fit_spheres, spheres_toml, FitOptions, LinkSphere};
-use clamp::jaco2::{load_robot, JACO2_SPHERES};
+use clamp::jaco2::JACO2_SPHERES;
+
+use super::chain::ChainArgs;
 
 /// Arguments of `clamp spheres`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The robot: `jaco2`, or the path of a URDF file.
-    #[arg(long)]
-    robot: String,
-    /// The chain's base link; default the JACO2's `root`, a URDF's root link.
-    #[arg(long)]
-    base: Option<String>,
-    /// The chain's tip link; default the JACO2's end effector, a URDF's only leaf link.
-    #[arg(long)]
-    tip: Option<String>,
+    #[command(flatten)]
+    chain: ChainArgs,
     /// How far a sphere may reach beyond the geometry it covers (m).
     #[arg(long, default_value_t = 0.02)]
     protrusion: f64,
@@ -37,13 +32,16 @@ pub struct Args {
 /// Fit (or, for the JACO2, take) the spheres, write the file and say what each link got.
 pub fn run(args: Args) -> Result<ExitCode> {
     io::FilePlan::new().output("-o", &args.output).check()?;
-    let robot = load_robot(
-        &args.robot,
-        args.base.as_deref(),
-        args.tip.as_deref(),
-        "--robot",
-    )?;
-    let (spheres, lines) = if args.robot == "jaco2" {
+    let robot = args.chain.load()?;
+    if args.chain.robot == "jaco2" && (args.chain.base.is_some() || args.chain.tip.is_some()) {
+        return Err(clamp::api::Error::input(
+            "--robot",
+            clamp::api::Location::Whole,
+            clamp::api::InputKind::InvalidValue,
+            "the JACO2's hand-made spheres are for its whole chain: leave out --base and --tip",
+        ));
+    }
+    let (spheres, lines) = if args.chain.robot == "jaco2" {
         // The hand-made set, on the links that carry its frames.
         let spheres: Vec<LinkSphere> = JACO2_SPHERES
             .iter()
@@ -66,7 +64,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
             protrusion: args.protrusion,
             package_dirs: args.package_path.clone(),
         };
-        let fitted = fit_spheres(&args.robot, &robot, &options)?;
+        let fitted = fit_spheres(&args.chain.robot, &robot, &options)?;
         let lines = fitted
             .links
             .iter()
