@@ -20,6 +20,7 @@ mod prior;
 mod report;
 mod scene;
 mod sniff;
+mod spheres;
 mod state;
 mod weights;
 
@@ -28,6 +29,7 @@ use std::process::ExitCode;
 
 use clamp::api::io;
 use clamp::api::{Error, InputKind, Location, Result};
+use clamp::jaco2::collision::SPHERES_FORMAT;
 
 use sniff::Syntax;
 
@@ -97,7 +99,9 @@ fn describe_json(text: &str, origin: &str, path: &Path) -> Result<String> {
 /// A TOML file by its keys.
 fn describe_toml(text: &str, origin: &str, path: &Path) -> Result<String> {
     let table = io::parse_toml(text, origin)?;
-    if table.contains_key("data") || experiment::is_resolved(text) {
+    if table.get("format").and_then(|f| f.as_str()) == Some(SPHERES_FORMAT) {
+        spheres::describe(path)
+    } else if table.contains_key("data") || experiment::is_resolved(text) {
         experiment::describe(text, origin, path)
     } else if table.contains_key("demo") {
         manifest::describe(&table, path)
@@ -111,7 +115,8 @@ fn describe_toml(text: &str, origin: &str, path: &Path) -> Result<String> {
             InputKind::UnknownFormat,
             format!(
                 "found key `{first}`; expected a scene (`[[obstacle]]` tables), a manifest \
-                 (`[[demo]]` tables) or an experiment (a `[data]` table)"
+                 (`[[demo]]` tables), an experiment (a `[data]` table) or a spheres file \
+                 (`format = \"{SPHERES_FORMAT}\"`)"
             ),
         ))
     }
