@@ -82,16 +82,38 @@ struct Setup {
 }
 
 fn setup(n: usize) -> Setup {
+    setup_with(n, GROWTH)
+}
+
+/// The growth bench's events: start, goal and a stiff collision hinge.
+const GROWTH: [&str; 3] = [
+    "start:position=0.05;-0.1;0.05",
+    "goal:position=1;0.05;0",
+    "collision-hinge:epsilon=0.05,sigma=0.005,checks_between=1",
+];
+
+/// Issue 16's anchor problem: a start far from the prior's, a goal behind the boxes, a
+/// soft hinge (ε = σ = 0.05).
+const ANCHOR: [&str; 3] = [
+    "start:position=0.70;-0.05;0.10",
+    "goal:position=0;-0.69;0.07",
+    "collision-hinge:epsilon=0.05,sigma=0.05,checks_between=1",
+];
+
+/// The anchor problem from a start between the boxes.
+const ANCHOR_BETWEEN: [&str; 3] = [
+    "start:position=0.45;-0.05;0.10",
+    "goal:position=0;-0.69;0.07",
+    "collision-hinge:epsilon=0.05,sigma=0.05,checks_between=1",
+];
+
+fn setup_with(n: usize, words: [&str; 3]) -> Setup {
     let r = Registry::global().unwrap();
     let ev = |w: &str| {
         r.likelihood(&PluginSpec::parse_word(w, "bench").unwrap())
             .unwrap()
     };
-    let events = vec![
-        ev("start:position=0.05;-0.1;0.05"),
-        ev("goal:position=1;0.05;0"),
-        ev("collision-hinge:epsilon=0.05,sigma=0.005,checks_between=1"),
-    ];
+    let events: Vec<Box<dyn Likelihood>> = words.iter().map(|w| ev(w)).collect();
     let prior = prior(n);
     let sdf: Arc<dyn SignedDistance> = Arc::new(scene());
     let body: Arc<dyn Body> = Arc::new(PointBody::new(3, 0.0));
@@ -200,6 +222,57 @@ fn growth(c: &mut Criterion) {
         });
     }
     group.finish();
+}
+
+/// The solve as `clamp reproduce` runs it (coarse to fine by default).
+fn reproduce(s: &Setup, solver: &dyn MapSolver) -> clamp_solvers::problem::coarse::Staged {
+    coarse::solve(
+        &s.graph,
+        &s.prior,
+        s.sdf.clone(),
+        s.body.clone(),
+        &s.events,
+        solver,
+        Coarsening::Auto,
+    )
+    .unwrap()
+}
+
+/// Issue 16 item 5: the default stop against the tight optimum, on the anchor problem from
+/// both starts and on the growth scene, N = 50..800, each solved as `clamp reproduce`
+/// solves it. Prints the relative gap to the tight optimum (`relative_tolerance = 1e-14`,
+/// the lower of its coarse-to-fine and direct solves); times the default.
+fn exact_stop(c: &mut Criterion) {
+    let gn = solver("gauss-newton");
+    let tight =
+        solver("gauss-newton:max_iterations=1000,relative_tolerance=1e-14,step_tolerance=1e-16");
+    for (family, words) in [
+        ("anchor", ANCHOR),
+        ("anchor-between", ANCHOR_BETWEEN),
+        ("growth", GROWTH),
+    ] {
+        let mut group = c.benchmark_group(format!("exact-stop/{family}"));
+        for n in [50, 100, 200, 400, 800] {
+            let s = setup_with(n, words);
+            let cost = |r: &clamp_api::SolveReport| *r.cost.last().unwrap();
+            let staged = reproduce(&s, gn.as_ref());
+            let best = cost(&reproduce(&s, tight.as_ref()).solution.report)
+                .min(cost(&tight.solve(&s.graph, &s.x0).unwrap().report));
+            let got = cost(&staged.solution.report);
+            let stage = staged.stage.as_ref().and_then(|c| c.report.as_ref());
+            eprintln!(
+                "exact-stop/{family} N={n}: coarse {} + fine {} iterations, {:?}, cost {got:.9}, relative gap {:.2e}",
+                stage.map_or(0, |c| c.iterations),
+                staged.solution.report.iterations,
+                staged.solution.report.termination,
+                (got - best) / best.abs(),
+            );
+            group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+                b.iter(|| black_box(reproduce(&s, gn.as_ref())))
+            });
+        }
+        group.finish();
+    }
 }
 
 fn parts(c: &mut Criterion) {
@@ -313,5 +386,5 @@ fn certified(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, solves, growth, parts, certified);
+criterion_group!(benches, solves, growth, exact_stop, parts, certified);
 criterion_main!(benches);

@@ -155,11 +155,11 @@ fn the_stride_rule_and_its_parser() {
     for (steps, want) in [
         (50, None),
         (199, None),
-        (200, Some(2)),
-        (250, Some(3)),
-        (400, Some(4)),
-        (800, Some(8)),
-        (801, Some(9)),
+        (200, Some(8)),
+        (250, Some(10)),
+        (400, Some(16)),
+        (800, Some(32)),
+        (801, Some(33)),
     ] {
         assert_eq!(Coarsening::Auto.stride(steps), want, "{steps}");
     }
@@ -289,7 +289,7 @@ fn coarse_to_fine_reaches_the_direct_minimum_in_fewer_fine_iterations() {
     assert!(r.converged, "{r:?}");
     assert!(r.cost.windows(2).all(|w| w[1] <= w[0]), "{:?}", r.cost);
     let stage = stage.unwrap();
-    assert_eq!((stage.stride, stage.states), (4, 101));
+    assert_eq!((stage.stride, stage.states), (16, 26));
     assert!(stage.report.as_ref().unwrap().converged);
     assert!(stage.seconds <= r.seconds);
     assert!(min_clearance(&scene, &sol.states, 3) > 0.0);
@@ -356,7 +356,7 @@ fn a_coarse_stage_that_cannot_be_built_falls_back_to_the_direct_solve() {
     let (sol, stage) = solve_c2f(&g, &prior, &scene, &events, gn.as_ref(), Coarsening::Auto);
     let stage = stage.unwrap();
     assert!(stage.report.is_none());
-    assert_eq!((stage.stride, stage.states), (2, 101));
+    assert_eq!((stage.stride, stage.states), (8, 26));
     let why = stage.skipped.as_deref().unwrap();
     assert!(why.contains("fine grid"), "{why}");
     assert_eq!(sol.states, direct.states);

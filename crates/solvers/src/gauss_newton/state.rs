@@ -279,12 +279,13 @@ impl<'a> Solve<'a> {
         } else {
             self.damping.accepted(a.rho);
         }
-        // The model's decrease too: near the minimum with ρ > 1 (the hinges' curvature
-        // left out) the actual decrease lags a converged model. A backtracked step says
-        // nothing about convergence.
+        // Both the actual and the model's decrease must be small: near the minimum with
+        // ρ > 1 (the hinges' curvature left out) the model converges before the cost
+        // does, and stopping on it alone left 1.4e-5 of the cost on the growth scene.
+        // A backtracked step says nothing about convergence.
         let modelled = a.predicted / self.cost.max(f64::MIN_POSITIVE);
         let tol = self.params.relative_tolerance;
-        if !a.backtracked && (decrease < tol || modelled < tol) {
+        if !a.backtracked && decrease < tol && modelled < tol {
             return Err(Termination::RelativeDecrease);
         }
         if a.small {

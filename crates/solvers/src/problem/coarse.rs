@@ -72,8 +72,8 @@ pub struct StagedReport {
 pub enum Coarsening {
     /// Solve the fine problem directly from the conditional mean.
     Off,
-    /// Coarsen grids of at least `2 ·` [`Coarsening::AUTO_INTERVALS`] steps to at most
-    /// [`Coarsening::AUTO_INTERVALS`] intervals (stride `⌈N / 100⌉`); solve smaller
+    /// Coarsen grids of at least [`Coarsening::AUTO_MIN_STEPS`] steps to at most
+    /// [`Coarsening::AUTO_INTERVALS`] intervals (stride `⌈N / 25⌉`); solve smaller
     /// ones directly. The default.
     #[default]
     Auto,
@@ -83,9 +83,16 @@ pub enum Coarsening {
 }
 
 impl Coarsening {
-    /// The number of intervals [`Coarsening::Auto`] aims at: the resolution at which the
-    /// task-space bench solves in about 11 iterations.
-    pub const AUTO_INTERVALS: usize = 100;
+    /// The number of intervals [`Coarsening::Auto`] aims at: coarse enough that the
+    /// stage costs a fraction of one fine iteration's worth at `N ≥ 200`, fine enough
+    /// that the fine solve is left with a few local corrections (the solvers README has
+    /// the scan of strides that chose it).
+    pub const AUTO_INTERVALS: usize = 25;
+
+    /// The smallest grid [`Coarsening::Auto`] coarsens: below it the stage's set-up
+    /// (a second graph, its conditional mean) costs more than the fine iterations it
+    /// saves on problems a direct solve takes in a few iterations.
+    pub const AUTO_MIN_STEPS: usize = 200;
 
     /// Parse `off`, `auto` or a stride (an integer ≥ 1), as given in `origin` (a flag
     /// or a file) at `location` (both named in the error).
@@ -109,7 +116,7 @@ impl Coarsening {
     pub fn stride(self, steps: usize) -> Option<usize> {
         let s = match self {
             Coarsening::Off => return None,
-            Coarsening::Auto if steps >= 2 * Self::AUTO_INTERVALS => {
+            Coarsening::Auto if steps >= Self::AUTO_MIN_STEPS => {
                 steps.div_ceil(Self::AUTO_INTERVALS)
             }
             Coarsening::Auto => return None,
