@@ -49,6 +49,8 @@ impl NoiseModel {
     /// Whiten a residual in place: `e ← W e`.
     pub fn whiten(&self, e: &mut [f64]) {
         match self {
+            // Unit noise (a factor that folded its noise in) is left as it is.
+            NoiseModel::Isotropic { sigma } if *sigma == 1.0 => {}
             NoiseModel::Isotropic { sigma } => e.iter_mut().for_each(|v| *v /= sigma),
             NoiseModel::Diagonal { sigmas } => e.iter_mut().zip(sigmas).for_each(|(v, s)| *v /= s),
             NoiseModel::Gaussian {
@@ -68,6 +70,7 @@ impl NoiseModel {
     /// Whiten a Jacobian in place: `J ← W J`.
     pub fn whiten_jacobian(&self, jac: &mut DMatrix<f64>) {
         match self {
+            NoiseModel::Isotropic { sigma } if *sigma == 1.0 => {}
             NoiseModel::Isotropic { sigma } => *jac /= *sigma,
             NoiseModel::Diagonal { sigmas } => {
                 for (i, s) in sigmas.iter().enumerate() {

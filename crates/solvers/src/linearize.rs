@@ -4,52 +4,100 @@
 use clamp_api::{FactorGraph, NoiseModel};
 use nalgebra::DMatrix;
 
-/// Whitened residuals and Jacobians of the factors of a graph at one point.
+/// Whitened residuals and Jacobians of the factors of a graph at one point, in flat
+/// buffers (one allocation each for all factors: a solve makes, copies and drops a few
+/// of these, and per-factor buffers made that a fifth of a small solve's time).
 #[derive(Clone)]
 pub struct Linearization {
-    /// Per factor: whitened residual `W h(x)`.
-    pub residuals: Vec<Vec<f64>>,
-    /// Per factor, per key: whitened Jacobian `W ∂h/∂x_key` (`dim × D`).
-    pub jacobians: Vec<Vec<DMatrix<f64>>>,
+    /// State dimension `D`.
+    d: usize,
+    /// Factor `k`'s rows are `rows[k]..rows[k + 1]` of the residual buffers.
+    rows: Vec<usize>,
+    /// Factor `k`'s Jacobian blocks (one `dim × D` column-major block per key, in key
+    /// order) start at `jac_start[k]` of `jac`.
+    jac_start: Vec<usize>,
+    /// Whitened residuals `W h(x)`, all factors.
+    res: Vec<f64>,
+    /// Whitened Jacobians `W ∂h/∂x_key`, all factors and keys.
+    jac: Vec<f64>,
     /// Per factor: whether its Jacobians hold a constant (affine factor) that is already
     /// evaluated, so later evaluations skip them.
     constant: Vec<bool>,
     /// Per factor: whether its zero rows are inactive (a hinge with a row-wise noise
-    /// model), and then its rows with a nonzero residual at the last evaluation.
+    /// model), and then its rows with a nonzero residual at the last evaluation
+    /// (`active[rows[k]..rows[k] + active_len[k]]`).
     sparse: Vec<bool>,
-    active: Vec<Vec<usize>>,
-    /// Per factor: the whitened arguments `W a(x)` of its hinge rows, kept for the
-    /// factors marked by [`Self::want_arguments`] that give them
-    /// ([`clamp_api::FactorStructure::hinge_arguments`]); their Jacobians then hold every row's
-    /// (nonzero also where the hinge is off).
-    arguments: Vec<Option<Vec<f64>>>,
+    active: Vec<usize>,
+    active_len: Vec<usize>,
+    /// The whitened arguments `W a(x)` of the hinge rows (laid out as `res`), kept for
+    /// the factors marked by [`Self::want_arguments`] that give them
+    /// ([`clamp_api::FactorStructure::hinge_arguments`]; `argued`); their Jacobians then
+    /// hold every row's (nonzero also where the hinge is off). Empty until first wanted.
+    arguments: Vec<f64>,
+    argued: Vec<bool>,
     wanted: Vec<bool>,
+    /// The `Factor::evaluate` interface's per-key matrices, one set per factor shape
+    /// (`dim`, number of keys), copied into `jac` after each evaluation.
+    scratch: Vec<ScratchSet>,
 }
+
+/// Per-key Jacobian matrices for factors of one shape: (`dim`, number of keys).
+type ScratchSet = ((usize, usize), Vec<DMatrix<f64>>);
 
 impl Linearization {
     /// Buffers for every factor of `graph`.
     pub fn new(graph: &FactorGraph) -> Self {
         let d = graph.state_dim;
-        let residuals = graph.factors.iter().map(|f| vec![0.0; f.dim()]).collect();
-        let jacobians = graph
-            .factors
-            .iter()
-            .map(|f| vec![DMatrix::zeros(f.dim(), d); f.keys().len()])
-            .collect();
+        let nf = graph.factors.len();
+        let (mut rows, mut jac_start) = (Vec::with_capacity(nf + 1), Vec::with_capacity(nf + 1));
+        let (mut r, mut j) = (0, 0);
+        for f in &graph.factors {
+            rows.push(r);
+            jac_start.push(j);
+            r += f.dim();
+            j += f.dim() * d * f.keys().len();
+        }
+        rows.push(r);
+        jac_start.push(j);
         let sparse = graph
             .factors
             .iter()
             .map(|f| f.structure().is_hinge() && !matches!(f.noise(), NoiseModel::Gaussian { .. }))
             .collect();
         Linearization {
-            residuals,
-            jacobians,
-            constant: vec![false; graph.factors.len()],
+            d,
+            rows,
+            jac_start,
+            res: vec![0.0; r],
+            jac: vec![0.0; j],
+            constant: vec![false; nf],
             sparse,
-            active: graph.factors.iter().map(|_| Vec::new()).collect(),
-            arguments: graph.factors.iter().map(|_| None).collect(),
-            wanted: vec![false; graph.factors.len()],
+            active: vec![0; r],
+            active_len: vec![0; nf],
+            arguments: Vec::new(),
+            argued: vec![false; nf],
+            wanted: vec![false; nf],
+            scratch: Vec::new(),
         }
+    }
+
+    /// The whitened residual of factor `k` at the last evaluation.
+    pub fn residual(&self, k: usize) -> &[f64] {
+        &self.res[self.rows[k]..self.rows[k + 1]]
+    }
+
+    /// The whitened Jacobian of factor `k` with respect to its `p`-th key at the last
+    /// evaluation with Jacobians: `dim × D`, column-major.
+    pub fn jacobian(&self, k: usize, p: usize) -> &[f64] {
+        let size = (self.rows[k + 1] - self.rows[k]) * self.d;
+        let start = self.jac_start[k] + p * size;
+        &self.jac[start..start + size]
+    }
+
+    /// All of factor `k`'s Jacobian blocks, one `dim × D` column-major block per key in
+    /// key order.
+    pub fn jacobians(&self, k: usize) -> &[f64] {
+        &self.jac[self.jac_start[k]..self.jac_start[k + 1]]
     }
 
     /// Keep the hinge arguments of factor `k` from its next evaluation with Jacobians
@@ -64,20 +112,21 @@ impl Linearization {
     /// Keep no hinge arguments any more.
     pub fn forget_arguments(&mut self) {
         self.wanted.iter_mut().for_each(|w| *w = false);
-        self.arguments.iter_mut().for_each(|a| *a = None);
+        self.argued.iter_mut().for_each(|a| *a = false);
     }
 
     /// The whitened hinge arguments of factor `k` at the last evaluation with
     /// Jacobians, when kept ([`Self::want_arguments`]).
     pub fn arguments(&self, k: usize) -> Option<&[f64]> {
-        self.arguments[k].as_deref()
+        self.argued[k].then(|| &self.arguments[self.rows[k]..self.rows[k + 1]])
     }
 
     /// The rows of factor `k` that can be nonzero at the last evaluation, when the
     /// factor is a hinge ([`clamp_api::FactorStructure::is_hinge`]) with a row-wise noise
     /// model; `None`: every row.
     pub fn active_rows(&self, k: usize) -> Option<&[usize]> {
-        self.sparse[k].then(|| self.active[k].as_slice())
+        let start = self.rows[k];
+        self.sparse[k].then(|| &self.active[start..start + self.active_len[k]])
     }
 
     /// Evaluate the whitened residuals (and Jacobians when `with_jacobians`) of the
@@ -90,17 +139,23 @@ impl Linearization {
         mask: Option<&[bool]>,
         with_jacobians: bool,
     ) -> f64 {
+        let d = self.d;
         let mut cost = 0.0;
         for (k, f) in graph.factors.iter().enumerate() {
             if mask.is_some_and(|m| !m[k]) {
                 continue;
             }
-            let r = &mut self.residuals[k];
+            let rows = self.rows[k]..self.rows[k + 1];
             if with_jacobians && !self.constant[k] {
                 self.constant[k] = f.structure().is_affine();
-                let j = &mut self.jacobians[k];
+                let (m, nkeys) = (rows.len(), f.keys().len());
+                let j = scratch(&mut self.scratch, m, nkeys, d);
+                let r = &mut self.res[rows.clone()];
                 let argued = self.wanted[k] && {
-                    let a = self.arguments[k].get_or_insert_with(|| vec![0.0; r.len()]);
+                    if self.arguments.is_empty() {
+                        self.arguments = vec![0.0; self.active.len()];
+                    }
+                    let a = &mut self.arguments[rows.clone()];
                     let given = f.structure().hinge_arguments(states, a, j);
                     if given {
                         r.iter_mut()
@@ -108,38 +163,50 @@ impl Linearization {
                             .for_each(|(ri, ai)| *ri = ai.max(0.0));
                     } else {
                         self.wanted[k] = false;
-                        self.arguments[k] = None;
                     }
                     given
                 };
+                self.argued[k] = argued;
                 if !argued {
                     f.evaluate(states, r, Some(j));
                 }
                 if self.sparse[k] {
                     // Whiten only the rows that can be nonzero (the noise is row-wise).
-                    let active = &mut self.active[k];
-                    active.clear();
-                    active.extend((0..r.len()).filter(|&i| r[i] != 0.0));
+                    let active = &mut self.active[rows.clone()];
+                    let mut n = 0;
+                    for (i, v) in r.iter().enumerate() {
+                        if *v != 0.0 {
+                            active[n] = i;
+                            n += 1;
+                        }
+                    }
+                    self.active_len[k] = n;
                     let scale = |i: usize| match f.noise() {
                         NoiseModel::Isotropic { sigma } => 1.0 / sigma,
                         NoiseModel::Diagonal { sigmas } => 1.0 / sigmas[i],
                         NoiseModel::Gaussian { .. } => unreachable!("not row-wise"),
                     };
-                    if let Some(a) = self.arguments[k].as_mut().filter(|_| argued) {
+                    // Row i of a column-major m × D block: entries i, i + m, ….
+                    let scale_row = |j: &mut [DMatrix<f64>], i: usize, w: f64| {
+                        for jk in j.iter_mut() {
+                            jk.as_mut_slice()
+                                .iter_mut()
+                                .skip(i)
+                                .step_by(m)
+                                .for_each(|v| *v *= w);
+                        }
+                    };
+                    if argued {
                         // Every row has its argument's gradient.
+                        let a = &mut self.arguments[rows.clone()];
                         for (i, ai) in a.iter_mut().enumerate() {
                             let w = scale(i);
                             *ai *= w;
-                            for jk in j.iter_mut() {
-                                jk.row_mut(i).iter_mut().for_each(|v| *v *= w);
-                            }
+                            scale_row(j, i, w);
                         }
                     } else {
-                        for &i in active.iter() {
-                            let w = scale(i);
-                            for jk in j.iter_mut() {
-                                jk.row_mut(i).iter_mut().for_each(|v| *v *= w);
-                            }
+                        for &i in &active[..n] {
+                            scale_row(j, i, scale(i));
                         }
                     }
                 } else {
@@ -147,9 +214,14 @@ impl Linearization {
                         f.noise().whiten_jacobian(jk);
                     }
                 }
+                let out = &mut self.jac[self.jac_start[k]..self.jac_start[k + 1]];
+                for (o, jk) in out.chunks_exact_mut(m * d).zip(j.iter()) {
+                    o.copy_from_slice(jk.as_slice());
+                }
             } else {
-                f.evaluate(states, r, None);
+                f.evaluate(states, &mut self.res[rows.clone()], None);
             }
+            let r = &mut self.res[rows];
             f.noise().whiten(r);
             cost += 0.5 * r.iter().map(|v| v * v).sum::<f64>();
         }
@@ -176,9 +248,9 @@ impl Linearization {
             }
             let m = o.len();
             let rows = self.active_rows(k);
-            for (jk, &key) in self.jacobians[k].iter().zip(f.keys()) {
+            for (p, &key) in f.keys().iter().enumerate() {
                 let s = &step[key * d..(key + 1) * d];
-                let j = jk.as_slice();
+                let j = self.jacobian(k, p);
                 for (c, &sc) in s.iter().enumerate() {
                     let col = &j[c * m..(c + 1) * m];
                     match rows {
@@ -192,6 +264,26 @@ impl Linearization {
             }
         }
     }
+}
+
+/// Zeroed `dim × D` matrices, one per key, for a factor of that shape (made once per
+/// shape and reused).
+fn scratch(
+    pool: &mut Vec<ScratchSet>,
+    dim: usize,
+    keys: usize,
+    d: usize,
+) -> &mut [DMatrix<f64>] {
+    let i = match pool.iter().position(|(shape, _)| *shape == (dim, keys)) {
+        Some(i) => i,
+        None => {
+            pool.push(((dim, keys), vec![DMatrix::zeros(dim, d); keys]));
+            pool.len() - 1
+        }
+    };
+    let j = &mut pool[i].1;
+    j.iter_mut().for_each(|m| m.fill(0.0));
+    j
 }
 
 /// The cost `½ Σ ‖W h(x)‖²` of every factor of `graph` at `states`, split by factor kind

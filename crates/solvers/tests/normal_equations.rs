@@ -39,9 +39,9 @@ fn sparse_assembly_and_damped_solve_match_dense() {
         let mut full = DMatrix::zeros(m, n);
         for (p, &key) in f.keys().iter().enumerate() {
             full.view_mut((0, key * d), (m, d))
-                .copy_from(&lin.jacobians[k][p]);
+                .copy_from_slice(lin.jacobian(k, p));
         }
-        let r = DVector::from_column_slice(&lin.residuals[k]);
+        let r = DVector::from_column_slice(lin.residual(k));
         h += full.transpose() * &full;
         grad += full.transpose() * r;
     }

@@ -4,7 +4,7 @@
 //! `Q = [[Δt³/3 Qc, Δt²/2 Qc], [Δt²/2 Qc, Δt Qc]]`. It is affine, so it is a
 //! [`LinearFactor`].
 
-use clamp_api::{Error, NoiseModel, Result};
+use clamp_api::{Error, Result};
 use nalgebra::{DMatrix, DVector};
 
 use super::linear::LinearFactor;
@@ -51,13 +51,13 @@ pub fn gp_prior_factor(i: usize, dt: f64, qc: &[f64]) -> Result<LinearFactor> {
         )));
     }
     let n = qc.len();
-    Ok(LinearFactor::new(
+    LinearFactor::whitened(
         GP_PRIOR_KIND,
         vec![i, i + 1],
         vec![-gp_phi(n, dt), DMatrix::identity(2 * n, 2 * n)],
         DVector::zeros(2 * n),
-        NoiseModel::from_covariance(&gp_q(qc, dt))?,
-    ))
+        &gp_q(qc, dt),
+    )
 }
 
 #[cfg(test)]
@@ -91,7 +91,9 @@ mod tests {
         let states = DMatrix::from_column_slice(4, 2, &[1.0, -2.0, 0.4, 0.8, 1.1, -1.8, 0.4, 0.8]);
         let mut r = [1.0; 4];
         f.evaluate(&states, &mut r, None);
-        assert!(r.iter().all(|v| v.abs() < 1e-15), "{r:?}");
+        // The residual is whitened (the noise is folded in, `R ~ 1/√Q`): rounding of
+        // the unwhitened 1e-16 grows with R.
+        assert!(r.iter().all(|v| v.abs() < 1e-13), "{r:?}");
         assert!(gp_prior_factor(0, 0.0, &[1.0]).is_err());
         assert!(gp_prior_factor(0, 0.1, &[-1.0]).is_err());
     }

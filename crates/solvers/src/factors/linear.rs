@@ -38,6 +38,31 @@ impl LinearFactor {
         }
     }
 
+    /// The factor `‖Σ_k A_k x_{key_k} − b‖²_{Σ⁻¹}` with its noise folded in: `A_k ← R A_k`,
+    /// `b ← R b` with `RᵀR = Σ⁻¹` ([`NoiseModel::from_covariance`]) and unit noise. The
+    /// cost and the whitened residuals and Jacobians are those of the factor with noise
+    /// `Σ`; no evaluation whitens again. Fails when `cov` is not positive definite.
+    pub fn whitened(
+        kind: &str,
+        keys: Vec<usize>,
+        mut a: Vec<DMatrix<f64>>,
+        mut b: DVector<f64>,
+        cov: &DMatrix<f64>,
+    ) -> clamp_api::Result<Self> {
+        let noise = NoiseModel::from_covariance(cov)?;
+        for m in &mut a {
+            noise.whiten_jacobian(m);
+        }
+        noise.whiten(b.as_mut_slice());
+        Ok(LinearFactor::new(
+            kind,
+            keys,
+            a,
+            b,
+            NoiseModel::isotropic(1.0),
+        ))
+    }
+
     /// The same factor, marked as one that a constrained solver may hold at zero
     /// ([`FactorRole::Equality`]).
     pub fn equality(mut self) -> Self {
@@ -92,12 +117,14 @@ impl Factor for LinearFactor {
             *r = -b;
         }
         let m = residual.len();
+        let d = states.nrows();
+        let xs = states.as_slice();
         for (a, &key) in self.a.iter().zip(&self.keys).filter(|_| m > 0) {
-            let x = states.column(key);
+            let x = &xs[key * d..(key + 1) * d];
             // Column by column (A is column-major): one axpy per state entry.
-            for (col, &xj) in a.as_slice().chunks_exact(m).zip(x.iter()) {
-                if xj != 0.0 {
-                    residual.iter_mut().zip(col).for_each(|(r, v)| *r += v * xj);
+            for (col, &xj) in a.as_slice().chunks_exact(m).zip(x) {
+                for (r, v) in residual.iter_mut().zip(col) {
+                    *r += v * xj;
                 }
             }
         }

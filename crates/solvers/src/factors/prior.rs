@@ -1,8 +1,9 @@
 //! The factors of a [`GaussMarkovPrior`] (paper eqs. 4–5): one unary factor
 //! `‖x_0 − μ0‖²_{Σ0⁻¹}` and one binary factor `‖x_{i+1} − Φ x_i − u‖²_{Q⁻¹}` per step, so
-//! the prior's precision is exactly block tridiagonal.
+//! the prior's precision is exactly block tridiagonal. Their noise is folded into the
+//! matrices ([`LinearFactor::whitened`]): the solvers whiten nothing per iteration.
 
-use clamp_api::{Factor, GaussMarkovPrior, NoiseModel, Result};
+use clamp_api::{Factor, GaussMarkovPrior, Result};
 use nalgebra::DMatrix;
 
 use super::linear::LinearFactor;
@@ -13,26 +14,26 @@ pub const PRIOR_KIND: &str = "prior";
 /// The initial factor `‖x_0 − μ0‖²_{Σ0⁻¹}`.
 pub fn initial_factor(prior: &GaussMarkovPrior) -> Result<LinearFactor> {
     let d = prior.state_dim();
-    Ok(LinearFactor::new(
+    LinearFactor::whitened(
         PRIOR_KIND,
         vec![0],
         vec![DMatrix::identity(d, d)],
         prior.initial_mean().clone(),
-        NoiseModel::from_covariance(prior.initial_cov())?,
-    ))
+        prior.initial_cov(),
+    )
 }
 
 /// The transition factor of step `i`: `‖x_{i+1} − Φ x_i − u‖²_{Q⁻¹}`.
 pub fn transition_factor(prior: &GaussMarkovPrior, i: usize) -> Result<LinearFactor> {
     let d = prior.state_dim();
     let tr = &prior.transitions()[i];
-    Ok(LinearFactor::new(
+    LinearFactor::whitened(
         PRIOR_KIND,
         vec![i, i + 1],
         vec![-tr.phi.clone(), DMatrix::identity(d, d)],
         tr.u.clone(),
-        NoiseModel::from_covariance(&tr.q)?,
-    ))
+        &tr.q,
+    )
 }
 
 /// All factors of the prior: the initial factor, then one transition factor per step.

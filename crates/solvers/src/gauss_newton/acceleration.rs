@@ -81,7 +81,7 @@ impl GeodesicAcceleration {
             if !self.nonlinear[k] {
                 continue;
             }
-            let (rp, r) = (&self.lin_probe.residuals[k], &lin.residuals[k]);
+            let (rp, r) = (self.lin_probe.residual(k), lin.residual(k));
             for ((v, a), b) in jv.iter_mut().zip(rp).zip(r) {
                 *v = if self.hinge[k] && (*a == 0.0 || *b == 0.0) {
                     0.0

@@ -296,20 +296,23 @@ impl NormalEquations {
     }
 
     /// Add factor `k`'s blocks `Jₐᵀ J_b`, times `scale`, into `values`, over all its
-    /// rows or only `rows`.
+    /// rows or only `rows`; `jac` holds its `m × d` Jacobian blocks, one per key
+    /// ([`Linearization::jacobians`]).
+    #[allow(clippy::too_many_arguments)]
     fn add_blocks(
         blocks: &[BlockSlots],
         col_ptr: &[usize],
-        jac: &[nalgebra::DMatrix<f64>],
+        jac: &[f64],
+        m: usize,
         rows: Option<&[usize]>,
         d: usize,
         scale: f64,
         values: &mut [f64],
     ) {
+        let size = m * d;
         for b in blocks {
-            let ja = jac[b.row_key].as_slice();
-            let jb = jac[b.col_key].as_slice();
-            let m = ja.len() / d;
+            let ja = &jac[b.row_key * size..(b.row_key + 1) * size];
+            let jb = &jac[b.col_key * size..(b.col_key + 1) * size];
             for c in 0..d {
                 let cb = &jb[c * m..(c + 1) * m];
                 let len = if b.diagonal { c + 1 } else { d };
@@ -341,13 +344,22 @@ impl NormalEquations {
         let Some(arguments) = lin.arguments(k) else {
             return;
         };
-        let (d, jac) = (self.d, &lin.jacobians[k]);
+        let (d, jac, m) = (self.d, lin.jacobians(k), arguments.len());
         let blocks = &self.blocks[self.block_range[k].clone()];
         let col_ptr = self.pattern.col_ptr();
         let keys = graph.factors[k].keys();
         for (rows, scale) in [(on, 1.0), (off, -1.0)] {
             if !rows.is_empty() {
-                Self::add_blocks(blocks, col_ptr, jac, Some(rows), d, scale, &mut self.values);
+                Self::add_blocks(
+                    blocks,
+                    col_ptr,
+                    jac,
+                    m,
+                    Some(rows),
+                    d,
+                    scale,
+                    &mut self.values,
+                );
                 Self::add_gradient(
                     keys,
                     jac,
@@ -372,7 +384,17 @@ impl NormalEquations {
                 if self.mask[k] && self.linear[k] {
                     let blocks = &self.blocks[self.block_range[k].clone()];
                     let col_ptr = self.pattern.col_ptr();
-                    Self::add_blocks(blocks, col_ptr, &lin.jacobians[k], None, d, 1.0, &mut base);
+                    let m = graph.factors[k].dim();
+                    Self::add_blocks(
+                        blocks,
+                        col_ptr,
+                        lin.jacobians(k),
+                        m,
+                        None,
+                        d,
+                        1.0,
+                        &mut base,
+                    );
                 }
             }
             self.base = Some(base);
@@ -385,24 +407,33 @@ impl NormalEquations {
             if !self.mask[k] {
                 continue;
             }
-            let jac = &lin.jacobians[k];
+            let (jac, r) = (lin.jacobians(k), lin.residual(k));
+            let m = r.len();
             let blocks = &self.blocks[self.block_range[k].clone()];
             let col_ptr = self.pattern.col_ptr();
             if let Some(rows) = lin.active_rows(k) {
                 // Only the active rows of a hinge (the others are zero).
                 if !rows.is_empty() {
-                    Self::add_blocks(blocks, col_ptr, jac, Some(rows), d, 1.0, &mut self.values);
+                    Self::add_blocks(
+                        blocks,
+                        col_ptr,
+                        jac,
+                        m,
+                        Some(rows),
+                        d,
+                        1.0,
+                        &mut self.values,
+                    );
                 }
             } else if !self.linear[k]
-                && (lin.residuals[k].iter().any(|v| *v != 0.0)
-                    || jac.iter().any(|j| j.iter().any(|v| *v != 0.0)))
+                && (r.iter().any(|v| *v != 0.0) || jac.iter().any(|v| *v != 0.0))
             {
-                Self::add_blocks(blocks, col_ptr, jac, None, d, 1.0, &mut self.values);
+                Self::add_blocks(blocks, col_ptr, jac, m, None, d, 1.0, &mut self.values);
             }
             Self::add_gradient(
                 f.keys(),
                 jac,
-                &lin.residuals[k],
+                r,
                 lin.active_rows(k),
                 d,
                 1.0,
@@ -411,11 +442,11 @@ impl NormalEquations {
         }
     }
 
-    /// Add `Jᵀ r` of one factor (Jacobians `jac`, one per key; over all rows or only
-    /// `rows`) into `out`.
+    /// Add `Jᵀ r` of one factor (Jacobians `jac`, one `dim × d` block per key; over all
+    /// rows or only `rows`) into `out`.
     fn add_gradient(
         keys: &[usize],
-        jac: &[nalgebra::DMatrix<f64>],
+        jac: &[f64],
         r: &[f64],
         rows: Option<&[usize]>,
         d: usize,
@@ -431,7 +462,7 @@ impl NormalEquations {
         }
         let m = r.len();
         for (p, &key) in keys.iter().enumerate() {
-            let j = jac[p].as_slice();
+            let j = &jac[p * m * d..(p + 1) * m * d];
             let g = &mut out[key * d..(key + 1) * d];
             for (c, gc) in g.iter_mut().enumerate() {
                 let col = &j[c * m..(c + 1) * m];
@@ -458,7 +489,7 @@ impl NormalEquations {
         for (k, f) in graph.factors.iter().enumerate() {
             if self.mask[k] {
                 let rows = lin.active_rows(k);
-                Self::add_gradient(f.keys(), &lin.jacobians[k], &v[k], rows, self.d, 1.0, out);
+                Self::add_gradient(f.keys(), lin.jacobians(k), &v[k], rows, self.d, 1.0, out);
             }
         }
     }

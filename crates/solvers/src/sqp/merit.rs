@@ -7,7 +7,6 @@ use clamp_api::FactorGraph;
 use nalgebra::DMatrix;
 
 use super::qp::QpModel;
-use crate::linearize::Linearization;
 
 /// Role of each factor in the SQP.
 #[derive(Clone, Copy, PartialEq)]
@@ -20,12 +19,33 @@ pub(super) enum Role {
     Clearance,
 }
 
+/// Per factor: a raw (unwhitened) residual and one Jacobian per key, as
+/// [`clamp_api::Factor::evaluate`] writes them.
+pub(super) struct RawBuffers {
+    pub(super) residuals: Vec<Vec<f64>>,
+    pub(super) jacobians: Vec<Vec<DMatrix<f64>>>,
+}
+
+impl RawBuffers {
+    fn new(graph: &FactorGraph) -> Self {
+        let d = graph.state_dim;
+        RawBuffers {
+            residuals: graph.factors.iter().map(|f| vec![0.0; f.dim()]).collect(),
+            jacobians: graph
+                .factors
+                .iter()
+                .map(|f| vec![DMatrix::zeros(f.dim(), d); f.keys().len()])
+                .collect(),
+        }
+    }
+}
+
 /// The constraint side of the problem: raw (unwhitened) evaluations of the factors
 /// enforced as constraints, and their rows in the [`QpModel`].
 pub(super) struct Constraints<'g> {
     pub(super) graph: &'g FactorGraph,
     pub(super) roles: Vec<Role>,
-    pub(super) buf: Linearization,
+    pub(super) buf: RawBuffers,
     pub(super) epsilon: f64,
     /// Per factor: index of its first equality or inequality row.
     pub(super) first_row: Vec<usize>,
@@ -55,7 +75,7 @@ impl<'g> Constraints<'g> {
         Constraints {
             graph,
             roles,
-            buf: Linearization::new(graph),
+            buf: RawBuffers::new(graph),
             epsilon,
             first_row,
             coefficients: Vec::new(),

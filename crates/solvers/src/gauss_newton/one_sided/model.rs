@@ -74,9 +74,9 @@ impl OneSided {
             let m = &mut e.target;
             m.copy_from_slice(a);
             let dim = m.len();
-            for (jk, &key) in lin.jacobians[e.factor].iter().zip(f.keys()) {
+            for (p, &key) in f.keys().iter().enumerate() {
                 let s = &step[key * d..(key + 1) * d];
-                let j = jk.as_slice();
+                let j = lin.jacobian(e.factor, p);
                 for (c, &sc) in s.iter().enumerate() {
                     if sc != 0.0 {
                         let col = &j[c * dim..(c + 1) * dim];
