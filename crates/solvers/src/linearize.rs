@@ -1,12 +1,16 @@
 //! [`Linearization`]: per-factor buffers for whitened residuals and Jacobians, set up once
 //! per problem and reused by every iteration, and the cost `½ Σ ‖W h(x)‖²`.
 
+use std::sync::Arc;
+
 use clamp_api::{FactorGraph, NoiseModel};
 use nalgebra::DMatrix;
 
 /// Whitened residuals and Jacobians of the factors of a graph at one point, in flat
 /// buffers (one allocation each for all factors: a solve makes, copies and drops a few
-/// of these, and per-factor buffers made that a fifth of a small solve's time).
+/// of these, and per-factor buffers made that a fifth of a small solve's time). The
+/// affine factors' Jacobians are constant: they are evaluated once and shared by the
+/// clones (copied only if a clone evaluates them again).
 #[derive(Clone)]
 pub struct Linearization {
     /// State dimension `D`.
@@ -14,12 +18,17 @@ pub struct Linearization {
     /// Factor `k`'s rows are `rows[k]..rows[k + 1]` of the residual buffers.
     rows: Vec<usize>,
     /// Factor `k`'s Jacobian blocks (one `dim × D` column-major block per key, in key
-    /// order) start at `jac_start[k]` of `jac`.
+    /// order) are `jac_start[k]..jac_end[k]` of `fixed` (an affine factor) or `jac`.
     jac_start: Vec<usize>,
+    jac_end: Vec<usize>,
+    /// Whether factor `k` is affine (its Jacobians live in `fixed`).
+    affine: Vec<bool>,
     /// Whitened residuals `W h(x)`, all factors.
     res: Vec<f64>,
-    /// Whitened Jacobians `W ∂h/∂x_key`, all factors and keys.
+    /// Whitened Jacobians `W ∂h/∂x_key` of the other factors, all keys.
     jac: Vec<f64>,
+    /// Those of the affine factors, shared with clones.
+    fixed: Arc<Vec<f64>>,
     /// Per factor: whether its Jacobians hold a constant (affine factor) that is already
     /// evaluated, so later evaluations skip them.
     constant: Vec<bool>,
@@ -49,16 +58,23 @@ impl Linearization {
     pub fn new(graph: &FactorGraph) -> Self {
         let d = graph.state_dim;
         let nf = graph.factors.len();
-        let (mut rows, mut jac_start) = (Vec::with_capacity(nf + 1), Vec::with_capacity(nf + 1));
-        let (mut r, mut j) = (0, 0);
-        for f in &graph.factors {
+        let mut rows = Vec::with_capacity(nf + 1);
+        let (mut jac_start, mut jac_end) = (Vec::with_capacity(nf), Vec::with_capacity(nf));
+        let affine: Vec<bool> = graph
+            .factors
+            .iter()
+            .map(|f| f.structure().is_affine())
+            .collect();
+        let (mut r, mut j, mut fixed) = (0, 0, 0);
+        for (f, &a) in graph.factors.iter().zip(&affine) {
             rows.push(r);
-            jac_start.push(j);
             r += f.dim();
-            j += f.dim() * d * f.keys().len();
+            let end = if a { &mut fixed } else { &mut j };
+            jac_start.push(*end);
+            *end += f.dim() * d * f.keys().len();
+            jac_end.push(*end);
         }
         rows.push(r);
-        jac_start.push(j);
         let sparse = graph
             .factors
             .iter()
@@ -68,8 +84,11 @@ impl Linearization {
             d,
             rows,
             jac_start,
+            jac_end,
+            affine,
             res: vec![0.0; r],
             jac: vec![0.0; j],
+            fixed: Arc::new(vec![0.0; fixed]),
             constant: vec![false; nf],
             sparse,
             active: vec![0; r],
@@ -90,14 +109,18 @@ impl Linearization {
     /// evaluation with Jacobians: `dim × D`, column-major.
     pub fn jacobian(&self, k: usize, p: usize) -> &[f64] {
         let size = (self.rows[k + 1] - self.rows[k]) * self.d;
-        let start = self.jac_start[k] + p * size;
-        &self.jac[start..start + size]
+        &self.jacobians(k)[p * size..(p + 1) * size]
     }
 
     /// All of factor `k`'s Jacobian blocks, one `dim × D` column-major block per key in
     /// key order.
     pub fn jacobians(&self, k: usize) -> &[f64] {
-        &self.jac[self.jac_start[k]..self.jac_start[k + 1]]
+        let range = self.jac_start[k]..self.jac_end[k];
+        if self.affine[k] {
+            &self.fixed[range]
+        } else {
+            &self.jac[range]
+        }
     }
 
     /// Keep the hinge arguments of factor `k` from its next evaluation with Jacobians
@@ -147,7 +170,7 @@ impl Linearization {
             }
             let rows = self.rows[k]..self.rows[k + 1];
             if with_jacobians && !self.constant[k] {
-                self.constant[k] = f.structure().is_affine();
+                self.constant[k] = self.affine[k];
                 let (m, nkeys) = (rows.len(), f.keys().len());
                 let j = scratch(&mut self.scratch, m, nkeys, d);
                 let r = &mut self.res[rows.clone()];
@@ -214,7 +237,12 @@ impl Linearization {
                         f.noise().whiten_jacobian(jk);
                     }
                 }
-                let out = &mut self.jac[self.jac_start[k]..self.jac_start[k + 1]];
+                let range = self.jac_start[k]..self.jac_end[k];
+                let out = if self.affine[k] {
+                    &mut Arc::make_mut(&mut self.fixed)[range]
+                } else {
+                    &mut self.jac[range]
+                };
                 for (o, jk) in out.chunks_exact_mut(m * d).zip(j.iter()) {
                     o.copy_from_slice(jk.as_slice());
                 }
@@ -268,12 +296,7 @@ impl Linearization {
 
 /// Zeroed `dim × D` matrices, one per key, for a factor of that shape (made once per
 /// shape and reused).
-fn scratch(
-    pool: &mut Vec<ScratchSet>,
-    dim: usize,
-    keys: usize,
-    d: usize,
-) -> &mut [DMatrix<f64>] {
+fn scratch(pool: &mut Vec<ScratchSet>, dim: usize, keys: usize, d: usize) -> &mut [DMatrix<f64>] {
     let i = match pool.iter().position(|(shape, _)| *shape == (dim, keys)) {
         Some(i) => i,
         None => {

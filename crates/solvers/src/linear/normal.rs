@@ -71,6 +71,24 @@ enum Cholesky {
     },
 }
 
+/// `aᵀb` of two equal-length slices, in two interleaved sums (the dots are short: a
+/// factor's dimension).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let (mut s0, mut s1) = (0.0, 0.0);
+    let (a2, b2) = (a.chunks_exact(2), b.chunks_exact(2));
+    let tail = a2
+        .remainder()
+        .iter()
+        .zip(b2.remainder())
+        .map(|(x, y)| x * y)
+        .sum::<f64>();
+    for (x, y) in a2.zip(b2) {
+        s0 += x[0] * y[0];
+        s1 += x[1] * y[1];
+    }
+    s0 + s1 + tail
+}
+
 /// The upper-triangular block pattern: for every state `b`, the states `a ≤ b` that
 /// share a selected factor with it, ascending (`b` itself last).
 fn block_columns(graph: &FactorGraph, mask: &[bool]) -> Vec<Vec<usize>> {
@@ -313,18 +331,16 @@ impl NormalEquations {
         for b in blocks {
             let ja = &jac[b.row_key * size..(b.row_key + 1) * size];
             let jb = &jac[b.col_key * size..(b.col_key + 1) * size];
-            for c in 0..d {
-                let cb = &jb[c * m..(c + 1) * m];
+            for (c, cb) in jb.chunks_exact(m).enumerate() {
                 let len = if b.diagonal { c + 1 } else { d };
                 let start = col_ptr[b.first_col + c] + b.offset;
                 let out = &mut values[start..start + len];
-                for (rr, v) in out.iter_mut().enumerate() {
-                    let ca = &ja[rr * m..(rr + 1) * m];
-                    *v += scale
-                        * match rows {
-                            None => ca.iter().zip(cb).map(|(x, y)| x * y).sum::<f64>(),
-                            Some(rows) => rows.iter().map(|&i| ca[i] * cb[i]).sum::<f64>(),
-                        };
+                let pairs = out.iter_mut().zip(ja.chunks_exact(m));
+                match rows {
+                    None => pairs.for_each(|(v, ca)| *v += scale * dot(ca, cb)),
+                    Some(rows) => pairs.for_each(|(v, ca)| {
+                        *v += scale * rows.iter().map(|&i| ca[i] * cb[i]).sum::<f64>()
+                    }),
                 }
             }
         }
