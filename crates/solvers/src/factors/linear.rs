@@ -121,10 +121,16 @@ impl Factor for LinearFactor {
         let xs = states.as_slice();
         for (a, &key) in self.a.iter().zip(&self.keys).filter(|_| m > 0) {
             let x = &xs[key * d..(key + 1) * d];
-            // Column by column (A is column-major): one axpy per state entry.
-            for (col, &xj) in a.as_slice().chunks_exact(m).zip(x) {
-                for (r, v) in residual.iter_mut().zip(col) {
-                    *r += v * xj;
+            match (m, d) {
+                // The prior's blocks: sizes known, the loops unroll.
+                (6, 6) => add_product::<6, 6>(residual, a.as_slice(), x),
+                (14, 14) => add_product::<14, 14>(residual, a.as_slice(), x),
+                _ => {
+                    for (col, &xj) in a.as_slice().chunks_exact(m).zip(x) {
+                        for (r, v) in residual.iter_mut().zip(col) {
+                            *r += v * xj;
+                        }
+                    }
                 }
             }
         }
@@ -132,6 +138,19 @@ impl Factor for LinearFactor {
             for (j, a) in jac.iter_mut().zip(&self.a) {
                 j.copy_from(a);
             }
+        }
+    }
+}
+
+/// `r += A x` for a column-major `M × N` matrix `a` (one axpy per column).
+#[inline(always)]
+fn add_product<const M: usize, const N: usize>(r: &mut [f64], a: &[f64], x: &[f64]) {
+    let r: &mut [f64; M] = r.try_into().expect("M rows");
+    let x: &[f64; N] = x.try_into().expect("N columns");
+    for (col, &xj) in a.chunks_exact(M).zip(x) {
+        let col: &[f64; M] = col.try_into().expect("M rows");
+        for i in 0..M {
+            r[i] += col[i] * xj;
         }
     }
 }

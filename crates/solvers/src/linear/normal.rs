@@ -477,16 +477,15 @@ impl NormalEquations {
             return;
         }
         let m = r.len();
-        for (p, &key) in keys.iter().enumerate() {
-            let j = &jac[p * m * d..(p + 1) * m * d];
-            let g = &mut out[key * d..(key + 1) * d];
-            for (c, gc) in g.iter_mut().enumerate() {
-                let col = &j[c * m..(c + 1) * m];
-                *gc += scale
-                    * match rows {
-                        Some(rows) => rows.iter().map(|&i| col[i] * r[i]).sum::<f64>(),
-                        None => col.iter().zip(r).map(|(a, b)| a * b).sum::<f64>(),
-                    };
+        for (j, &key) in jac.chunks_exact(m * d).zip(keys) {
+            let pairs = out[key * d..(key + 1) * d]
+                .iter_mut()
+                .zip(j.chunks_exact(m));
+            match rows {
+                Some(rows) => pairs.for_each(|(gc, col)| {
+                    *gc += scale * rows.iter().map(|&i| col[i] * r[i]).sum::<f64>()
+                }),
+                None => pairs.for_each(|(gc, col)| *gc += scale * dot(col, r)),
             }
         }
     }
