@@ -14,6 +14,17 @@ use crate::damping::{Nielsen, DIAGONAL_FLOOR};
 use crate::linear::NormalEquations;
 use crate::linearize::Linearization;
 
+/// Gain ratio from which a step's model counts as good.
+const GOOD_MODEL: f64 = 0.75;
+/// Share of a good step's model decrease taken by the damping above which the damping,
+/// not the model, holds the solve back ([`Solve::damping_share`]).
+const DAMPING_LIMITED: f64 = 0.1;
+/// Extra shrink of `λ` after such a step, beyond Nielsen's factor: on fine grids the
+/// Marquardt metric grows like `N³` and `λ/3` per step leaves the smooth deformations
+/// damped for several iterations (the anchor problem at N = 800: the gap halved per
+/// step at `ρ ≈ 1`, the damping's share growing from 0.1 to 0.55).
+const DAMPING_LIMITED_SHRINK: f64 = 0.1;
+
 /// A point accepted by a trial: its cost, the model's decrease for the step taken, the
 /// gain ratio, whether the step was backtracked, and whether it was below the step
 /// tolerance.
@@ -277,7 +288,11 @@ impl<'a> Solve<'a> {
         if a.backtracked {
             self.damping.kept();
         } else {
+            let limited = a.rho >= GOOD_MODEL && self.damping_share() > DAMPING_LIMITED;
             self.damping.accepted(a.rho);
+            if limited {
+                self.damping.lambda *= DAMPING_LIMITED_SHRINK;
+            }
         }
         // Both the actual and the model's decrease must be small: near the minimum with
         // ρ > 1 (the hinges' curvature left out) the model converges before the cost
@@ -292,6 +307,19 @@ impl<'a> Solve<'a> {
             return Err(Termination::SmallStep);
         }
         Ok(())
+    }
+
+    /// The share of the step's model decrease that the damping took, `λΔᵀDΔ / (−gᵀΔ)`
+    /// (`(JᵀJ + λD)Δ = −g`, so `−gᵀΔ = ΔᵀJᵀJΔ + λΔᵀDΔ`): near 1 the damping, not the
+    /// model, shortened the step.
+    fn damping_share(&self) -> f64 {
+        let damped = self.damping.lambda * self.ne.damped_norm(&self.step, DIAGONAL_FLOOR);
+        let total = -self.ne.directional_derivative(&self.step);
+        if total > 0.0 {
+            damped / total
+        } else {
+            0.0
+        }
     }
 
     /// Why the solve stops after a rejected step below the step tolerance: converged

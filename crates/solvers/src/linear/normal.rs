@@ -273,7 +273,7 @@ impl NormalEquations {
     }
 
     /// `vᵀ D v` with the damping metric `D` of [`Self::factor`].
-    fn damped_norm(&self, v: &[f64], floor: f64) -> f64 {
+    pub(crate) fn damped_norm(&self, v: &[f64], floor: f64) -> f64 {
         match &self.metric {
             Some(metric) => metric.iter().zip(v).map(|(m, x)| m * x * x).sum(),
             None => self
