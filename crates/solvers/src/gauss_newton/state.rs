@@ -4,7 +4,7 @@
 //! ([`Solve::accept`]) or the solve stops. The damping `λ` and its updates live in one
 //! [`Nielsen`].
 
-use clamp_api::{FactorGraph, Result, Termination};
+use clamp_api::{FactorGraph, FactorStructure, Result, Termination};
 use nalgebra::DMatrix;
 
 use super::acceleration::GeodesicAcceleration;
@@ -71,6 +71,11 @@ pub(super) struct Solve<'a> {
     pub(super) cost: f64,
     costs: Vec<f64>,
     pub(super) damping: Nielsen,
+    /// Whether a damping-limited good step shrinks `λ` further ([`DAMPING_LIMITED`]):
+    /// on graphs of affine and hinge factors only. Curved residuals (forward kinematics)
+    /// keep Nielsen's factor: there the model's range is what a small `λ` overshoots
+    /// (measured: the whole arm's warm start for `clarabel-sqp` ended where the SQP crept).
+    shrink_when_limited: bool,
     pub(super) iterations: usize,
 }
 
@@ -130,6 +135,10 @@ impl<'a> Solve<'a> {
             cost,
             costs: vec![cost],
             damping: Nielsen::new(params.initial_damping, params.damping_factor),
+            shrink_when_limited: !graph
+                .factors
+                .iter()
+                .any(|f| matches!(f.structure(), FactorStructure::Smooth(_))),
             iterations: 0,
         };
         if params.damping == Damping::Variance {
@@ -288,7 +297,9 @@ impl<'a> Solve<'a> {
         if a.backtracked {
             self.damping.kept();
         } else {
-            let limited = a.rho >= GOOD_MODEL && self.damping_share() > DAMPING_LIMITED;
+            let limited = self.shrink_when_limited
+                && a.rho >= GOOD_MODEL
+                && self.damping_share() > DAMPING_LIMITED;
             self.damping.accepted(a.rho);
             if limited {
                 self.damping.lambda *= DAMPING_LIMITED_SHRINK;
