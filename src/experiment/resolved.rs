@@ -16,6 +16,9 @@ fn value(v: &ParamValue) -> toml::Value {
         ParamValue::Bool(b) => toml::Value::Boolean(*b),
         ParamValue::Str(s) => toml::Value::String(s.clone()),
         ParamValue::FloatList(l) => list(l),
+        ParamValue::StrList(l) => {
+            toml::Value::Array(l.iter().map(|s| toml::Value::String(s.clone())).collect())
+        }
     }
 }
 

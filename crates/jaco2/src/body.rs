@@ -1,7 +1,7 @@
 //! [`ArmBody`]: the collision spheres of an arm placed by forward kinematics, as a
-//! [`Body`] over the joint positions; registered as the `jaco2` body plugin.
+//! [`Body`] over the joint positions (registered as the `jaco2` and `urdf` body plugins in
+//! `plugins.rs`).
 
-use clamp_api::registry::{Builder, Params, Plugin};
 use clamp_api::{Body, Error, InputKind, Location, Result};
 use nalgebra::{DMatrix, Dim, Matrix, Point3, StorageMut, Vector3};
 
@@ -165,17 +165,4 @@ impl Body for ArmBody {
     fn task_map(&self) -> Option<std::sync::Arc<dyn clamp_api::TaskMap>> {
         Some(std::sync::Arc::new(self.robot.clone()))
     }
-}
-
-fn build(_: &Params, _: &clamp_api::BodyContext) -> Result<Box<dyn Body>> {
-    Ok(Box::new(ArmBody::jaco2()))
-}
-
-inventory::submit! {
-    Plugin::new(
-        "jaco2",
-        "Kinova JACO2 arm (j2s7s300): 35 collision spheres placed by forward kinematics of q1..q7",
-        &[],
-        Builder::Body(build),
-    )
 }

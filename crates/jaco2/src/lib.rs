@@ -48,6 +48,7 @@ mod fk;
 mod ik;
 mod initial;
 mod jacobian;
+mod plugins;
 mod robot;
 mod spheres;
 mod task_map;

@@ -169,3 +169,40 @@ fn the_jaco2_body_plugin_is_registered() {
     assert_eq!(body.position_dim(), 7);
     assert!(reg.names(PluginKind::Weight).contains(&"body-hinge"));
 }
+
+#[test]
+fn the_urdf_body_plugin_builds_any_arm_from_its_parameters() {
+    let reg = Registry::global().unwrap();
+    let ur5 = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/ur5.urdf");
+    let ctx = clamp_api::BodyContext { position_dim: 3 };
+    let spec =
+        PluginSpec::parse_word(&format!("urdf:path={ur5},protrusion=0.03"), "--body").unwrap();
+    let body = reg.body(&spec, &ctx).unwrap();
+    assert_eq!(body.position_dim(), 6);
+    assert!(body.sphere_count() > 6, "{}", body.sphere_count());
+    // A finer bound needs more spheres.
+    let fine =
+        PluginSpec::parse_word(&format!("urdf:path={ur5},protrusion=0.01"), "--body").unwrap();
+    assert!(reg.body(&fine, &ctx).unwrap().sphere_count() > body.sphere_count());
+    // The path is required, the velocity factor > 0; each error names its field.
+    let e = reg
+        .body(&PluginSpec::parse_word("urdf", "--body").unwrap(), &ctx)
+        .err()
+        .unwrap();
+    assert!(e.to_string().contains("path"), "{e}");
+    let e = reg
+        .body(
+            &PluginSpec::parse_word(&format!("urdf:path={ur5},velocity_scale=0"), "--body")
+                .unwrap(),
+            &ctx,
+        )
+        .err()
+        .unwrap();
+    assert!(
+        e.is_bad_input() && e.to_string().contains("velocity_scale"),
+        "{e}"
+    );
+    // The JACO2 by name takes the same chain parameters.
+    let spec = PluginSpec::parse_word("jaco2:velocity_scale=0.5", "--body").unwrap();
+    assert_eq!(reg.body(&spec, &ctx).unwrap().sphere_count(), 35);
+}

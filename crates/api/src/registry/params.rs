@@ -17,6 +17,8 @@ pub enum ParamValue {
     Str(String),
     /// A list of finite floats.
     FloatList(Vec<f64>),
+    /// A list of strings.
+    StrList(Vec<String>),
 }
 
 /// The checked parameters of one plugin instance: every declared parameter with its
@@ -67,6 +69,17 @@ fn convert(ty: ParamType, v: &toml::Value, textual: bool) -> Option<ParamValue> 
             })
             .collect::<Option<Vec<_>>>()
             .map(ParamValue::FloatList),
+        (ParamType::StrList, V::Array(a)) => a
+            .iter()
+            .map(|x| x.as_str().map(str::to_string))
+            .collect::<Option<Vec<_>>>()
+            .map(ParamValue::StrList),
+        (ParamType::StrList, V::String(s)) if textual => Some(ParamValue::StrList(
+            s.split(';')
+                .map(|x| x.trim().to_string())
+                .filter(|x| !x.is_empty())
+                .collect(),
+        )),
         (_, V::String(s)) if textual => {
             let s = s.trim();
             match ty {
@@ -158,6 +171,9 @@ fn as_toml(v: &ParamValue) -> toml::Value {
         ParamValue::Str(s) => toml::Value::String(s.clone()),
         ParamValue::FloatList(l) => {
             toml::Value::Array(l.iter().map(|f| toml::Value::Float(*f)).collect())
+        }
+        ParamValue::StrList(l) => {
+            toml::Value::Array(l.iter().map(|s| toml::Value::String(s.clone())).collect())
         }
     }
 }
@@ -384,6 +400,15 @@ impl Params {
             .ok_or_else(|| self.undeclared(name, "list"))
     }
 
+    /// A list of strings; empty when unset.
+    pub fn str_list(&self, name: &str) -> Result<&[String]> {
+        match self.get(name) {
+            Some(ParamValue::StrList(v)) => Ok(v),
+            None if self.declares(name) => Ok(&[]),
+            _ => Err(self.undeclared(name, "list of strings")),
+        }
+    }
+
     fn declares(&self, name: &str) -> bool {
         self.values.iter().any(|(n, _)| *n == name)
     }
@@ -491,5 +516,48 @@ mod tests {
             kind(&[("x", list), ("y", y)]),
             Some(InputKind::UnknownParameter)
         );
+    }
+
+    #[test]
+    fn a_list_of_strings_comes_from_an_array_or_a_word() {
+        const DIRS: &[ParamSpec] = &[ParamSpec::new(
+            "dirs",
+            ParamType::StrList,
+            ParamDefault::Unset,
+            "folders",
+        )];
+        const P: Plugin = Plugin::new("dirs", "a test plugin", DIRS, Builder::Likelihood(never));
+        let word = PluginSpec::parse_word("dirs:dirs=a; b/c", "--x").unwrap();
+        let p = Params::resolve(&P, &word).unwrap();
+        assert_eq!(p.str_list("dirs").unwrap(), ["a", "b/c"]);
+        let table: toml::Table = toml::from_str("dirs = ['x', 'y']").unwrap();
+        let spec = PluginSpec::from_toml(
+            &toml::Value::Table({
+                let mut t = table.clone();
+                t.insert("name".into(), "dirs".into());
+                t
+            }),
+            "f.toml",
+            "body",
+        )
+        .unwrap();
+        assert_eq!(
+            Params::resolve(&P, &spec)
+                .unwrap()
+                .str_list("dirs")
+                .unwrap(),
+            ["x", "y"]
+        );
+        let unset = PluginSpec::parse_word("dirs", "--x").unwrap();
+        assert!(Params::resolve(&P, &unset)
+            .unwrap()
+            .str_list("dirs")
+            .unwrap()
+            .is_empty());
+        let bad: toml::Table = toml::from_str("name = 'dirs'\ndirs = [1]").unwrap();
+        let spec = PluginSpec::from_toml(&toml::Value::Table(bad), "f.toml", "body").unwrap();
+        let e = Params::resolve(&P, &spec).unwrap_err();
+        assert_eq!(e.input_kind(), Some(InputKind::WrongType), "{e}");
+        assert!(e.to_string().contains("body.dirs"), "{e}");
     }
 }

@@ -69,6 +69,9 @@ pub enum ParamType {
     Choice(&'static [&'static str]),
     /// A list of finite numbers (TOML array; on the command line separated by `;`).
     FloatList,
+    /// A list of strings (TOML array of strings; on the command line separated by `;`),
+    /// e.g. folders to search.
+    StrList,
 }
 
 impl ParamType {
@@ -81,6 +84,7 @@ impl ParamType {
             ParamType::Str => "string".into(),
             ParamType::Choice(c) => format!("one of {}", c.join(", ")),
             ParamType::FloatList => "list of floats".into(),
+            ParamType::StrList => "list of strings".into(),
         }
     }
 }

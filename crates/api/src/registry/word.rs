@@ -22,6 +22,7 @@ fn value(v: &ParamValue) -> String {
         ParamValue::Bool(b) => b.to_string(),
         ParamValue::Str(s) => s.clone(),
         ParamValue::FloatList(l) => l.iter().map(|x| float(*x)).collect::<Vec<_>>().join(";"),
+        ParamValue::StrList(l) => l.join(";"),
     }
 }
 
