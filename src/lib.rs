@@ -26,6 +26,7 @@ pub use clamp_weights as weights;
 
 pub mod arm;
 pub mod arm_tasks;
+pub mod body;
 pub mod experiment;
 pub mod heldout;
 pub mod plot;

@@ -292,13 +292,7 @@ fn a_ur5_from_its_urdf_reproduces_the_reaching_skill_whole_arm() {
     let r: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
     assert_eq!(r["valid"], true, "{r}");
-    assert!(
-        r["clearance"]["certified"]["lower_bound"]
-            .as_f64()
-            .unwrap_or(1.0)
-            > 0.0,
-        "{r}"
-    );
+    assert!(r["clearance"]["lower_bound"].as_f64().unwrap() > 0.0, "{r}");
     // Six joints, and the end effector at the goal.
     let ee = rows(d.join("ur5_ee.csv").to_str().unwrap());
     let last = ee.last().unwrap();
@@ -311,5 +305,57 @@ fn a_ur5_from_its_urdf_reproduces_the_reaching_skill_whole_arm() {
             .lines()
             .any(|l| l.starts_with("t,q1,q2,q3,q4,q5,q6,")),
         "{joints:.200}"
+    );
+    assert_eq!(r["body"]["kind"], "robot");
+    assert_eq!(r["body"]["joints"], 6);
+
+    // The same arm chosen as a body plugin reproduces the same joints.
+    let by_body = d.join("body.csv");
+    let o = clamp(&[
+        "reproduce",
+        &format!("--body=urdf:path={}", ur5()),
+        "--prior",
+        &prior,
+        "--scene",
+        &room,
+        "--start=-0.3,-0.05,0.17",
+        "--goal=0,-0.69,0.07",
+        "-o",
+        by_body.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    assert_eq!(std::fs::read_to_string(&by_body).unwrap(), joints);
+    assert!(d.join("body_ee.csv").is_file());
+
+    // The point writes a report of the same shape: the same keys, the arm's null.
+    let point = d.join("point.json");
+    let o = clamp(&[
+        "reproduce",
+        "--prior",
+        &prior,
+        "--scene",
+        &room,
+        "--start=-0.3,-0.05,0.17",
+        "--goal=0,-0.69,0.07",
+        "-o",
+        d.join("point.csv").to_str().unwrap(),
+        "--report",
+        point.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    let p: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&point).unwrap()).unwrap();
+    let keys = |v: &serde_json::Value| {
+        let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+        k.sort();
+        k
+    };
+    assert_eq!(keys(&p), keys(&r));
+    assert_eq!(keys(&p["body"]), keys(&r["body"]));
+    assert_eq!(keys(&p["outputs"]), keys(&r["outputs"]));
+    assert_eq!(p["body"]["kind"], "task");
+    assert!(
+        p["robot"].is_null() && p["outputs"]["end_effector"].is_null(),
+        "{p}"
     );
 }

@@ -1,8 +1,10 @@
 //! `clamp reproduce`: MAP reproduction of a learned prior in a scene, under start, goal
 //! and other events, by a chosen solver; writes the trajectory CSV and a JSON report.
-//! With `--robot`, the whole arm reproduces the end-effector prior ([`arm`]).
+//! The body — the point (`--radius`), a body plugin (`--body`), a robot arm (`--robot`,
+//! whose whole arm then reproduces the end-effector prior) — is one choice ([`body`]),
+//! and every body reproduces through [`clamp::reproduction::Setup`] into the same report.
 
-mod arm;
+mod body;
 mod events;
 
 use events::Events;
@@ -13,20 +15,17 @@ use std::sync::Arc;
 
 use clamp::api::registry::{spec_word, PluginKind, PluginSpec, Registry};
 use clamp::api::{
-    io, Body, BodyContext, Error, GaussMarkovPrior, InputKind, Location, MapSolver, PointBody,
-    Result, Scene, Trajectory,
+    io, Error, GaussMarkovPrior, InputKind, Location, MapSolver, Result, Scene, Trajectory,
 };
-use clamp::reproduction::{obstacle_clearances, parse_thresholds, solve_task, Checks, Reproduced};
-use clamp::solvers::events::Target;
-use clamp::solvers::problem::assemble;
-use clamp::solvers::problem::coarse::{Coarsening, StagedReport};
+use clamp::body::ReproductionBody;
+use clamp::reproduction::{
+    parse_thresholds, report_json, Checks, ReportInfo, Reproduction, Request, Setup,
+};
+use clamp::solvers::problem::coarse::Coarsening;
 use clamp::solvers::refine::RefineParams;
-use serde_json::json;
 
-/// Format and version of the report file.
 /// The `format` of the report JSON that `--report` writes.
-pub(crate) const REPORT_FORMAT: &str = "clamp-reproduce-report";
-const REPORT_VERSION: u32 = 1;
+pub(crate) use clamp::reproduction::REPORT_FORMAT;
 
 /// The files `clamp reproduce` reads (prior, scene, events) and writes (trajectory,
 /// report; with the arm `ee_out` too), to be checked distinct before any work.
@@ -150,12 +149,7 @@ pub struct Args {
     #[arg(long, default_value_t = 3)]
     refine_passes: usize,
     #[command(flatten)]
-    arm: arm::ArmArgs,
-}
-
-/// Parse `x,y,z` given to `flag`.
-fn parse_point(text: &str, flag: &str) -> Result<Vec<f64>> {
-    parse_values(text, flag, "x,y,z")
+    arm: body::ArmArgs,
 }
 
 /// Parse comma-separated finite numbers given to `flag`, written like `hint`.
@@ -226,99 +220,108 @@ fn check_numbers(args: &Args) -> Result<()> {
 
 /// Reproduce, write the outputs, and exit 1 unless the verdict is valid.
 pub fn run(args: Args) -> Result<ExitCode> {
-    // Checked first, so a bad value is refused with `--robot` too (which solves directly).
     let coarsening = Coarsening::parse(&args.coarse, "--coarse", Location::Whole)?;
-    files(&args, None).check()?;
+    let spec = args.arm.spec(args.body.as_deref(), args.radius)?;
+    let arm = clamp::body::is_robot(&spec.name);
+    let ee_out = arm.then(|| args.arm.ee_out(&args.output));
+    files(&args, ee_out.as_deref()).check()?;
     check_numbers(&args)?;
-    if let Some(robot) = args.arm.robot() {
-        let robot = robot.to_string();
-        return arm::run(args, &robot);
-    }
     let registry = Registry::global()?;
+    let (start, goal) = args
+        .arm
+        .ends(args.start.as_deref(), args.goal.as_deref(), arm)?;
+    let options = args.arm.options()?;
     let prior = read_prior(&args.prior)?;
-    let scene = match &args.scene {
+    let body = ReproductionBody::resolve(&spec, prior.position_dim(), registry)?;
+    let scene = Arc::new(match &args.scene {
         Some(p) => io::read_scene(p)?,
         None => Scene::empty(),
-    };
-    let body: Arc<dyn Body> = match &args.body {
-        Some(word) => {
-            let spec = PluginSpec::parse_word(word, "--body")?;
-            let ctx = BodyContext {
-                position_dim: prior.position_dim(),
-            };
-            Arc::from(registry.body(&spec, &ctx)?)
-        }
-        None => Arc::new(PointBody::new(prior.position_dim(), args.radius)),
-    };
+    });
     let mut events = Events::new(registry);
-    if let Some(s) = &args.start {
-        events.start(&Target::State(parse_point(s, "--start")?), "--start")?;
-    }
-    if let Some(g) = &args.goal {
-        events.goal(&Target::State(parse_point(g, "--goal")?), "--goal")?;
+    if !arm {
+        events.note_ends(start.as_ref(), goal.as_ref())?;
     }
     events.extend_from(&args)?;
     let added = events.collision_default(&scene, &args)?;
     let checks = checks(&args)?;
     let (solver, solver_word) = solver(registry, &args.solver)?;
+    let what = match body.robot() {
+        Some(r) => format!(
+            " ({}, whole arm); qc {}; initial {}",
+            r.robot,
+            options.params.qc,
+            serde_json::to_value(options.initial)
+                .ok()
+                .and_then(|v| v.as_str().map(str::to_string))
+                .unwrap_or_default()
+        ),
+        None => format!(
+            " (body {})",
+            spec_word(&registry.check(PluginKind::Body, &spec)?)
+        ),
+    };
     eprintln!(
-        "reproduce: solver {solver_word}; events {}{}",
+        "reproduce{what}: solver {solver_word}; events {}{}",
         events.words(),
         if added { ADDED } else { "" }
     );
-    let events = events.list;
-    let scene = Arc::new(scene);
-
+    let (initial, qc) = (options.initial, options.params.qc);
+    let request = Request {
+        start,
+        goal,
+        events: events.list,
+        coarse: coarsening,
+        arm: options,
+    };
+    let mut setup = Setup::new(&prior, scene, &body, request)?;
     let mut seconds = Vec::with_capacity(args.repeat);
-    let mut done: Option<Reproduced> = None;
+    let mut done: Option<Reproduction> = None;
     for _ in 0..args.repeat {
-        let graph = assemble(&prior, scene.clone(), body.clone(), &events)?;
-        let s = solve_task(
-            graph,
-            &prior,
-            scene.clone(),
-            body.clone(),
-            &events,
-            solver.as_ref(),
-            coarsening,
-            &checks,
-        )?;
-        seconds.push(s.solution.report.seconds);
-        done = Some(s);
+        let r = setup.solve(solver.as_ref(), &checks)?;
+        seconds.push(r.report.solve.seconds);
+        done = Some(r);
     }
     let done = done.expect("repeat ≥ 1");
-    let traj = Trajectory::new(
-        prior.names().to_vec(),
-        prior.times().to_vec(),
-        done.solution.states.clone(),
-    )
-    .map_err(|e| Error::Numerical(format!("the solution is not a valid trajectory: {e}")))?;
-
-    let total: f64 = done.cost_by_kind.iter().map(|(_, c)| c).sum();
-    let clearances =
-        obstacle_clearances(&scene, body.as_ref(), &done.solution.states, prior.times())?;
-    let a = &done.assessment;
     let report = report_json(
-        &Outcome {
-            report: done.report(),
-            refine: &done.refine,
-            assessment: a,
-            cost_by_kind: &done.cost_by_kind,
-            clearances: &clearances,
+        &done,
+        &ReportInfo {
+            body: &body,
+            initial: arm.then_some(initial),
+            qc: arm.then_some(qc),
+            trajectory: &args.output,
+            end_effector: ee_out.as_deref(),
+            seconds: seconds.clone(),
         },
-        args.repeat,
-        seconds.clone(),
-        serde_json::Map::new(),
     )?;
+    let mut written = vec![(args.output.as_path(), &done.trajectory)];
+    if let (Some(path), Some(ee)) = (&ee_out, &done.end_effector) {
+        written.push((path.as_path(), ee));
+    }
+    write_outputs(&args, &written, &report)?;
+    eprintln!("{}", solved_line(&done, &body, median(seconds), &written));
+    eprintln!("verdict: {}", done.assessment.verdict.summary());
+    Ok(if done.assessment.verdict.valid {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
 
-    write_outputs(&args, &[(&args.output, &traj)], &report)?;
-    let r = &done.solution.report;
+/// The line that says how the solve went and what was written.
+fn solved_line(
+    done: &Reproduction,
+    body: &ReproductionBody,
+    median_seconds: f64,
+    written: &[(&std::path::Path, &clamp::api::Trajectory)],
+) -> String {
+    let r = &done.report.solve;
     let status = if r.converged {
         "converged"
     } else {
         "NOT converged"
     };
     let stage = done
+        .report
         .coarse
         .as_ref()
         .map_or(String::new(), |c| match &c.report {
@@ -340,22 +343,24 @@ pub fn run(args: Args) -> Result<ExitCode> {
             done.refine.checks.len()
         ),
     };
-    eprintln!(
-        "{}: {status} ({:?}) after {} iterations{stage}{refined}, cost {:.6}, {}, median solve {:.3} ms; wrote {}",
+    let (who, every) = match body.robot() {
+        Some(robot) => (format!(" ({}, whole arm)", robot.robot), " (every sphere)"),
+        None => (String::new(), ""),
+    };
+    let files: Vec<String> = written
+        .iter()
+        .map(|(p, _)| p.display().to_string())
+        .collect();
+    format!(
+        "{}{who}: {status} ({:?}) after {} iterations{stage}{refined}, cost {:.6}, {}{every}, median solve {:.3} ms; wrote {}",
         r.solver,
         r.termination,
         r.iterations,
-        total,
-        certified_line(a),
-        1e3 * median(seconds),
-        args.output.display()
-    );
-    eprintln!("verdict: {}", a.verdict.summary());
-    Ok(if a.verdict.valid {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+        done.total_cost(),
+        certified_line(&done.assessment),
+        1e3 * median_seconds,
+        files.join(" and ")
+    )
 }
 
 /// The certified clearance in words.
@@ -367,68 +372,6 @@ pub(crate) fn certified_line(a: &clamp::api::certificate::Assessment) -> String 
             c.closest.clearance, c.lower_bound, c.closest.time, c.closest.obstacle_label
         ),
     }
-}
-
-/// What a reproduction's report is made of.
-pub(crate) struct Outcome<'a> {
-    /// The solve report with its coarse stage.
-    pub report: StagedReport,
-    /// The refinement's report.
-    pub refine: &'a clamp::solvers::refine::RefineReport,
-    /// Certificate and verdict.
-    pub assessment: &'a clamp::api::certificate::Assessment,
-    /// The cost by factor kind.
-    pub cost_by_kind: &'a [(String, f64)],
-    /// The certified clearance to each obstacle.
-    pub clearances: &'a [clamp::reproduction::ObstacleClearance],
-}
-
-/// The report JSON of a reproduction: `extra` fields (the arm's) first, then the
-/// verdict, the solve, the refinement, the timing, the cost, the certificate, the
-/// motion, the events and the thresholds.
-pub(crate) fn report_json(
-    o: &Outcome<'_>,
-    repeat: usize,
-    seconds: Vec<f64>,
-    extra: serde_json::Map<String, serde_json::Value>,
-) -> Result<String> {
-    let a = o.assessment;
-    let total: f64 = o.cost_by_kind.iter().map(|(_, c)| c).sum();
-    let mut report = serde_json::Map::new();
-    report.insert("format".into(), json!(REPORT_FORMAT));
-    report.insert("version".into(), json!(REPORT_VERSION));
-    report.extend(extra);
-    let rest = json!({
-        "valid": a.verdict.valid,
-        "converged": o.report.solve.converged,
-        "verdict": a.verdict,
-        "solve": o.report,
-        "refine": o.refine,
-        "repeat": repeat,
-        "median_seconds": median(seconds.clone()),
-        "seconds": seconds,
-        "cost": {
-            "total": total,
-            "by_kind": o
-                .cost_by_kind
-                .iter()
-                .map(|(k, c)| (k.clone(), json!(c)))
-                .collect::<serde_json::Map<_, _>>(),
-        },
-        "clearance": {
-            "min": a.clearance.as_ref().map(|c| c.closest.clearance),
-            "lower_bound": a.clearance.as_ref().map(|c| c.lower_bound),
-            "certificate": a.clearance,
-            "obstacles": o.clearances,
-        },
-        "motion": a.motion,
-        "events": a.events,
-        "thresholds": a.thresholds,
-    });
-    if let serde_json::Value::Object(m) = rest {
-        report.extend(m);
-    }
-    serde_json::to_string_pretty(&report).map_err(|e| Error::Numerical(format!("report: {e}")))
 }
 
 /// What the stderr line says of a collision hinge added by default.

@@ -7,6 +7,7 @@ use std::path::Path;
 
 use clamp::api::registry::{spec_word, PluginKind, PluginSpec, Registry};
 use clamp::api::{io, Error, InputKind, Likelihood, Location, Result, Scene};
+use clamp::reproduction::{End, EndValue};
 use clamp::solvers::events::{GoalEvent, StartEvent, Target};
 
 use super::Args;
@@ -37,19 +38,26 @@ impl<'r> Events<'r> {
         Ok(())
     }
 
-    /// The `start` event at `target`, given to `flag`.
-    pub fn start(&mut self, target: &Target, flag: &str) -> Result<()> {
-        let event = StartEvent::at(target, flag, "")?;
-        self.used.push(spec_word(event.params()));
-        self.list.push(Box::new(event));
-        Ok(())
-    }
-
-    /// The `goal` event at `target`, given to `flag`.
-    pub fn goal(&mut self, target: &Target, flag: &str) -> Result<()> {
-        let event = GoalEvent::at(target, flag, "")?;
-        self.used.push(spec_word(event.params()));
-        self.list.push(Box::new(event));
+    /// Record the words of the start and goal events a reproduction will have at `start`
+    /// and `goal` (task-space positions; the reproduction builds the events itself).
+    pub fn note_ends(&mut self, start: Option<&End>, goal: Option<&End>) -> Result<()> {
+        for (end, is_start) in [(start, true), (goal, false)] {
+            let Some(End {
+                value: EndValue::Position(p),
+                origin,
+                ..
+            }) = end
+            else {
+                continue;
+            };
+            let target = Target::State(p.clone());
+            let params = if is_start {
+                StartEvent::at(&target, origin, "")?.params().clone()
+            } else {
+                GoalEvent::at(&target, origin, "")?.params().clone()
+            };
+            self.used.push(spec_word(&params));
+        }
         Ok(())
     }
 

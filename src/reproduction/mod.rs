@@ -1,8 +1,18 @@
 //! A reproduction as every consumer reads it: the solution, what the no-tunnelling
 //! refinement added ([`RefineReport`]), and its [`Assessment`] — the certified clearance
 //! of the continuous path, the motion against limits, every event's residual in σ, and
-//! the verdict. One path for the task-space point ([`solve_task`]) and the whole arm
-//! ([`crate::arm::ArmSetup::solve`]).
+//! the verdict. Every body reproduces through [`Setup`]: a [`Request`] (start, goal,
+//! events) set up on a prior in a scene for a [`ReproductionBody`](crate::body::ReproductionBody),
+//! solved into a [`Reproduction`] that `clamp reproduce` writes as its report
+//! ([`report_json`]) and `clamp run` as a case of `metrics.json`. Underneath, a body in
+//! task space is solved coarse to fine ([`solve_task`]), an arm in joint space
+//! ([`crate::arm::ArmSetup`]); both end in the same refinement and assessment.
+
+mod report;
+mod setup;
+
+pub use report::{report_json, ReportInfo, REPORT_FORMAT, REPORT_VERSION};
+pub use setup::{ArmOptions, End, EndValue, Reproduction, Request, Setup};
 
 use std::sync::Arc;
 
@@ -58,8 +68,26 @@ pub fn solve_task(
     coarsening: Coarsening,
     checks: &Checks,
 ) -> Result<Reproduced> {
+    solve_task_in(
+        &mut graph, prior, scene, body, events, solver, coarsening, checks,
+    )
+}
+
+/// [`solve_task`] on a graph kept by the caller (to solve it again): the checks the
+/// refinement adds are taken out again before it returns.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn solve_task_in(
+    graph: &mut FactorGraph,
+    prior: &GaussMarkovPrior,
+    scene: Arc<Scene>,
+    body: Arc<dyn Body>,
+    events: &[Box<dyn Likelihood>],
+    solver: &dyn MapSolver,
+    coarsening: Coarsening,
+    checks: &Checks,
+) -> Result<Reproduced> {
     let staged = coarse::solve(
-        &graph,
+        graph,
         prior,
         scene.clone(),
         body.clone(),
@@ -75,7 +103,7 @@ pub fn solve_task(
         body: body.clone(),
     };
     let mut done = finish(
-        &mut graph,
+        graph,
         staged.solution,
         solver,
         &scene,

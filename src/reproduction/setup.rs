@@ -1,0 +1,411 @@
+//! [`Setup`]: one reproduction of a prior in a scene by any body, set up once (events
+//! built and checked, the graph assembled, an arm's initial guess computed) and solved
+//! as often as wanted into a [`Reproduction`]: the trajectory in the body's state space,
+//! the end-effector path of an arm, the solve report, the refinement, the certificate
+//! and verdict, the cost, and the certified clearance to every obstacle.
+
+use std::sync::Arc;
+
+use crate::api::nalgebra::Vector3;
+use crate::api::{
+    Body, Error, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location, MapSolver,
+    PointBody, Result, Scene, Trajectory,
+};
+use crate::arm::{ArmProblem, ArmSetup, InitialGuess};
+use crate::body::{ReproductionBody, RobotBody};
+use crate::jaco2::{home_configuration, Endpoint};
+use crate::solvers::events::{GoalEvent, StartEvent, Target};
+use crate::solvers::problem::assemble;
+use crate::solvers::problem::coarse::{Coarsening, StagedReport};
+use crate::solvers::problem::ArmParams;
+use crate::solvers::refine::RefineReport;
+
+use super::{obstacle_clearances, solve_task_in, Checks, ObstacleClearance};
+
+/// What a start or goal gives.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EndValue {
+    /// A position: the prior's coordinates in task space, an arm's end effector `x, y, z`.
+    Position(Vec<f64>),
+    /// A joint configuration of an arm (rad, or m for a prismatic joint).
+    Configuration(Vec<f64>),
+}
+
+/// A start or goal with where it was given (a flag, or a file and its field), for errors.
+#[derive(Debug, Clone, PartialEq)]
+pub struct End {
+    /// The values.
+    pub value: EndValue,
+    /// The flag or the file that gave it.
+    pub origin: String,
+    /// Its field in the file; empty for a flag.
+    pub field: String,
+}
+
+impl End {
+    /// A position given at `origin`'s `field`.
+    pub fn position(values: Vec<f64>, origin: &str, field: &str) -> End {
+        End {
+            value: EndValue::Position(values),
+            origin: origin.into(),
+            field: field.into(),
+        }
+    }
+
+    /// A configuration given at `origin`'s `field`.
+    pub fn configuration(values: Vec<f64>, origin: &str, field: &str) -> End {
+        End {
+            value: EndValue::Configuration(values),
+            origin: origin.into(),
+            field: field.into(),
+        }
+    }
+
+    /// An end told by its number of values, as an experiment file gives it: for a body
+    /// in task space always a position; for an arm 3 values are its end effector's
+    /// position and as many as it has joints a configuration (a three-joint arm: a
+    /// position); any other count is bad input naming the field.
+    pub fn by_count(
+        values: Vec<f64>,
+        body: &ReproductionBody,
+        origin: &str,
+        field: &str,
+    ) -> Result<End> {
+        let Some(robot) = body.robot() else {
+            return Ok(End::position(values, origin, field));
+        };
+        match values.len() {
+            3 => Ok(End::position(values, origin, field)),
+            n if n == robot.dof() => Ok(End::configuration(values, origin, field)),
+            n => Err(Error::input(
+                origin,
+                Location::Field(field.into()),
+                InputKind::DimensionMismatch,
+                format!(
+                    "{n} values, expected an end-effector position (3) or a configuration of \
+                     the {} joints of `{}`",
+                    robot.dof(),
+                    robot.robot
+                ),
+            )),
+        }
+    }
+
+    /// How errors name it: `origin: field`, or the flag.
+    pub fn label(&self) -> String {
+        if self.field.is_empty() {
+            self.origin.clone()
+        } else {
+            format!("{}: {}", self.origin, self.field)
+        }
+    }
+
+    /// The position it gives, as a point in 3-D.
+    fn point(&self) -> Option<Vector3<f64>> {
+        match &self.value {
+            EndValue::Position(p) => Some(PointBody::point(p)),
+            EndValue::Configuration(_) => None,
+        }
+    }
+
+    /// The arm's endpoint: an end-effector position (3 values) or a configuration.
+    fn endpoint(&self) -> Result<Endpoint> {
+        match &self.value {
+            EndValue::Configuration(q) => Ok(Endpoint::Configuration(q.clone())),
+            EndValue::Position(p) if p.len() == 3 => {
+                Ok(Endpoint::Position(Vector3::new(p[0], p[1], p[2])))
+            }
+            EndValue::Position(p) => Err(self.error(
+                InputKind::DimensionMismatch,
+                format!(
+                    "{} values, expected an end-effector position x,y,z",
+                    p.len()
+                ),
+            )),
+        }
+    }
+
+    fn error(&self, kind: InputKind, message: String) -> Error {
+        let location = if self.field.is_empty() {
+            Location::Whole
+        } else {
+            Location::Field(self.field.clone())
+        };
+        Error::input(self.origin.clone(), location, kind, message)
+    }
+}
+
+/// The whole-arm settings of a reproduction (a body in task space ignores them).
+#[derive(Debug, Clone, Default)]
+pub struct ArmOptions {
+    /// The joint-space problem's settings ([`ArmParams`]; its defaults).
+    pub params: ArmParams,
+    /// The initial guess (default: IK of the prior's mean path).
+    pub initial: InitialGuess,
+    /// The IK seed; default the robot's home configuration.
+    pub ik_seed: Option<Vec<f64>>,
+}
+
+/// What a reproduction must do besides following the prior.
+pub struct Request {
+    /// Where it starts (an arm needs one).
+    pub start: Option<End>,
+    /// Where it ends (an arm needs one).
+    pub goal: Option<End>,
+    /// Every other event (via-points, the collision hinge, ...).
+    pub events: Vec<Box<dyn Likelihood>>,
+    /// A coarser grid first, in task space (an arm is solved directly).
+    pub coarse: Coarsening,
+    /// The whole-arm settings.
+    pub arm: ArmOptions,
+}
+
+impl Request {
+    /// From `start` to `goal` with no other event and every setting at its default.
+    pub fn new(start: Option<End>, goal: Option<End>) -> Request {
+        Request {
+            start,
+            goal,
+            events: Vec::new(),
+            coarse: Coarsening::default(),
+            arm: ArmOptions::default(),
+        }
+    }
+}
+
+/// A solved, refined and assessed reproduction, the same for every body.
+#[derive(Debug, Clone)]
+pub struct Reproduction {
+    /// The trajectory in the body's state space (joint space for an arm).
+    pub trajectory: Trajectory,
+    /// An arm's end-effector path `x, y, z, dx, dy, dz`; `None` in task space.
+    pub end_effector: Option<Trajectory>,
+    /// The solve report, with the coarse stage that started it.
+    pub report: StagedReport,
+    /// What the no-tunnelling refinement added.
+    pub refine: RefineReport,
+    /// Certificate and verdict.
+    pub assessment: crate::api::certificate::Assessment,
+    /// The cost of the solution by factor kind.
+    pub cost_by_kind: Vec<(String, f64)>,
+    /// The certified clearance to each obstacle, in scene order.
+    pub clearances: Vec<ObstacleClearance>,
+}
+
+impl Reproduction {
+    /// The total cost.
+    pub fn total_cost(&self) -> f64 {
+        self.cost_by_kind.iter().map(|(_, c)| c).sum()
+    }
+
+    /// The task-space path: an arm's end-effector path, else the trajectory.
+    pub fn path(&self) -> &Trajectory {
+        self.end_effector.as_ref().unwrap_or(&self.trajectory)
+    }
+}
+
+enum Problem {
+    Task {
+        graph: FactorGraph,
+        prior: GaussMarkovPrior,
+        events: Vec<Box<dyn Likelihood>>,
+        coarse: Coarsening,
+    },
+    Arm(Box<ArmSetup>),
+}
+
+/// A reproduction set up for one body: solve it with [`Setup::solve`].
+pub struct Setup {
+    problem: Problem,
+    scene: Arc<Scene>,
+    body: Arc<dyn Body>,
+    start: Option<End>,
+    goal: Option<End>,
+}
+
+impl Setup {
+    /// Check `request` against `body`, build its events and assemble the problem of
+    /// `prior` in `scene`: every check of the events against the prior, the scene and
+    /// the body happens here, and an arm's initial guess is computed. Bad input (an end
+    /// of the wrong dimension or inside an obstacle, a configuration outside the limits,
+    /// a goal out of reach) is an `Err` naming where the end was given.
+    pub fn new(
+        prior: &GaussMarkovPrior,
+        scene: Arc<Scene>,
+        body: &ReproductionBody,
+        request: Request,
+    ) -> Result<Setup> {
+        let (start, goal) = (request.start.clone(), request.goal.clone());
+        let (problem, body) = match body {
+            ReproductionBody::Task(b) => (task(prior, &scene, b.clone(), request)?, b.clone()),
+            ReproductionBody::Robot(r) => {
+                let setup = arm(prior, &scene, r, request)?;
+                let body: Arc<dyn Body> = Arc::new(setup.body().clone());
+                (Problem::Arm(Box::new(setup)), body)
+            }
+        };
+        Ok(Setup {
+            problem,
+            scene,
+            body,
+            start,
+            goal,
+        })
+    }
+
+    /// The body as the solvers see it.
+    pub fn body(&self) -> &dyn Body {
+        self.body.as_ref()
+    }
+
+    /// Solve with `solver`, refine where the continuous path tunnels between checks, and
+    /// assess the result with `checks` (the refinement's checks are taken out of the
+    /// problem again, so it can be solved again, e.g. to time it).
+    pub fn solve(&mut self, solver: &dyn MapSolver, checks: &Checks) -> Result<Reproduction> {
+        let scene = self.scene.clone();
+        let (trajectory, end_effector, report, refine, assessment, cost_by_kind) =
+            match &mut self.problem {
+                Problem::Task {
+                    graph,
+                    prior,
+                    events,
+                    coarse,
+                } => {
+                    let done = solve_task_in(
+                        graph,
+                        prior,
+                        scene.clone(),
+                        self.body.clone(),
+                        events,
+                        solver,
+                        *coarse,
+                        checks,
+                    )?;
+                    let report = done.report();
+                    let t = Trajectory::new(
+                        prior.names().to_vec(),
+                        prior.times().to_vec(),
+                        done.solution.states,
+                    )
+                    .map_err(|e| {
+                        Error::Numerical(format!("the solution is not a valid trajectory: {e}"))
+                    })?;
+                    (
+                        t,
+                        None,
+                        report,
+                        done.refine,
+                        done.assessment,
+                        done.cost_by_kind,
+                    )
+                }
+                Problem::Arm(setup) => {
+                    let r = setup.solve_checked(solver, checks)?;
+                    let report = StagedReport {
+                        solve: r.report,
+                        coarse: None,
+                    };
+                    let ee = Some(r.end_effector);
+                    (r.joints, ee, report, r.refine, r.assessment, r.cost_by_kind)
+                }
+            };
+        let clearances = obstacle_clearances(
+            &scene,
+            self.body.as_ref(),
+            trajectory.states(),
+            trajectory.times(),
+        )?;
+        Ok(Reproduction {
+            trajectory,
+            end_effector,
+            report,
+            refine,
+            assessment,
+            cost_by_kind,
+            clearances,
+        })
+    }
+
+    /// The start and goal of `r` as task-space points, for path metrics: the positions
+    /// given, else (a configuration, or none given) the ends of its path.
+    pub fn task_ends(&self, r: &Reproduction) -> (Vector3<f64>, Vector3<f64>) {
+        let path = r.path();
+        let at = |i: usize| PointBody::point(path.position(i));
+        let a = self
+            .start
+            .as_ref()
+            .and_then(End::point)
+            .unwrap_or_else(|| at(0));
+        let b = self
+            .goal
+            .as_ref()
+            .and_then(End::point)
+            .unwrap_or_else(|| at(path.len() - 1));
+        (a, b)
+    }
+}
+
+/// The task-space problem: start and goal events (positions only), the others, the graph.
+fn task(
+    prior: &GaussMarkovPrior,
+    scene: &Arc<Scene>,
+    body: Arc<dyn Body>,
+    request: Request,
+) -> Result<Problem> {
+    let mut events: Vec<Box<dyn Likelihood>> = Vec::new();
+    for (end, is_start) in [(&request.start, true), (&request.goal, false)] {
+        let Some(end) = end else { continue };
+        let EndValue::Position(p) = &end.value else {
+            return Err(end.error(
+                InputKind::InvalidValue,
+                "a joint configuration needs a robot body (`--robot`, `body = \"jaco2\"` or \
+                 `{ name = \"urdf\", path = ... }`)"
+                    .into(),
+            ));
+        };
+        let target = Target::State(p.clone());
+        events.push(if is_start {
+            Box::new(StartEvent::at(&target, &end.origin, &end.field)?)
+        } else {
+            Box::new(GoalEvent::at(&target, &end.origin, &end.field)?)
+        });
+    }
+    events.extend(request.events);
+    let graph = assemble(prior, scene.clone(), body, &events)?;
+    Ok(Problem::Task {
+        graph,
+        prior: prior.clone(),
+        events,
+        coarse: request.coarse,
+    })
+}
+
+/// The whole-arm problem of `robot`: both ends needed.
+fn arm(
+    prior: &GaussMarkovPrior,
+    scene: &Arc<Scene>,
+    robot: &RobotBody,
+    request: Request,
+) -> Result<ArmSetup> {
+    let (Some(start), Some(goal)) = (&request.start, &request.goal) else {
+        return Err(Error::input(
+            "reproduction",
+            Location::Whole,
+            InputKind::MissingField,
+            "whole-arm reproduction needs a start and a goal",
+        ));
+    };
+    let mut problem = ArmProblem::new(start.endpoint()?, goal.endpoint()?);
+    problem.start_origin = start.label();
+    problem.goal_origin = goal.label();
+    problem.ik_seed = request
+        .arm
+        .ik_seed
+        .unwrap_or_else(|| home_configuration(robot.arm.robot()));
+    problem.velocity_scale = robot.velocity_scale;
+    problem.body = robot.arm.clone();
+    problem.events = request.events;
+    problem.params = request.arm.params;
+    problem.initial = request.arm.initial;
+    ArmSetup::new(prior, scene.clone(), problem)
+}
