@@ -211,12 +211,25 @@ pub fn with_paths_from(spec: &PluginSpec, base: &Path) -> PluginSpec {
             *s = join(s);
         }
     }
-    if let Some(toml::Value::Array(list)) = out.table.get_mut("package_path") {
-        for v in list {
-            if let toml::Value::String(s) = v {
-                *s = join(s);
+    match out.table.get_mut("package_path") {
+        Some(toml::Value::Array(list)) => {
+            for v in list {
+                if let toml::Value::String(s) = v {
+                    *s = join(s);
+                }
             }
         }
+        // A word's list: folders separated by `;`.
+        Some(toml::Value::String(s)) => {
+            let joined: Vec<String> = s
+                .split(';')
+                .map(str::trim)
+                .filter(|d| !d.is_empty())
+                .map(join)
+                .collect();
+            *s = joined.join(";");
+        }
+        _ => {}
     }
     out
 }

@@ -111,7 +111,9 @@ pub struct Choices {
     pub checks: Checks,
     /// Events applied in every case (besides each case's start, goal and via-points).
     pub events: Vec<PluginSpec>,
-    /// The body: `point` (task space; parameter `radius`, m) or a registered body plugin.
+    /// The body: `point` (task space; parameter `radius`, m), a robot (`jaco2`, or
+    /// `{ name = "urdf", path = "robot.urdf", ... }`: whole-arm reproduction; its file
+    /// paths joined to the experiment's folder when parsed), or a registered body plugin.
     pub body: PluginSpec,
 }
 
@@ -162,10 +164,11 @@ impl Variant {
         }
     }
 
-    /// Whether the variant reproduces with a whole arm (`body = "jaco2"`): joint-space
-    /// trajectories, an end-effector path beside each, and the arm's figures.
+    /// Whether the variant reproduces with a whole arm (a robot body: `body = "jaco2"`,
+    /// `body = { name = "urdf", path = ... }`): joint-space trajectories, an end-effector
+    /// path beside each, and the arm's figures.
     pub fn whole_arm(&self) -> bool {
-        self.choices.body.name == "jaco2"
+        crate::body::is_robot(&self.choices.body.name)
     }
 }
 
@@ -234,6 +237,7 @@ impl Experiment {
         };
         let mut base_choices = Choices::defaults(origin);
         base_choices.apply(&t, origin, "")?;
+        base_choices.body = crate::body::with_paths_from(&base_choices.body, base);
         let mut variants = Vec::new();
         if let Some(v) = t.get("variant") {
             let arr = v.as_array().ok_or_else(|| {
@@ -256,6 +260,7 @@ impl Experiment {
                 };
                 let mut choices = base_choices.clone();
                 choices.apply(vt, origin, &field)?;
+                choices.body = crate::body::with_paths_from(&choices.body, base);
                 variants.push(Variant {
                     name,
                     index: Some(k + 1),

@@ -9,6 +9,7 @@ use super::data::Data;
 use super::layout::PlotFiles;
 use super::outcome::{CaseOutcome, VariantOutcome};
 use crate::api::{Error, GaussMarkovPrior, Result, Scene, Trajectory};
+use crate::jaco2::Robot;
 use crate::plot;
 
 /// What the figures show of one case of one variant.
@@ -37,6 +38,8 @@ pub struct Drawn<'a> {
     pub priors: &'a [GaussMarkovPrior],
     /// Per case of the run, in case order.
     pub cases: Vec<DrawnCase<'a>>,
+    /// The chain of a robot body, whose arm figures show it; `None` in task space.
+    pub robot: Option<&'a Robot>,
 }
 
 impl<'a> Drawn<'a> {
@@ -48,6 +51,7 @@ impl<'a> Drawn<'a> {
             weights: &v.weights,
             priors: &v.priors,
             cases: v.cases.iter().map(drawn_case).collect(),
+            robot: v.robot.as_ref(),
         }
     }
 }
@@ -70,24 +74,22 @@ fn xyz(v: &[f64]) -> [f64; 3] {
     [p.x, p.y, p.z]
 }
 
-/// The arm along the path with its certified closest sphere, and the joints over time
-/// against their limits, into `stems`.
+/// The arm of `robot` along the path with its certified closest sphere, and the joints
+/// over time against their limits, into `stems`.
 fn arm_figures(
     stems: &(std::path::PathBuf, std::path::PathBuf),
     title: &str,
+    robot: &Robot,
     c: &DrawnCase<'_>,
     scene: &Scene,
 ) -> Result<()> {
-    let q: Vec<[f64; 7]> = (0..c.trajectory.len())
-        .map(|i| {
-            let mut a = [0.0; 7];
-            a.copy_from_slice(c.trajectory.position(i));
-            a
-        })
+    let q: Vec<&[f64]> = (0..c.trajectory.len())
+        .map(|i| c.trajectory.position(i))
         .collect();
-    plot::arm_with(
+    plot::chain_with(
         &stems.0,
         &format!("{title}, the arm along the reproduction"),
+        robot,
         scene,
         &q,
         (q.len() / 6).max(1),
@@ -97,7 +99,7 @@ fn arm_figures(
         &stems.1,
         &format!("{title}, joints over time"),
         c.trajectory,
-        &plot::JointLimits::of(&crate::jaco2::jaco2()),
+        &plot::JointLimits::of(robot),
     )
 }
 
@@ -187,8 +189,9 @@ pub fn write_figures(
     }
     for (v, vp) in drawn.iter().zip(&files.variants) {
         for ((c, stems), (case, scene)) in v.cases.iter().zip(&vp.arm).zip(cases) {
-            if let Some(stems) = stems {
-                arm_figures(stems, &format!("{name}: {} / {case}", v.name), c, scene)?;
+            if let (Some(stems), Some(robot)) = (stems, v.robot) {
+                let title = format!("{name}: {} / {case}", v.name);
+                arm_figures(stems, &title, robot, c, scene)?;
             }
         }
         if let Some(stem) = &vp.incremental {

@@ -2,7 +2,6 @@
 //! choices, the reproduction cases and `[[variant]]` overrides; every variant runs on the
 //! same data and cases, and the outputs compare them.
 
-mod arm_case;
 mod builtin;
 mod case;
 mod config;
@@ -16,9 +15,9 @@ mod metrics;
 mod outcome;
 mod outputs;
 mod pipeline;
+mod reproduce;
 mod resolved;
 mod run;
-mod task_case;
 
 pub use builtin::{BUILTIN_NAME, BUILTIN_REACHING};
 pub use case::PreparedCase;

@@ -54,6 +54,8 @@ pub struct CaseOutcome {
 pub struct VariantOutcome {
     /// Variant name.
     pub name: String,
+    /// The chain of a robot body (for its figures); `None` in task space.
+    pub robot: Option<crate::jaco2::Robot>,
     /// The preprocessed demos.
     pub trajectories: Vec<Trajectory>,
     /// Weight of every state of every demo.

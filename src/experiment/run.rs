@@ -10,7 +10,7 @@ use std::sync::Mutex;
 use rayon::prelude::*;
 
 use super::case::PreparedCase;
-use super::config::Experiment;
+use super::config::{Experiment, Variant};
 use super::data::Data;
 use super::figures::{write_figures, Drawn};
 use super::folder::Folder;
@@ -22,6 +22,7 @@ use super::pipeline::{check_case, reproduce, setup};
 use crate::api::io::FilePlan;
 use crate::api::registry::Registry;
 use crate::api::{Error, InputKind, Location, Result, Scene, Trajectory};
+use crate::body::ReproductionBody;
 
 /// Which share of the cases to run: `index`-th (1-based) of `count` shards.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -152,6 +153,19 @@ struct Checked<'e> {
     folder: Folder,
     inputs: Vec<PathBuf>,
     demos: Vec<Vec<Trajectory>>,
+    bodies: Vec<ReproductionBody>,
+}
+
+/// The body of `variant`, for a prior over the coordinates of its demos `demos`: an
+/// arm's URDF, meshes and spheres are read (and its spheres fitted) here, once per
+/// variant, before any work.
+fn variant_body(
+    variant: &Variant,
+    demos: &[Trajectory],
+    registry: &Registry,
+) -> Result<ReproductionBody> {
+    let dim = demos.first().map_or(3, Trajectory::position_dim);
+    ReproductionBody::resolve(&variant.choices.body, dim, registry)
 }
 
 fn check<'e>(
@@ -191,9 +205,15 @@ fn check<'e>(
             .map(|v| preprocessed(exp, &data, v))
             .collect(),
     )?;
-    for (v, d) in exp.variants.iter().zip(&demos) {
+    let bodies = exp
+        .variants
+        .iter()
+        .zip(&demos)
+        .map(|(v, d)| variant_body(v, d, registry))
+        .collect::<Result<Vec<_>>>()?;
+    for ((v, d), body) in exp.variants.iter().zip(&demos).zip(&bodies) {
         for pc in &all {
-            check_case(exp, &data, v, d, pc, registry)?;
+            check_case(exp, &data, v, body, d, pc, registry)?;
         }
     }
     let cases = all
@@ -207,6 +227,7 @@ fn check<'e>(
         folder,
         inputs,
         demos,
+        bodies,
     })
 }
 
@@ -230,9 +251,17 @@ pub fn run(
         folder,
         inputs,
         demos,
+        bodies,
     } = check(exp, out, shard, registry)?;
     let progress = Progress::new(exp.variants.len() * (1 + cases.len()));
-    let done = learn_and_reproduce(exp, &data, demos, &cases, registry, &progress);
+    let work = Work {
+        exp,
+        data: &data,
+        bodies: &bodies,
+        cases: &cases,
+        registry,
+    };
+    let done = learn_and_reproduce(&work, demos, &progress);
     progress.finish();
     let variants = done?;
     let metrics = metrics_json(
@@ -258,15 +287,23 @@ pub fn run(
     Ok(RunOutcome { variants, metrics })
 }
 
+/// What the work of a run needs: the experiment, its data, every variant's body, the
+/// cases of this run, the registry.
+struct Work<'w, 'e> {
+    exp: &'e Experiment,
+    data: &'w Data,
+    bodies: &'w [ReproductionBody],
+    cases: &'w [PreparedCase<'e>],
+    registry: &'w Registry,
+}
+
 /// Learn every variant, set every case up on its prior, then reproduce every case.
 fn learn_and_reproduce(
-    exp: &Experiment,
-    data: &Data,
+    w: &Work<'_, '_>,
     demos: Vec<Vec<Trajectory>>,
-    cases: &[PreparedCase<'_>],
-    registry: &Registry,
     progress: &Progress,
 ) -> Result<Vec<VariantOutcome>> {
+    let (exp, data, cases, registry) = (w.exp, w.data, w.cases, w.registry);
     let learned = in_order(
         exp.variants
             .par_iter()
@@ -289,7 +326,10 @@ fn learn_and_reproduce(
     in_order(
         pairs
             .par_iter()
-            .map(|&(k, pc)| setup(exp, data, &exp.variants[k], prior(k), pc, registry).map(drop))
+            .map(|&(k, pc)| {
+                let v = &exp.variants[k];
+                setup(exp, data, v, &w.bodies[k], prior(k), pc, registry).map(drop)
+            })
             .collect(),
     )?;
     let mut solved = in_order(
@@ -297,7 +337,7 @@ fn learn_and_reproduce(
             .par_iter()
             .map(|&(k, pc)| {
                 let v = &exp.variants[k];
-                let c = reproduce(exp, data, v, prior(k), pc, registry)?;
+                let c = reproduce(exp, data, v, &w.bodies[k], prior(k), pc, registry)?;
                 progress.step(&format!("{}: case {}", v.name, pc.case.name));
                 Ok(c)
             })
@@ -308,8 +348,10 @@ fn learn_and_reproduce(
         .variants
         .iter()
         .zip(learned)
-        .map(|(v, l)| VariantOutcome {
+        .zip(w.bodies)
+        .map(|((v, l), body)| VariantOutcome {
             name: v.name.clone(),
+            robot: body.robot().map(|r| r.arm.robot().clone()),
             prior_metrics: all_prior_metrics(&l.priors, l.trajectories.len()),
             trajectories: l.trajectories,
             weights: l.weights,

@@ -1,6 +1,7 @@
-//! The JACO2 arm along a joint-space path: the chain of link origins (forward kinematics)
-//! at every few states, light to dark in time, over the hand's path, in two views; and
-//! optionally the certified closest point to an obstacle and the via-points.
+//! A robot arm (the JACO2, or any chain) along a joint-space path: the chain of link
+//! origins (forward kinematics) at every few states, light to dark in time, over the
+//! hand's path, in two views; and optionally the certified closest point to an obstacle
+//! and the via-points.
 
 use std::path::Path;
 
@@ -15,7 +16,7 @@ use super::style::{fade, font, palette, DEMO_GREY, TITLE};
 use super::view::{robust_bounds, View, P2};
 use crate::api::nalgebra::Vector3;
 use crate::api::{Error, Result, Scene};
-use crate::jaco2::{jaco2, Pose};
+use crate::jaco2::{jaco2, Pose, Robot};
 
 /// Plot the JACO2 at states `0, every, 2·every, …` and the last state of `joint_path`
 /// (joint positions `q1..q7` in radians), each as the polyline of its link origins from
@@ -45,15 +46,31 @@ pub fn arm_with(
     every: usize,
     marks: &Marks,
 ) -> Result<()> {
-    let robot = jaco2();
-    if robot.dof() != 7 {
+    let path: Vec<&[f64]> = joint_path.iter().map(|q| q.as_slice()).collect();
+    chain_with(stem, title, &jaco2(), scene, &path, every, marks)
+}
+
+/// [`arm_with`] for any chain `robot`: `joint_path` holds its joint positions (as many
+/// as it has joints) at every state.
+pub fn chain_with(
+    stem: &Path,
+    title: &str,
+    robot: &Robot,
+    scene: &Scene,
+    joint_path: &[&[f64]],
+    every: usize,
+    marks: &Marks,
+) -> Result<()> {
+    if let Some(q) = joint_path.iter().find(|q| q.len() != robot.dof()) {
         return Err(Error::Numerical(format!(
-            "the JACO2 model has {} joints, expected 7",
-            robot.dof()
+            "the arm `{}` has {} joints, a state of the path {}",
+            robot.name(),
+            robot.dof(),
+            q.len()
         )));
     }
     let mut frames = vec![Pose::identity(); robot.frame_count()];
-    let mut chain = |q: &[f64; 7]| -> Vec<Vector3<f64>> {
+    let mut chain = |q: &[f64]| -> Vec<Vector3<f64>> {
         robot.fk(q, &mut frames);
         frames.iter().map(|f| f.translation.vector).collect()
     };
@@ -66,7 +83,7 @@ pub fn arm_with(
     if n > 0 && shown.last() != Some(&(n - 1)) {
         shown.push(n - 1);
     }
-    let arms = shown.iter().map(|&i| (i, chain(&joint_path[i]))).collect();
+    let arms = shown.iter().map(|&i| (i, chain(joint_path[i]))).collect();
     write_figure(
         stem,
         &Arm {

@@ -30,7 +30,7 @@ mod tube;
 mod view;
 mod weights;
 
-pub use arm::{arm, arm_with};
+pub use arm::{arm, arm_with, chain_with};
 pub use demos::demos;
 pub use incremental::incremental;
 pub use joints::{joints, JointLimits};

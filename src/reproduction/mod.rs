@@ -12,7 +12,7 @@ mod report;
 mod setup;
 
 pub use report::{report_json, ReportInfo, REPORT_FORMAT, REPORT_VERSION};
-pub use setup::{ArmOptions, End, EndValue, Reproduction, Request, Setup};
+pub use setup::{end_events, ArmOptions, End, EndValue, Reproduction, Request, Setup};
 
 use std::sync::Arc;
 

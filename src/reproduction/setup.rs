@@ -345,15 +345,11 @@ impl Setup {
     }
 }
 
-/// The task-space problem: start and goal events (positions only), the others, the graph.
-fn task(
-    prior: &GaussMarkovPrior,
-    scene: &Arc<Scene>,
-    body: Arc<dyn Body>,
-    request: Request,
-) -> Result<Problem> {
+/// The `start` and `goal` events of a body in task space at `start` and `goal` (each
+/// when given; positions only), their errors naming where each was given.
+pub fn end_events(start: Option<&End>, goal: Option<&End>) -> Result<Vec<Box<dyn Likelihood>>> {
     let mut events: Vec<Box<dyn Likelihood>> = Vec::new();
-    for (end, is_start) in [(&request.start, true), (&request.goal, false)] {
+    for (end, is_start) in [(start, true), (goal, false)] {
         let Some(end) = end else { continue };
         let EndValue::Position(p) = &end.value else {
             return Err(end.error(
@@ -370,6 +366,17 @@ fn task(
             Box::new(GoalEvent::at(&target, &end.origin, &end.field)?)
         });
     }
+    Ok(events)
+}
+
+/// The task-space problem: start and goal events (positions only), the others, the graph.
+fn task(
+    prior: &GaussMarkovPrior,
+    scene: &Arc<Scene>,
+    body: Arc<dyn Body>,
+    request: Request,
+) -> Result<Problem> {
+    let mut events = end_events(request.start.as_ref(), request.goal.as_ref())?;
     events.extend(request.events);
     let graph = assemble(prior, scene.clone(), body, &events)?;
     Ok(Problem::Task {

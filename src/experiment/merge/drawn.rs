@@ -16,6 +16,8 @@ use super::super::learn::preprocessed;
 use crate::api::certificate::ClosestPoint;
 use crate::api::io::{read_prior, read_text, read_trajectory};
 use crate::api::{Error, GaussMarkovPrior, InputKind, Location, Result, Trajectory};
+use crate::body::ReproductionBody;
+use crate::jaco2::Robot;
 use crate::plot::Marks;
 
 /// One case of a variant as read back.
@@ -34,6 +36,7 @@ pub(super) struct ReadVariant {
     weights: Vec<Vec<f64>>,
     priors: Vec<GaussMarkovPrior>,
     cases: Vec<ReadCase>,
+    robot: Option<Robot>,
 }
 
 impl ReadVariant {
@@ -55,6 +58,7 @@ impl ReadVariant {
                     end_effector: c.end_effector.as_ref(),
                 })
                 .collect(),
+            robot: self.robot.as_ref(),
         }
     }
 }
@@ -181,6 +185,7 @@ pub(super) fn read_variant(
     sources: &VariantFiles,
     cases: &[Value],
     metrics_origin: &str,
+    registry: &crate::api::registry::Registry,
 ) -> Result<ReadVariant> {
     let priors = if sources.priors_after.is_empty() {
         vec![read_prior(&sources.prior)?]
@@ -218,5 +223,6 @@ pub(super) fn read_variant(
         weights: read_weights(&sources.weights)?,
         priors,
         cases: read_cases,
+        robot: ReproductionBody::chain(&variant.choices.body, registry)?,
     })
 }

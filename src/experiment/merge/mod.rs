@@ -182,7 +182,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, registry: &Registry) -> Result<Value>
             .zip(merged["variants"].as_array().expect("merged variants"))
             .map(|((v, f), m)| {
                 let cases = m["cases"].as_array().cloned().unwrap_or_default();
-                drawn::read_variant(&exp, &data, v, f, &cases, &metrics_origin)
+                drawn::read_variant(&exp, &data, v, f, &cases, &metrics_origin, registry)
             })
             .collect::<Result<Vec<_>>>()?,
     };
