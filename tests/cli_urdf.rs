@@ -359,3 +359,99 @@ fn a_ur5_from_its_urdf_reproduces_the_reaching_skill_whole_arm() {
         "{p}"
     );
 }
+
+/// The `points` of every `<polygon>` of an SVG.
+fn polygons(svg: &str) -> Vec<Vec<(f64, f64)>> {
+    svg.split("<polygon")
+        .skip(1)
+        .map(|p| {
+            let points = p
+                .split("points=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap();
+            points
+                .split_whitespace()
+                .map(|xy| {
+                    let (x, y) = xy.split_once(',').unwrap();
+                    (x.parse().unwrap(), y.parse().unwrap())
+                })
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn spheres_are_plotted_over_the_links_in_three_views() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for (robot, count) in [("jaco2".to_string(), 35), (ur5(), 84)] {
+        let svg = d.join("s.svg");
+        let o = clamp(&[
+            "spheres",
+            "--robot",
+            &robot,
+            "-o",
+            d.join("s.toml").to_str().unwrap(),
+            "--plot",
+            svg.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{o:?}");
+        let text = std::fs::read_to_string(&svg).unwrap();
+        assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
+        // One filled circle per sphere in each of the three views, each inside one
+        // half of the figure (its panel), none beyond the page.
+        let circles = polygons(&text);
+        assert_eq!(circles.len(), 3 * count, "{robot}");
+        for c in &circles {
+            let (lo, hi) = c.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| {
+                (lo.min(p.0), hi.max(p.0))
+            });
+            assert!(lo >= 0.0 && hi <= 1200.0, "{robot}: {lo}..{hi}");
+            assert!(
+                hi <= 600.0 || lo >= 600.0,
+                "{robot}: a circle across panels"
+            );
+            assert!(c.iter().all(|p| (0.0..=1100.0).contains(&p.1)), "{robot}");
+        }
+    }
+    // A PNG at a configuration of our choosing.
+    let png = d.join("s.png");
+    let o = clamp(&[
+        "spheres",
+        "--robot",
+        &ur5(),
+        "-o",
+        d.join("u.toml").to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+        "--config=0.3,-1.2,1.5,-0.4,1.2,0",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    let image = image::open(&png).unwrap();
+    assert_eq!((image.width(), image.height()), (1200, 1100));
+    // Bad flags: refused with exit 2, nothing written.
+    let bad: [&[&str]; 4] = [
+        &["--plot", "s.jpg"],
+        &["--plot", "b.svg", "--config", "1,2"],
+        &["--plot", "b.svg", "--config", "1,2,x,4,5,6,7"],
+        &["--config", "1,2,3,4,5,6,7"],
+    ];
+    for extra in bad {
+        let out = d.join("bad.toml");
+        let extra: Vec<String> = extra
+            .iter()
+            .map(|a| match a.ends_with(".svg") || a.ends_with(".jpg") {
+                true => d.join(a).display().to_string(),
+                false => a.to_string(),
+            })
+            .collect();
+        let mut args = vec!["spheres", "--robot", "jaco2", "-o", out.to_str().unwrap()];
+        args.extend(extra.iter().map(String::as_str));
+        let o = clamp(&args);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {o:?}");
+        assert!(!out.exists() && !d.join("b.svg").exists(), "{extra:?}");
+    }
+}

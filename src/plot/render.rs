@@ -113,6 +113,33 @@ pub(crate) fn write_figure(stem: &Path, figure: &impl Figure) -> Result<()> {
     write_atomic(&png_path, &bytes)
 }
 
+/// Draw `figure` in the format `path`'s extension names (`svg` or `png`, any case), to
+/// be written there; another extension is bad input naming `origin` (the flag).
+pub(crate) fn render_as(path: &Path, figure: &impl Figure, origin: &str) -> Result<Vec<u8>> {
+    register_font()?;
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    match ext.as_deref() {
+        Some("svg") => Ok(svg(figure, path)?.into_bytes()),
+        Some("png") => png(figure, path),
+        _ => Err(bad_extension(path, origin)),
+    }
+}
+
+/// The error of a figure path that is neither `.svg` nor `.png`.
+pub(crate) fn bad_extension(path: &Path, origin: &str) -> Error {
+    Error::input(
+        origin,
+        crate::api::Location::Whole,
+        crate::api::InputKind::InvalidValue,
+        format!(
+            "found `{}`, expected a file name ending in .svg or .png",
+            path.display()
+        ),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

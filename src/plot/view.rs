@@ -50,6 +50,25 @@ impl View {
         }
     }
 
+    /// The plane of the world axes `a` and `b` (0: x, 1: y, 2: z), named `name`: e.g.
+    /// `View::axes("x–z", 0, 2)` looks along `y` with `x` to the right and `z` up.
+    pub fn axes(name: &'static str, a: usize, b: usize) -> View {
+        const LABELS: [&str; 3] = ["x (m)", "y (m)", "z (m)"];
+        let unit = |k: usize| {
+            let mut v = Vector3::zeros();
+            v[k] = 1.0;
+            v
+        };
+        View {
+            name,
+            x_label: LABELS[a],
+            y_label: LABELS[b],
+            origin: Vector3::zeros(),
+            a: unit(a),
+            b: unit(b),
+        }
+    }
+
     /// The side view over the horizontal axis along which `points` spread more.
     pub fn side_for(points: &[Vector3<f64>]) -> View {
         let spread = |k: usize| {
