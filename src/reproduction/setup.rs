@@ -204,13 +204,16 @@ impl Reproduction {
     }
 }
 
+/// A body's problem in task space: its graph on the prior, its events, the coarsening.
+struct TaskProblem {
+    graph: FactorGraph,
+    prior: GaussMarkovPrior,
+    events: Vec<Box<dyn Likelihood>>,
+    coarse: Coarsening,
+}
+
 enum Problem {
-    Task {
-        graph: FactorGraph,
-        prior: GaussMarkovPrior,
-        events: Vec<Box<dyn Likelihood>>,
-        coarse: Coarsening,
-    },
+    Task(Box<TaskProblem>),
     Arm(Box<ArmSetup>),
 }
 
@@ -265,12 +268,13 @@ impl Setup {
         let scene = self.scene.clone();
         let (trajectory, end_effector, report, refine, assessment, cost_by_kind) =
             match &mut self.problem {
-                Problem::Task {
-                    graph,
-                    prior,
-                    events,
-                    coarse,
-                } => {
+                Problem::Task(task) => {
+                    let TaskProblem {
+                        graph,
+                        prior,
+                        events,
+                        coarse,
+                    } = task.as_mut();
                     let done = solve_task_in(
                         graph,
                         prior,
@@ -379,12 +383,12 @@ fn task(
     let mut events = end_events(request.start.as_ref(), request.goal.as_ref())?;
     events.extend(request.events);
     let graph = assemble(prior, scene.clone(), body, &events)?;
-    Ok(Problem::Task {
+    Ok(Problem::Task(Box::new(TaskProblem {
         graph,
         prior: prior.clone(),
         events,
         coarse: request.coarse,
-    })
+    })))
 }
 
 /// The whole-arm problem of `robot`: both ends needed.
