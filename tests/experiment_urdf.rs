@@ -62,6 +62,13 @@ fn the_ur5_example_reproduces_every_case_valid_with_six_joints() {
         }
         let displaced = &v["cases"][0];
         assert!(displaced["metrics"]["min_clearance"].as_f64().unwrap() > 0.0);
+        // Every end-effector path from the case's start to the scenario's goal, to 1 mm.
+        for case in ["displaced-open", "empty-room-open"] {
+            let name = v["name"].as_str().unwrap();
+            let ee = read_trajectory(&out.join(format!("{name}/{case}_ee.csv"))).unwrap();
+            assert!(distance(ee.position(0), &[-0.3, -0.05, 0.17]) < 1e-3);
+            assert!(distance(ee.position(ee.len() - 1), &goal) < 1e-3);
+        }
     }
     let q = read_trajectory(&out.join("weighted/displaced-open.csv")).unwrap();
     assert_eq!(q.names(), ["q1", "q2", "q3", "q4", "q5", "q6"]);
