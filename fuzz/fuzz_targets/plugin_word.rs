@@ -87,11 +87,15 @@ fn fixture() -> &'static Fixture {
 }
 
 /// Whether `spec_word` can spell these parameters (its docs: not a string with `,` or
-/// surrounding blanks, not an empty list).
+/// surrounding blanks, not an empty list, not a list of strings with an empty one or
+/// one holding `;`).
 fn spellable(params: &Params) -> bool {
     params.values().iter().all(|(_, v)| match v {
         Some(ParamValue::Str(s)) => !s.contains(',') && s.trim() == s,
         Some(ParamValue::FloatList(l)) => !l.is_empty(),
+        Some(ParamValue::StrList(l)) => l
+            .iter()
+            .all(|s| !s.is_empty() && !s.contains([',', ';']) && s.trim() == s),
         _ => true,
     })
 }

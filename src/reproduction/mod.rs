@@ -8,11 +8,13 @@
 //! task space is solved coarse to fine ([`solve_task`]), an arm in joint space
 //! ([`crate::arm::ArmSetup`]); both end in the same refinement and assessment.
 
+mod end;
 mod report;
 mod setup;
 
+pub use end::{End, EndValue};
 pub use report::{report_json, ReportInfo, REPORT_FORMAT, REPORT_VERSION};
-pub use setup::{end_events, ArmOptions, End, EndValue, Reproduction, Request, Setup};
+pub use setup::{end_events, ArmOptions, Reproduction, Request, Setup};
 
 use std::sync::Arc;
 

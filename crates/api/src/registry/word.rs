@@ -30,7 +30,8 @@ fn value(v: &ParamValue) -> String {
 /// or default) in declaration order; unset parameters are left out, a plugin without
 /// values is just `NAME`. [`super::PluginSpec::parse_word`] reads it back to the same
 /// parameters, except for a string that holds `,` or `=` or starts or ends with blanks,
-/// and an empty list, which a word cannot spell.
+/// an empty list, and a list of strings with an empty one or one that holds `;`, which
+/// a word cannot spell.
 ///
 /// ```
 /// use clamp_api::registry::{
