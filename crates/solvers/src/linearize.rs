@@ -106,7 +106,9 @@ impl Linearization {
     }
 
     /// The whitened Jacobian of factor `k` with respect to its `p`-th key at the last
-    /// evaluation with Jacobians: `dim × D`, column-major.
+    /// evaluation with Jacobians: `dim × D`, column-major. For a hinge with a row-wise
+    /// noise model only its [`Self::active_rows`] are defined (all, when its arguments
+    /// are kept).
     pub fn jacobian(&self, k: usize, p: usize) -> &[f64] {
         let size = (self.rows[k + 1] - self.rows[k]) * self.d;
         &self.jacobians(k)[p * size..(p + 1) * size]
@@ -243,8 +245,21 @@ impl Linearization {
                 } else {
                     &mut self.jac[range]
                 };
-                for (o, jk) in out.chunks_exact_mut(m * d).zip(j.iter()) {
-                    o.copy_from_slice(jk.as_slice());
+                let blocks = out.chunks_exact_mut(m * d).zip(j.iter());
+                if self.sparse[k] && !argued {
+                    // Only the rows that can be nonzero are read: copy those (a body's
+                    // hinge has a row per sphere and check, most of them off).
+                    let active = &self.active[rows.start..rows.start + self.active_len[k]];
+                    for (o, jk) in blocks {
+                        let src = jk.as_slice();
+                        for c in 0..d {
+                            for &i in active {
+                                o[c * m + i] = src[c * m + i];
+                            }
+                        }
+                    }
+                } else {
+                    blocks.for_each(|(o, jk)| o.copy_from_slice(jk.as_slice()));
                 }
             } else {
                 f.evaluate(states, &mut self.res[rows.clone()], None);
@@ -294,8 +309,8 @@ impl Linearization {
     }
 }
 
-/// Zeroed `dim × D` matrices, one per key, for a factor of that shape (made once per
-/// shape and reused).
+/// `dim × D` matrices, one per key, for a factor of that shape (made once per shape and
+/// reused; a factor fills its Jacobians whole, as [`clamp_api::Factor::evaluate`] says).
 fn scratch(pool: &mut Vec<ScratchSet>, dim: usize, keys: usize, d: usize) -> &mut [DMatrix<f64>] {
     let i = match pool.iter().position(|(shape, _)| *shape == (dim, keys)) {
         Some(i) => i,
@@ -304,9 +319,7 @@ fn scratch(pool: &mut Vec<ScratchSet>, dim: usize, keys: usize, d: usize) -> &mu
             pool.len() - 1
         }
     };
-    let j = &mut pool[i].1;
-    j.iter_mut().for_each(|m| m.fill(0.0));
-    j
+    &mut pool[i].1
 }
 
 /// The cost `½ Σ ‖W h(x)‖²` of every factor of `graph` at `states`, split by factor kind
