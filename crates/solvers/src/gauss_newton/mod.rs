@@ -35,7 +35,7 @@ use state::Solve;
 pub struct GaussNewtonParams {
     /// Iteration limit, counting rejected trial steps.
     pub max_iterations: usize,
-    /// Stop when an accepted step lowers the cost, or the Gauss-Newton model predicted it
+    /// Stop when an accepted step lowers the cost, and the Gauss-Newton model predicted it
     /// to lower the cost, by less than this fraction (finite, `≥ 0`).
     pub relative_tolerance: f64,
     /// Stop when `‖Δ‖ ≤ tol · (‖x‖ + tol)` (finite, `≥ 0`).
@@ -154,7 +154,7 @@ pub const PARAMS: &[ParamSpec] = &[
         "relative_tolerance",
         ParamType::Float,
         ParamDefault::Float(1e-5),
-        "stop when a step lowers the cost (actual or predicted) by less than this fraction",
+        "stop when a step lowers the cost (actual and predicted) by less than this fraction",
     ),
     ParamSpec::new(
         "step_tolerance",
