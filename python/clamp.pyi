@@ -244,3 +244,34 @@ def plugins() -> List[Dict[str, Any]]:
 def run(experiment: Optional[PathLike] = None, out: Optional[PathLike] = None) -> Dict[str, Any]:
     """Run an experiment (``clamp run``), write its outputs to ``out`` (default
     ``runs/<name>``) and return its ``metrics.json``."""
+
+class Learner:
+    """An incremental learner; its state is the file ``clamp learn --state`` and
+    ``clamp update`` read and write."""
+    def __init__(
+        self,
+        learner: Optional[Plugin] = None,
+        weight: Optional[Plugin] = None,
+        align: Optional[str] = None,
+        velocity: Optional[str] = None,
+        steps: Optional[int] = None,
+        band: Optional[int] = None,
+        smooth_window: Optional[float] = None,
+        duration: Union[str, float, None] = None,
+    ) -> None:
+        """Default learner ``incremental``, weight ``obstacle-hinge`` (``uniform`` in a room
+        without obstacles weighs every state 1)."""
+    def update(self, demos: Sequence[Demo], scene: SceneLike = None, names: Optional[Sequence[str]] = None) -> None:
+        """Assimilate demonstrations recorded in ``scene``; the first call's first demo sets the grid."""
+    @property
+    def count(self) -> int: ...
+    @property
+    def prior(self) -> Prior:
+        """The prior of every demonstration assimilated so far."""
+    def state_json(self) -> str:
+        """The state file's text."""
+    def save_state(self, path: PathLike) -> None:
+        """Write the state file."""
+    @staticmethod
+    def load_state(path: PathLike) -> "Learner":
+        """Resume a state file (``save_state``, ``clamp learn --state``, ``clamp update``)."""

@@ -15,6 +15,7 @@ mod errors;
 mod json;
 mod kinematics;
 mod learn;
+mod learner;
 mod misc;
 mod prior;
 mod reproduce;
@@ -38,6 +39,7 @@ fn clamp_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::PyCapsule>()?;
     m.add_class::<scene::PyScene>()?;
     m.add_class::<prior::PyPrior>()?;
+    m.add_class::<learner::PyLearner>()?;
     m.add_class::<reproduce::PyReproduction>()?;
     m.add_function(wrap_pyfunction!(learn::learn, m)?)?;
     m.add_function(wrap_pyfunction!(learn::weights, m)?)?;
