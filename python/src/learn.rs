@@ -5,9 +5,7 @@
 
 use std::sync::Arc;
 
-use clamp::api::{
-    Body, BodyContext, Demonstration, PointBody, Result, Scene, Trajectory, WeightFunction,
-};
+use clamp::api::{Body, BodyContext, PointBody, Result, Scene};
 use clamp::prior::{Align, Duration, Preprocessing, VelocitySource};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -46,29 +44,6 @@ pub fn preprocessing(
     })
 }
 
-/// The weight of every state of every preprocessed demo, as `clamp learn` weighs them
-/// (the position as a point of radius 0).
-pub fn weigh(
-    weight: &dyn WeightFunction,
-    demos: &[Demonstration],
-    trajectories: &[Trajectory],
-    scene: &Scene,
-) -> Result<Vec<Vec<f64>>> {
-    trajectories
-        .iter()
-        .zip(demos)
-        .map(|(t, demo)| {
-            let body = PointBody::new(t.position_dim(), 0.0);
-            Ok(
-                clamp::weights::weigh_trajectory_from(weight, t, demo.source(), scene, &body)?
-                    .iter()
-                    .map(|w| w.weight)
-                    .collect(),
-            )
-        })
-        .collect()
-}
-
 /// Learn a prior from demonstrations (`clamp learn`).
 #[pyfunction]
 #[pyo3(signature = (demos, scene=None, learner=None, weight=None, align=None, velocity=None,
@@ -100,7 +75,8 @@ pub fn learn(
     let learned = py
         .detach(|| -> Result<_> {
             let trajectories = clamp::prior::preprocess(&demos, &opts)?;
-            let weights = weigh(weight.as_ref(), &demos, &trajectories, &scene)?;
+            let weights =
+                clamp::weights::weigh_preprocessed(weight.as_ref(), &demos, &trajectories, &scene)?;
             let mut learned = learner
                 .learn(&trajectories, &weights)
                 .map_err(|e| clamp::prior::name_demo(e, &demos))?;

@@ -14,7 +14,7 @@ use pyo3::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::errors::{to_py, IntoPy};
-use crate::learn::{default_weight, preprocessing, weigh};
+use crate::learn::{default_weight, preprocessing};
 use crate::prior::PyPrior;
 use crate::scene::scene_arg;
 use crate::spec::spec_or;
@@ -103,7 +103,12 @@ impl PyLearner {
                     None => clamp::prior::preprocess(&demos, &opts)?,
                     Some(r) => clamp::prior::preprocess_onto(r, &demos, &opts)?,
                 };
-                let weights = weigh(weight.as_ref(), &demos, &trajectories, &scene)?;
+                let weights = clamp::weights::weigh_preprocessed(
+                    weight.as_ref(),
+                    &demos,
+                    &trajectories,
+                    &scene,
+                )?;
                 for ((t, w), demo) in trajectories.iter().zip(&weights).zip(&demos) {
                     inc.assimilate(t, w)
                         .map_err(|e| e.with_origin(demo.source()))?;

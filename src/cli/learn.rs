@@ -141,29 +141,6 @@ pub fn read_scene(path: Option<&Path>) -> Result<Scene> {
     }
 }
 
-/// Weights of every state of every preprocessed demo (`trajectories`, one per demo of
-/// `demos`, whose files a refused weight names).
-pub fn weigh(
-    weight: &dyn WeightFunction,
-    demos: &[Demonstration],
-    trajectories: &[Trajectory],
-    scene: &Scene,
-) -> Result<Vec<Vec<f64>>> {
-    trajectories
-        .iter()
-        .zip(demos)
-        .map(|(t, demo)| {
-            let body = clamp::api::PointBody::new(t.position_dim(), 0.0);
-            Ok(
-                clamp::weights::weigh_trajectory_from(weight, t, demo.source(), scene, &body)?
-                    .iter()
-                    .map(|w| w.weight)
-                    .collect(),
-            )
-        })
-        .collect()
-}
-
 /// Assimilate every preprocessed demo into `inc`; a refused one is named by its file.
 pub fn assimilate(
     inc: &mut dyn IncrementalLearner,
@@ -475,7 +452,8 @@ pub fn run(args: Args) -> Result<ExitCode> {
             opts.steps.is_none().then_some("the first demo's samples"),
         ),
     );
-    let weights = weigh(weight.as_ref(), &demos, &trajectories, &scene)?;
+    let weights =
+        clamp::weights::weigh_preprocessed(weight.as_ref(), &demos, &trajectories, &scene)?;
     let (learned, state) = match &args.state {
         None => (
             learner

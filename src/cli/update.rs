@@ -15,7 +15,7 @@ use clamp::api::{Error, InputKind, Location, Result};
 
 use super::learn::{
     assimilate, print_report, read_demos, read_scene, reads_back, state_text, used_plugin,
-    used_preprocessing, weigh, Pipeline,
+    used_preprocessing, Pipeline,
 };
 
 /// The learner as the state records it: its name and its `params` section, as a spec
@@ -132,7 +132,8 @@ pub fn run(args: Args) -> Result<ExitCode> {
             Some("the state's grid"),
         ),
     );
-    let weights = weigh(weight.as_ref(), &demos, &trajectories, &scene)?;
+    let weights =
+        clamp::weights::weigh_preprocessed(weight.as_ref(), &demos, &trajectories, &scene)?;
     assimilate(inc.as_mut(), &demos, &trajectories, &weights)?;
     let learned = inc.prior()?;
     let mut state = inc.state();

@@ -121,6 +121,30 @@ pub fn weigh_trajectory_from(
     check_weights(weights, trajectory.times(), origin)
 }
 
+/// The weight of every state of every preprocessed demo as `clamp learn` weighs them:
+/// `trajectories[k]` is `demos[k]` preprocessed (its file named in errors), the position a
+/// point of radius 0 in `scene`. One vector of weights per demo.
+pub fn weigh_preprocessed(
+    weight: &dyn WeightFunction,
+    demos: &[Demonstration],
+    trajectories: &[Trajectory],
+    scene: &Scene,
+) -> Result<Vec<Vec<f64>>> {
+    trajectories
+        .iter()
+        .zip(demos)
+        .map(|(t, demo)| {
+            let body = PointBody::new(t.position_dim(), 0.0);
+            Ok(
+                weigh_trajectory_from(weight, t, demo.source(), scene, &body)?
+                    .iter()
+                    .map(|w| w.weight)
+                    .collect(),
+            )
+        })
+        .collect()
+}
+
 /// [`weigh_trajectory_from`] with the origin `trajectory`.
 pub fn weigh_trajectory_with(
     weight: &dyn WeightFunction,

@@ -39,8 +39,8 @@ mod hinge;
 mod uniform;
 
 pub use apply::{
-    weigh_demonstration, weigh_demonstration_with, weigh_trajectory, weigh_trajectory_from,
-    weigh_trajectory_with, WeightSummary,
+    weigh_demonstration, weigh_demonstration_with, weigh_preprocessed, weigh_trajectory,
+    weigh_trajectory_from, weigh_trajectory_with, WeightSummary,
 };
 pub use clearance::clearance;
 pub use field::DistanceField;
