@@ -101,12 +101,19 @@ impl Acceleration {
         match self {
             Acceleration::On => true,
             Acceleration::Off => false,
-            Acceleration::Auto => graph
-                .factors
-                .iter()
-                .any(|f| matches!(f.structure(), FactorStructure::Smooth(_))),
+            Acceleration::Auto => has_curved_factors(graph),
         }
     }
+}
+
+/// Whether `graph` has a smooth nonlinear factor that is not a hinge (forward
+/// kinematics, a custom nonlinear event): what `acceleration = auto` bends for and the
+/// damping-limited shrink stays away from.
+pub(crate) fn has_curved_factors(graph: &FactorGraph) -> bool {
+    graph
+        .factors
+        .iter()
+        .any(|f| matches!(f.structure(), FactorStructure::Smooth(_)))
 }
 
 impl GaussNewtonParams {

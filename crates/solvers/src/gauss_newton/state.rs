@@ -4,12 +4,12 @@
 //! ([`Solve::accept`]) or the solve stops. The damping `λ` and its updates live in one
 //! [`Nielsen`].
 
-use clamp_api::{FactorGraph, FactorStructure, Result, Termination};
+use clamp_api::{FactorGraph, Result, Termination};
 use nalgebra::DMatrix;
 
 use super::acceleration::GeodesicAcceleration;
 use super::one_sided::OneSidedStep;
-use super::{Damping, GaussNewtonParams};
+use super::{has_curved_factors, Damping, GaussNewtonParams};
 use crate::damping::{Nielsen, DIAGONAL_FLOOR};
 use crate::linear::NormalEquations;
 use crate::linearize::Linearization;
@@ -135,10 +135,7 @@ impl<'a> Solve<'a> {
             cost,
             costs: vec![cost],
             damping: Nielsen::new(params.initial_damping, params.damping_factor),
-            shrink_when_limited: !graph
-                .factors
-                .iter()
-                .any(|f| matches!(f.structure(), FactorStructure::Smooth(_))),
+            shrink_when_limited: !has_curved_factors(graph),
             iterations: 0,
         };
         if params.damping == Damping::Variance {
