@@ -201,7 +201,7 @@ def reproduce(
     tip: Optional[str] = None,
     qc: Optional[float] = None,
     initial: Optional[str] = None,
-    velocity_limits: bool = False,
+    velocity_limits: bool = True,
     velocity_scale: float = 1.0,
     collision: bool = True,
     verdict: Union[str, Dict[str, float], None] = None,

@@ -22,15 +22,18 @@
 //! # Ok::<(), clamp::api::Error>(())
 //! ```
 
+use std::f64::consts::PI;
 use std::sync::Arc;
 
 use nalgebra::{DMatrix, Vector3};
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 use crate::api::certificate::{Assessment, Limits};
 use crate::api::{
-    Error, EventContext, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location, MapSolver,
-    Result, Scene, SolveReport, TaskMap, Trajectory,
+    Body, Error, EventContext, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location,
+    MapSolver, Result, Scene, SignedDistance, SolveReport, TaskMap, Trajectory,
 };
 use crate::jaco2::{
     mean_path_ik, straight_joint_path, ArmBody, Endpoint, Ik, IkOptions, IkTarget, JACO2_HOME,
@@ -39,20 +42,38 @@ use crate::reproduction::{finish, Checks};
 use crate::solvers::events::{GoalEvent, StartEvent, Target};
 use crate::solvers::problem::{assemble_arm, ArmParams, Joints};
 
-/// The initial guess of a whole-arm solve.
+/// The initial guess of a whole-arm solve. Both run between the same start and goal
+/// configurations: an end-effector endpoint's is chosen among IK solutions as the one
+/// clear of the scene that is quickest to reach at the joints' velocity limits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum InitialGuess {
     /// Inverse kinematics of the prior's mean end-effector path, bent through the start
-    /// and goal ([`mean_path_ik`]). The default.
-    #[default]
+    /// and goal ([`mean_path_ik`]).
     Ik,
     /// The straight line in joint space from the start to the goal configuration
-    /// ([`straight_joint_path`]); an end-effector endpoint is first solved by IK.
+    /// ([`straight_joint_path`]). The default.
+    #[default]
     Straight,
 }
 
 impl InitialGuess {
+    /// The other guess (the one a failed solve retries from).
+    pub fn other(self) -> Self {
+        match self {
+            InitialGuess::Ik => InitialGuess::Straight,
+            InitialGuess::Straight => InitialGuess::Ik,
+        }
+    }
+
+    /// The guess's name, as [`InitialGuess::parse`] reads it.
+    pub fn name(self) -> &'static str {
+        match self {
+            InitialGuess::Ik => "ik",
+            InitialGuess::Straight => "straight",
+        }
+    }
+
     /// Parse `ik` or `straight`; `origin` names the flag or field in the error.
     pub fn parse(text: &str, origin: &str) -> Result<Self> {
         match text {
@@ -86,15 +107,25 @@ pub struct ArmProblem {
     pub events: Vec<Box<dyn Likelihood>>,
     /// Settings of the joint-space problem ([`ArmParams`]; its defaults).
     pub params: ArmParams,
-    /// The initial guess. Default [`InitialGuess::Ik`].
+    /// The initial guess. Default [`InitialGuess::Straight`].
     pub initial: InitialGuess,
+    /// When the solution from `initial` is not valid (its verdict), solve again from the
+    /// other guess ([`InitialGuess::other`]) and keep the valid one, or of two invalid
+    /// ones the cheaper. Default `true`.
+    pub retry: bool,
     /// Seed of the inverse kinematics when the start is an end-effector position.
     /// Default [`JACO2_HOME`].
     pub ik_seed: Vec<f64>,
     /// Factor on the URDF's velocity limits (finite, > 0), for the solve's velocity
     /// hinge and the verdict alike: `0.5` asks for half the rated speeds. Default `1`.
     pub velocity_scale: f64,
+    /// Standard deviation of the start and goal events (m for an end-effector position,
+    /// rad for a configuration; finite, > 0). Default [`ENDPOINT_SIGMA`].
+    pub endpoint_sigma: f64,
 }
+
+/// The default standard deviation of a whole-arm reproduction's start and goal events.
+pub const ENDPOINT_SIGMA: f64 = 1e-4;
 
 impl ArmProblem {
     /// A JACO2 problem from `start` to `goal` with every other setting at its default.
@@ -108,8 +139,10 @@ impl ArmProblem {
             events: Vec::new(),
             params: ArmParams::default(),
             initial: InitialGuess::default(),
+            retry: true,
             ik_seed: JACO2_HOME.to_vec(),
             velocity_scale: 1.0,
+            endpoint_sigma: ENDPOINT_SIGMA,
         }
     }
 }
@@ -130,6 +163,11 @@ pub struct ArmReproduction {
     /// Certificate and verdict: every sphere's certified clearance, the joints against
     /// their limits, the events' residuals.
     pub assessment: Assessment,
+    /// The initial guess this solution was solved from.
+    pub initial: InitialGuess,
+    /// How many solves it took: 1, or 2 when the first was invalid and retried
+    /// ([`ArmProblem::retry`]); the report's `seconds` are those of all of them.
+    pub attempts: usize,
 }
 
 impl ArmReproduction {
@@ -144,11 +182,41 @@ impl ArmReproduction {
 pub struct ArmSetup {
     graph: FactorGraph,
     initial: DMatrix<f64>,
+    guess: InitialGuess,
+    /// The other guess's inputs, when a failed solve retries.
+    retry: Option<GuessInputs>,
     body: Arc<ArmBody>,
     scene: Arc<Scene>,
     events: Vec<Box<dyn Likelihood>>,
     joints: Joints,
     times: Vec<f64>,
+}
+
+/// What an initial guess is computed from.
+struct GuessInputs {
+    prior: GaussMarkovPrior,
+    start: Vec<f64>,
+    goal: Vec<f64>,
+    ik_seed: Vec<f64>,
+}
+
+impl GuessInputs {
+    /// The `guess` of `robot` between the start and goal configurations.
+    fn guess(&self, robot: &crate::jaco2::Robot, guess: InitialGuess) -> Result<DMatrix<f64>> {
+        match guess {
+            InitialGuess::Ik => mean_path_ik(
+                robot,
+                &self.prior,
+                Some(&Endpoint::Configuration(self.start.clone())),
+                Some(&Endpoint::Configuration(self.goal.clone())),
+                &self.ik_seed,
+                IkOptions::default(),
+            ),
+            InitialGuess::Straight => {
+                straight_joint_path(robot, &self.start, &self.goal, self.prior.times())
+            }
+        }
+    }
 }
 
 /// Refuse a velocity-limit factor that is not finite and > 0; errors name `origin`.
@@ -233,6 +301,121 @@ fn configuration(ik: &mut Ik<'_>, end: &Endpoint, seed: &[f64], origin: &str) ->
     }
 }
 
+/// How many random seeds [`endpoint_configurations`] tries for each end, beside the
+/// given seed.
+const ENDPOINT_SEEDS: usize = 16;
+
+/// Whether every sphere of `body` at `q` clears `scene` and every joint keeps `margin`
+/// from its limits.
+fn is_clear(body: &ArmBody, scene: &Scene, joints: &Joints, q: &[f64], margin: f64) -> bool {
+    let within = q
+        .iter()
+        .enumerate()
+        .all(|(k, &v)| v >= joints.lower[k] + margin && v <= joints.upper[k] - margin);
+    if !within {
+        return false;
+    }
+    let mut centres = vec![Vector3::zeros(); body.sphere_count()];
+    body.centres(q, &mut centres, None);
+    centres
+        .iter()
+        .enumerate()
+        .all(|(k, c)| scene.distance(c) > body.radius(k))
+}
+
+/// The least time (s) joints at their velocity limits take from `a` to `b`.
+fn travel_time(a: &[f64], b: &[f64], joints: &Joints) -> f64 {
+    a.iter()
+        .zip(b)
+        .zip(&joints.velocity)
+        .map(|((x, y), v)| (y - x).abs() / v)
+        .fold(0.0, f64::max)
+}
+
+/// `q` with every unlimited rotating joint moved by whole turns to lie within half a
+/// turn of `near` (the same pose, the shorter way round).
+fn unwrap_towards(q: &mut [f64], near: &[f64], body: &ArmBody) {
+    for (k, joint) in body.robot().joints().iter().enumerate() {
+        if !joint.is_limited() && joint.kind.rotates() {
+            let tau = 2.0 * PI;
+            q[k] -= ((q[k] - near[k]) / tau).round() * tau;
+        }
+    }
+}
+
+/// IK solutions of `end` from `seed` and from [`ENDPOINT_SEEDS`] random configurations
+/// within the limits (a fixed random seed: the choice is reproducible); a configuration
+/// endpoint is its only candidate. The first is the solution from `seed` (an error when
+/// that one fails).
+fn candidates(
+    ik: &mut Ik<'_>,
+    joints: &Joints,
+    end: &Endpoint,
+    seed: &[f64],
+    origin: &str,
+) -> Result<Vec<Vec<f64>>> {
+    let first = configuration(ik, end, seed, origin)?;
+    if matches!(end, Endpoint::Configuration(_)) {
+        return Ok(vec![first]);
+    }
+    let mut rng = StdRng::seed_from_u64(0);
+    let mut out = vec![first];
+    for _ in 0..ENDPOINT_SEEDS {
+        let random: Vec<f64> = (0..seed.len())
+            .map(|k| {
+                let (lo, hi) = (joints.lower[k], joints.upper[k]);
+                if lo.is_finite() && hi.is_finite() {
+                    rng.random_range(lo..=hi)
+                } else {
+                    seed[k] + rng.random_range(-PI..PI)
+                }
+            })
+            .collect();
+        if let Ok(q) = configuration(ik, end, &random, origin) {
+            out.push(q);
+        }
+    }
+    Ok(out)
+}
+
+/// The start and goal configurations of a whole-arm reproduction: each endpoint's IK
+/// candidates ([`candidates`]), the pair whose arm clears `scene` at both ends (within the
+/// limits less `margin`) and takes the least time at the joints' velocity limits
+/// ([`travel_time`], unlimited joints the shorter way round); with no clear pair, the
+/// solutions from the seeds (`ik_seed` for the start, the start for the goal).
+#[allow(clippy::too_many_arguments)]
+fn endpoint_configurations(
+    ik: &mut Ik<'_>,
+    body: &ArmBody,
+    scene: &Scene,
+    joints: &Joints,
+    margin: f64,
+    (start, start_origin): (&Endpoint, &str),
+    (goal, goal_origin): (&Endpoint, &str),
+    ik_seed: &[f64],
+) -> Result<(Vec<f64>, Vec<f64>)> {
+    let starts = candidates(ik, joints, start, ik_seed, start_origin)?;
+    let mut goals = candidates(ik, joints, goal, &starts[0], goal_origin)?;
+    let fallback = (starts[0].clone(), goals[0].clone());
+    let starts: Vec<Vec<f64>> = starts
+        .into_iter()
+        .filter(|q| is_clear(body, scene, joints, q, margin))
+        .collect();
+    goals.retain(|q| is_clear(body, scene, joints, q, margin));
+    let mut best: Option<(f64, Vec<f64>, Vec<f64>)> = None;
+    for a in &starts {
+        for g in &goals {
+            let mut b = g.clone();
+            unwrap_towards(&mut b, a, body);
+            let t = travel_time(a, &b, joints);
+            if best.as_ref().is_none_or(|(bt, _, _)| t < *bt) {
+                best = Some((t, a.clone(), b));
+            }
+        }
+    }
+    Ok(best.map_or(fallback, |(_, a, b)| (a, b)))
+}
+
 impl ArmSetup {
     /// Check `problem`, build its events, assemble the whole-arm graph of `prior` in
     /// `scene` and compute the initial guess. Bad input (a configuration outside the
@@ -248,8 +431,10 @@ impl ArmSetup {
             events: extra,
             params,
             initial,
+            retry,
             ik_seed,
             velocity_scale,
+            endpoint_sigma,
         } = problem;
         check_velocity_scale(velocity_scale, "velocity_scale")?;
         let mut joints = joints_of(&body);
@@ -265,8 +450,20 @@ impl ArmSetup {
         }
         check_configuration(&ik_seed, &joints, "ik_seed")?;
         let mut events: Vec<Box<dyn Likelihood>> = vec![
-            Box::new(StartEvent::at(&target(&start), &start_origin, "")?),
-            Box::new(GoalEvent::at(&target(&goal), &goal_origin, "")?),
+            Box::new(StartEvent::new(
+                &target(&start),
+                None,
+                endpoint_sigma,
+                &start_origin,
+                "",
+            )?),
+            Box::new(GoalEvent::new(
+                &target(&goal),
+                false,
+                endpoint_sigma,
+                &goal_origin,
+                "",
+            )?),
         ];
         events.extend(extra);
         let body = Arc::new(body);
@@ -279,25 +476,29 @@ impl ArmSetup {
             &params,
         )?;
         let robot = body.robot();
-        let initial = match initial {
-            InitialGuess::Ik => mean_path_ik(
-                robot,
-                prior,
-                Some(&start),
-                Some(&goal),
-                &ik_seed,
-                IkOptions::default(),
-            )?,
-            InitialGuess::Straight => {
-                let mut ik = Ik::new(robot, IkOptions::default())?;
-                let q0 = configuration(&mut ik, &start, &ik_seed, &start_origin)?;
-                let qn = configuration(&mut ik, &goal, &q0, &goal_origin)?;
-                straight_joint_path(robot, &q0, &qn, prior.times())?
-            }
+        let mut ik = Ik::new(robot, IkOptions::default())?;
+        let (q0, qn) = endpoint_configurations(
+            &mut ik,
+            &body,
+            &scene,
+            &joints,
+            params.limit_epsilon,
+            (&start, &start_origin),
+            (&goal, &goal_origin),
+            &ik_seed,
+        )?;
+        let inputs = GuessInputs {
+            prior: prior.clone(),
+            start: q0,
+            goal: qn,
+            ik_seed,
         };
+        let first = inputs.guess(robot, initial)?;
         Ok(ArmSetup {
             graph,
-            initial,
+            initial: first,
+            guess: initial,
+            retry: retry.then_some(inputs),
             body,
             scene,
             events,
@@ -360,7 +561,35 @@ impl ArmSetup {
         solver: &dyn MapSolver,
         checks: &Checks,
     ) -> Result<ArmReproduction> {
-        let solution = solver.solve(&self.graph, &self.initial)?;
+        let initial = self.initial.clone();
+        let first = self.solve_from(solver, checks, &initial, self.guess)?;
+        let Some(inputs) = self
+            .retry
+            .as_ref()
+            .filter(|_| !first.assessment.verdict.valid)
+        else {
+            return Ok(first);
+        };
+        let other = self.guess.other();
+        let x = inputs.guess(self.body.robot(), other)?;
+        let second = self.solve_from(solver, checks, &x, other)?;
+        let seconds = first.report.seconds + second.report.seconds;
+        let better = second.assessment.verdict.valid || second.total_cost() < first.total_cost();
+        let mut kept = if better { second } else { first };
+        kept.report.seconds = seconds;
+        kept.attempts = 2;
+        Ok(kept)
+    }
+
+    /// One solve from `initial` (the `guess`), refined and assessed.
+    fn solve_from(
+        &mut self,
+        solver: &dyn MapSolver,
+        checks: &Checks,
+        initial: &DMatrix<f64>,
+        guess: InitialGuess,
+    ) -> Result<ArmReproduction> {
+        let solution = solver.solve(&self.graph, initial)?;
         let ctx = EventContext {
             times: &self.times,
             names: &self.joints.names,
@@ -389,6 +618,8 @@ impl ArmSetup {
             cost_by_kind: cost,
             refine: done.refine,
             assessment: done.assessment,
+            initial: guess,
+            attempts: 1,
         })
     }
 }
@@ -413,4 +644,41 @@ pub fn end_effector_path(map: &dyn TaskMap, x: &DMatrix<f64>, times: &[f64]) -> 
     }
     Trajectory::new(map.task_names(), times.to_vec(), y)
         .map_err(|e| Error::Numerical(format!("the end-effector path is not finite: {e}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn joints(velocity: Vec<f64>) -> Joints {
+        let n = velocity.len();
+        Joints {
+            names: (1..=n).map(|k| format!("q{k}")).collect(),
+            lower: vec![f64::NEG_INFINITY; n],
+            upper: vec![f64::INFINITY; n],
+            velocity,
+        }
+    }
+
+    #[test]
+    fn travel_time_is_the_slowest_joints() {
+        let j = joints(vec![1.0, 0.5, f64::INFINITY]);
+        let t = travel_time(&[0.0, 0.0, 0.0], &[0.4, -0.3, 9.0], &j);
+        assert!((t - 0.6).abs() < 1e-15);
+    }
+
+    #[test]
+    fn continuous_joints_unwrap_the_shorter_way_and_limited_ones_stay() {
+        // The JACO2: joints 1, 3, 5, 7 continuous, 2, 4, 6 limited.
+        let body = ArmBody::jaco2();
+        let near = JACO2_HOME.to_vec();
+        let mut q = near.clone();
+        q[0] += 2.0 * PI + 0.1;
+        q[2] -= 4.0 * PI + 0.2;
+        q[1] += 0.3;
+        unwrap_towards(&mut q, &near, &body);
+        assert!((q[0] - near[0] - 0.1).abs() < 1e-12);
+        assert!((q[2] - near[2] + 0.2).abs() < 1e-12);
+        assert!((q[1] - near[1] - 0.3).abs() < 1e-15);
+    }
 }

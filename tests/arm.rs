@@ -238,3 +238,54 @@ fn bad_input_is_refused_naming_its_origin() {
     .unwrap();
     assert!(e.is_bad_input() && e.to_string().contains("3"), "{e}");
 }
+
+/// An invalid first solution (here: one iteration, not converged) is solved again from the
+/// other initial guess, and the reproduction says so; `retry = false` keeps the first.
+#[test]
+fn an_invalid_solution_is_retried_from_the_other_guess() {
+    let sweep = Sweep::new(11, true);
+    let one_step = Registry::global()
+        .unwrap()
+        .solver(&PluginSpec::parse_word("gauss-newton:max_iterations=1", "--solver").unwrap())
+        .unwrap();
+    let mut setup = ArmSetup::new(
+        &sweep.prior,
+        sweep.scene.clone(),
+        problem(&sweep, InitialGuess::Ik),
+    )
+    .unwrap();
+    let r = setup.solve(one_step.as_ref()).unwrap();
+    assert!(!r.assessment.verdict.valid);
+    assert_eq!(r.attempts, 2);
+    let mut p = problem(&sweep, InitialGuess::Ik);
+    p.retry = false;
+    let mut setup = ArmSetup::new(&sweep.prior, sweep.scene.clone(), p).unwrap();
+    let first = setup.solve(one_step.as_ref()).unwrap();
+    assert_eq!((first.attempts, first.initial), (1, InitialGuess::Ik));
+    // The kept one of two invalid solutions is the cheaper.
+    let mut p = problem(&sweep, InitialGuess::Straight);
+    p.retry = false;
+    let mut setup = ArmSetup::new(&sweep.prior, sweep.scene.clone(), p).unwrap();
+    let other = setup.solve(one_step.as_ref()).unwrap();
+    let cheaper = if other.total_cost() < first.total_cost() {
+        InitialGuess::Straight
+    } else {
+        InitialGuess::Ik
+    };
+    assert_eq!(r.initial, cheaper);
+    assert!((r.total_cost() - first.total_cost().min(other.total_cost())).abs() < 1e-9);
+    // A valid first solution is kept without a second solve.
+    let mut setup = ArmSetup::new(
+        &sweep.prior,
+        sweep.scene.clone(),
+        problem(&sweep, InitialGuess::Ik),
+    )
+    .unwrap();
+    let good = setup.solve(gauss_newton().as_ref()).unwrap();
+    assert!(
+        good.assessment.verdict.valid,
+        "{:?}",
+        good.assessment.verdict.why
+    );
+    assert_eq!((good.attempts, good.initial), (1, InitialGuess::Ik));
+}

@@ -53,3 +53,27 @@ fn the_demos_own_task_reproduces_validly_with_the_ur5() {
     assert_eq!(valid, 1.0);
     assert!(median > 0.0 && p90 >= median);
 }
+
+/// The benchmark's first 10 tasks (seed 7, as `cargo bench --bench arm_tasks` draws them)
+/// for each arm: every one valid — converged, certified collision-free, within the
+/// position and velocity limits, start and goal within 1 mm (issue 17's target is
+/// ≥ 95 % over the benchmark's 100).
+#[test]
+fn the_benchmarks_first_ten_tasks_end_valid_on_both_arms() {
+    let (prior, room) = reaching_prior(50).unwrap();
+    for (name, body) in [("jaco2", ArmBody::jaco2()), ("ur5", ur5())] {
+        let tasks = random_tasks(&body, &room, 10, 7);
+        let outcomes: Vec<_> = tasks
+            .iter()
+            .map(|t| run_task(&body, &prior, &room, t).unwrap())
+            .collect();
+        let failed: Vec<String> = outcomes
+            .iter()
+            .enumerate()
+            .filter(|(_, o)| !o.valid)
+            .map(|(k, o)| format!("task {k}: {}", o.why.as_deref().unwrap_or("")))
+            .collect();
+        assert!(failed.is_empty(), "{name}: {failed:?}");
+        assert_eq!(summary(&outcomes).0, 1.0);
+    }
+}

@@ -173,7 +173,8 @@ fn gauss_newton_from_the_straight_line_clears_the_box_and_writes_both_paths() {
 
 #[test]
 fn joint_velocities_over_their_limits_are_invalid_and_exit_1() {
-    // The same solve without the velocity hinge: the joints outrun their URDF limits.
+    // The same solve without the velocity hinge (and no retry): the joints outrun their
+    // URDF limits.
     let f = Files::new(11);
     let (start, goal) = (list(&JACO2_HOME), list(&GOAL_Q));
     let args = [
@@ -187,6 +188,8 @@ fn joint_velocities_over_their_limits_are_invalid_and_exit_1() {
         HINGE,
         "--solver",
         "gauss-newton:relative_tolerance=1e-2",
+        "--no-velocity-limits",
+        "--no-retry",
     ];
     let out = f.run(&args);
     let err = String::from_utf8_lossy(&out.stderr);
@@ -197,6 +200,10 @@ fn joint_velocities_over_their_limits_are_invalid_and_exit_1() {
     );
     let r = report(&f.report);
     assert_eq!(r["valid"], false);
+    assert_eq!(
+        (&r["initial"], &r["attempts"]),
+        (&"straight".into(), &1.into())
+    );
     let reasons = r["verdict"]["reasons"].as_array().unwrap();
     assert!(
         reasons.iter().all(|x| x["reason"] == "velocity-limit"),
@@ -213,6 +220,10 @@ fn joint_velocities_over_their_limits_are_invalid_and_exit_1() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    // The flag and its negation together are refused.
+    let mut both = args.to_vec();
+    both.push("--velocity-limits");
+    assert_eq!(f.run(&both).status.code(), Some(2));
 }
 
 /// Clarabel-sqp is slow in debug builds: here the table and the pillar only, which the
@@ -234,6 +245,8 @@ fn clarabel_sqp_from_the_mean_path_ik_to_an_end_effector_goal() {
         HINGE,
         "--solver",
         "clarabel-sqp:epsilon=0.01,endpoints=soft,relative_tolerance=1e-2,max_iterations=40",
+        "--initial",
+        "ik",
         "--ee-out",
         path(&ee),
     ]);

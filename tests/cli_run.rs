@@ -49,7 +49,7 @@ fn run_writes_every_output() {
     // Each variant's plugins with every parameter resolved, as words the flags take.
     assert!(
         err.contains("clamp run: plain: learner batch:lambda=1e-6,")
-            && err.contains("weight uniform; solver gauss-newton:max_iterations=100,"),
+            && err.contains("weight uniform; solver gauss-newton:max_iterations=300,"),
         "{err}"
     );
     for f in [

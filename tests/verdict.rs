@@ -95,7 +95,7 @@ fn a_scene_with_obstacles_gets_the_collision_hinge_unless_told() {
     assert!(err.contains("collision-hinge added"), "{err}");
     // The line names every plugin with its resolved parameters, as words the flags take.
     assert!(
-        err.contains("solver gauss-newton:max_iterations=100,"),
+        err.contains("solver gauss-newton:max_iterations=300,"),
         "{err}"
     );
     assert!(err.contains("start:position=0;0;0,sigma=0.001"), "{err}");

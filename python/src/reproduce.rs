@@ -238,10 +238,15 @@ fn arm_options(
         ..ArmParams::default()
     };
     params.validate().map_err(|e| e.with_origin("qc")).py()?;
-    let initial = InitialGuess::parse(initial.unwrap_or("ik"), "initial").py()?;
+    let initial = initial
+        .map_or(Ok(InitialGuess::default()), |w| {
+            InitialGuess::parse(w, "initial")
+        })
+        .py()?;
     Ok(ArmOptions {
         params,
         initial,
+        retry: true,
         ik_seed: None,
     })
 }
@@ -281,7 +286,7 @@ fn events(
 #[pyfunction]
 #[pyo3(signature = (prior, scene=None, start=None, goal=None, events=None, solver=None,
     robot=None, body=None, radius=0.0, start_q=None, goal_q=None, base=None, tip=None, qc=None,
-    initial=None, velocity_limits=false, velocity_scale=1.0, collision=true, verdict=None,
+    initial=None, velocity_limits=true, velocity_scale=1.0, collision=true, verdict=None,
     refine_passes=3, coarse="auto"))]
 #[allow(clippy::too_many_arguments)]
 pub fn reproduce(
@@ -318,7 +323,7 @@ pub fn reproduce(
         .py()?;
     let (start, goal) = (end(start, start_q, "start")?, end(goal, goal_q, "goal")?);
     let options = arm_options(qc, velocity_limits, initial)?;
-    let (initial_guess, qc_used) = (options.initial, options.params.qc);
+    let qc_used = options.params.qc;
     let scene = scene_arg(scene)?;
     let event_list = self::events(events, &scene, collision)?;
     let solver_spec = crate::spec::spec_or(solver, "solver", "gauss-newton")?;
@@ -346,7 +351,6 @@ pub fn reproduce(
             let done = setup.solve(solver.as_ref(), &checks)?;
             let info = ReportInfo {
                 body: &body,
-                initial: arm.then_some(initial_guess),
                 qc: arm.then_some(qc_used),
                 trajectory: Path::new(""),
                 end_effector: None,

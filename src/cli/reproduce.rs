@@ -265,7 +265,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         events.words(),
         if added { ADDED } else { "" }
     );
-    let (initial, qc) = (options.initial, options.params.qc);
+    let qc = options.params.qc;
     let request = Request {
         start,
         goal,
@@ -286,7 +286,6 @@ pub fn run(args: Args) -> Result<ExitCode> {
         &done,
         &ReportInfo {
             body: &body,
-            initial: arm.then_some(initial),
             qc: arm.then_some(qc),
             trajectory: &args.output,
             end_effector: ee_out.as_deref(),

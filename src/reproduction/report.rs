@@ -9,7 +9,6 @@ use serde_json::json;
 
 use super::Reproduction;
 use crate::api::{Error, Result};
-use crate::arm::InitialGuess;
 use crate::body::ReproductionBody;
 
 /// The `format` of the report JSON.
@@ -22,8 +21,6 @@ pub const REPORT_VERSION: u32 = 1;
 pub struct ReportInfo<'a> {
     /// The body reproduced.
     pub body: &'a ReproductionBody,
-    /// An arm's initial guess (`None` in task space).
-    pub initial: Option<InitialGuess>,
     /// An arm's joint-space GP power spectral density (`None` in task space).
     pub qc: Option<f64>,
     /// The trajectory file written.
@@ -54,7 +51,8 @@ pub fn report_json(r: &Reproduction, info: &ReportInfo<'_>) -> Result<String> {
         "version": REPORT_VERSION,
         "body": info.body.describe(),
         "robot": robot,
-        "initial": info.initial,
+        "initial": r.initial,
+        "attempts": r.attempts,
         "qc": info.qc,
         "outputs": {
             "trajectory": info.trajectory.display().to_string(),

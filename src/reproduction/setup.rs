@@ -24,14 +24,28 @@ use super::end::{End, EndValue};
 use super::{obstacle_clearances, solve_task_in, Checks, ObstacleClearance};
 
 /// The whole-arm settings of a reproduction (a body in task space ignores them).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct ArmOptions {
     /// The joint-space problem's settings ([`ArmParams`]; its defaults).
     pub params: ArmParams,
-    /// The initial guess (default: IK of the prior's mean path).
+    /// The initial guess (default: the straight joint line).
     pub initial: InitialGuess,
+    /// Solve an invalid solution again from the other guess ([`ArmProblem::retry`];
+    /// default `true`).
+    pub retry: bool,
     /// The IK seed; default the robot's home configuration.
     pub ik_seed: Option<Vec<f64>>,
+}
+
+impl Default for ArmOptions {
+    fn default() -> Self {
+        ArmOptions {
+            params: ArmParams::default(),
+            initial: InitialGuess::default(),
+            retry: true,
+            ik_seed: None,
+        }
+    }
 }
 
 /// What a reproduction must do besides following the prior.
@@ -78,6 +92,11 @@ pub struct Reproduction {
     pub cost_by_kind: Vec<(String, f64)>,
     /// The certified clearance to each obstacle, in scene order.
     pub clearances: Vec<ObstacleClearance>,
+    /// An arm's initial guess this solution was solved from (`None` in task space).
+    pub initial: Option<InitialGuess>,
+    /// How many solves it took (an arm retries an invalid solution from its other
+    /// initial guess: 2; else 1).
+    pub attempts: usize,
 }
 
 impl Reproduction {
@@ -154,6 +173,8 @@ impl Setup {
     /// problem again, so it can be solved again, e.g. to time it).
     pub fn solve(&mut self, solver: &dyn MapSolver, checks: &Checks) -> Result<Reproduction> {
         let scene = self.scene.clone();
+        let mut arm_initial = None;
+        let mut attempts = 1;
         let (trajectory, end_effector, report, refine, assessment, cost_by_kind) =
             match &mut self.problem {
                 Problem::Task(task) => {
@@ -193,6 +214,8 @@ impl Setup {
                 }
                 Problem::Arm(setup) => {
                     let r = setup.solve_checked(solver, checks)?;
+                    arm_initial = Some(r.initial);
+                    attempts = r.attempts;
                     let report = StagedReport {
                         solve: r.report,
                         coarse: None,
@@ -215,6 +238,8 @@ impl Setup {
             assessment,
             cost_by_kind,
             clearances,
+            initial: arm_initial,
+            attempts,
         })
     }
 
@@ -306,5 +331,6 @@ fn arm(
     problem.events = request.events;
     problem.params = request.arm.params;
     problem.initial = request.arm.initial;
+    problem.retry = request.arm.retry;
     ArmSetup::new(prior, scene.clone(), problem)
 }

@@ -60,18 +60,26 @@ pub struct ArmArgs {
     /// the joint accelerations smaller. Default 1.
     #[arg(long, allow_hyphen_values = true, requires = "robot")]
     qc: Option<f64>,
-    /// Initial guess: `ik` of the prior's mean end-effector path, or the `straight` line
-    /// in joint space from the start to the goal configuration.
+    /// Initial guess: the `straight` line in joint space from the start to the goal
+    /// configuration (the default), or `ik` of the prior's mean end-effector path; an
+    /// invalid solution is solved again from the other (`--no-retry`: not).
     #[arg(long, requires = "robot", value_parser = ["ik", "straight"])]
     initial: Option<String>,
     /// Output CSV of the end-effector path `t,x,y,z,dx,dy,dz`; default `<stem>_ee.csv`
     /// beside `-o`.
     #[arg(long, requires = "robot")]
     ee_out: Option<PathBuf>,
-    /// Hinge the joint velocities at their URDF limits in the solve too (positions are
-    /// always hinged); the verdict checks both either way.
-    #[arg(long, requires = "robot")]
+    /// Hinge the joint velocities at their URDF limits in the solve (the default; positions
+    /// are always hinged); the verdict checks both either way.
+    #[arg(long, requires = "robot", conflicts_with = "no_velocity_limits")]
     velocity_limits: bool,
+    /// Leave the joint velocities to the verdict: no velocity hinge in the solve.
+    #[arg(long, requires = "robot")]
+    no_velocity_limits: bool,
+    /// Keep the first solution even when it is invalid (no second solve from the other
+    /// initial guess).
+    #[arg(long, requires = "robot")]
+    no_retry: bool,
     /// Multiply the URDF's joint velocity limits by this factor (> 0) for the solve and
     /// the verdict: `0.5` asks for half the rated speeds.
     #[arg(
@@ -148,18 +156,23 @@ impl ArmArgs {
         Ok((Some(s), Some(g)))
     }
 
-    /// The whole-arm settings: `--qc` (checked), `--velocity-limits`, `--initial`.
+    /// The whole-arm settings: `--qc` (checked), `--no-velocity-limits`, `--initial`,
+    /// `--no-retry`.
     pub fn options(&self) -> Result<ArmOptions> {
         let params = ArmParams {
             qc: self.qc.unwrap_or(ArmParams::default().qc),
-            velocity_limits: self.velocity_limits,
+            velocity_limits: !self.no_velocity_limits,
             ..ArmParams::default()
         };
         params.validate().map_err(|e| e.with_origin("--qc"))?;
-        let initial = InitialGuess::parse(self.initial.as_deref().unwrap_or("ik"), "--initial")?;
+        let initial = match &self.initial {
+            Some(word) => InitialGuess::parse(word, "--initial")?,
+            None => InitialGuess::default(),
+        };
         Ok(ArmOptions {
             params,
             initial,
+            retry: !self.no_retry,
             ik_seed: None,
         })
     }

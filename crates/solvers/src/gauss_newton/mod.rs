@@ -33,7 +33,7 @@ use state::Solve;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GaussNewtonParams {
-    /// Iteration limit, counting rejected trial steps.
+    /// Iteration limit, counting rejected trial steps. Default `300`.
     pub max_iterations: usize,
     /// Stop when an accepted step lowers the cost, and the Gauss-Newton model predicted it
     /// to lower the cost, by less than this fraction (finite, `≥ 0`).
@@ -137,7 +137,7 @@ fn validate_fields(p: &GaussNewtonParams) -> std::result::Result<(), FieldProble
 impl Default for GaussNewtonParams {
     fn default() -> Self {
         GaussNewtonParams {
-            max_iterations: 100,
+            max_iterations: 300,
             relative_tolerance: 1e-5,
             step_tolerance: 1e-10,
             initial_damping: 1e-8,
@@ -154,7 +154,7 @@ pub const PARAMS: &[ParamSpec] = &[
     ParamSpec::new(
         "max_iterations",
         ParamType::Int,
-        ParamDefault::Int(100),
+        ParamDefault::Int(300),
         "iteration limit, counting rejected trial steps",
     ),
     ParamSpec::new(

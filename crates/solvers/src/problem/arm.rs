@@ -26,21 +26,29 @@ pub struct ArmParams {
     /// (rad²/s³, > 0): smaller keeps the joint accelerations smaller. Default `1`.
     pub qc: f64,
     /// Margin ε of the joint-limit hinge (rad, ≥ 0): positions are kept within
-    /// `lower + ε ..= upper − ε`. Default `0`.
+    /// `lower + ε ..= upper − ε` at the states, so that the curve between them stays
+    /// within the limits. Default `0.01`.
     pub limit_epsilon: f64,
-    /// Standard deviation of the joint-limit hinge (rad, > 0). Default `1e-3`.
+    /// Standard deviation of the joint-limit hinge (rad, and rad/s for the velocity
+    /// hinge; > 0). Default `1e-2`: with the margins, stiff enough to hold the limits and
+    /// soft enough for Gauss-Newton to converge in few iterations.
     pub limit_sigma: f64,
-    /// Also hinge the joint velocities at their limits. Default `false`.
+    /// Also hinge the joint velocities at their limits. Default `true`.
     pub velocity_limits: bool,
+    /// Share of each velocity limit the velocity hinge keeps free (in `0 ..< 1`): the
+    /// hinge holds `|q̇| ≤ (1 − margin) · limit` at the states, so that the curve between
+    /// them stays within the limit. Default `0.1`.
+    pub velocity_margin: f64,
 }
 
 impl Default for ArmParams {
     fn default() -> Self {
         ArmParams {
             qc: 1.0,
-            limit_epsilon: 0.0,
-            limit_sigma: 1e-3,
-            velocity_limits: false,
+            limit_epsilon: 0.01,
+            limit_sigma: 1e-2,
+            velocity_limits: true,
+            velocity_margin: 0.1,
         }
     }
 }
@@ -66,6 +74,15 @@ impl ArmParams {
             return bad(
                 "limit_epsilon",
                 format!("found {}, {range}", self.limit_epsilon),
+            );
+        }
+        if !(self.velocity_margin >= 0.0 && self.velocity_margin < 1.0) {
+            return bad(
+                "velocity_margin",
+                format!(
+                    "found {}, expected a share in 0 ..< 1",
+                    self.velocity_margin
+                ),
             );
         }
         if let Some(msg) = sigma_problem(self.limit_sigma) {
@@ -161,7 +178,8 @@ pub fn assemble_arm(
             params.limit_sigma,
         );
         if params.velocity_limits {
-            f = f.with_velocity(joints.velocity.clone(), 0.0);
+            let keep = 1.0 - params.velocity_margin;
+            f = f.with_velocity(joints.velocity.iter().map(|v| v * keep).collect(), 0.0);
         }
         factors.push(Box::new(f) as Box<dyn Factor>);
     }
