@@ -9,12 +9,15 @@ use clamp_api::{Factor, FactorStructure, GaussMarkovPrior, NoiseModel, Result, T
 use nalgebra::DMatrix;
 
 use super::linear::LinearFactor;
+use super::map_cache::MapCache;
 use super::prior::{initial_factor, transition_factor};
 
 /// A [`LinearFactor`] over task states `m(x)` of joint states `x`.
 pub struct MappedFactor {
     inner: LinearFactor,
     map: Arc<dyn TaskMap>,
+    /// Shared with the factors that map the same states, if any.
+    cache: Option<Arc<MapCache>>,
 }
 
 impl MappedFactor {
@@ -27,7 +30,20 @@ impl MappedFactor {
             inner.coefficients().iter().all(|a| a.ncols() == task),
             "the factor's matrices must read task states of {task} entries"
         );
-        MappedFactor { inner, map }
+        MappedFactor {
+            inner,
+            map,
+            cache: None,
+        }
+    }
+
+    /// [`MappedFactor::new`] mapping its states through `cache`, shared with the other
+    /// factors of the graph that read them.
+    pub fn with_cache(inner: LinearFactor, map: Arc<dyn TaskMap>, cache: Arc<MapCache>) -> Self {
+        MappedFactor {
+            cache: Some(cache),
+            ..MappedFactor::new(inner, map)
+        }
     }
 
     /// The task-space factor it composes.
@@ -78,7 +94,11 @@ impl Factor for MappedFactor {
             .enumerate()
         {
             let x = states.column(key);
-            self.map.map(&x.as_slice()[..joint], &mut y, m.as_mut());
+            let x = &x.as_slice()[..joint];
+            match &self.cache {
+                Some(c) => c.map(self.map.as_ref(), key, x, &mut y, m.as_mut()),
+                None => self.map.map(x, &mut y, m.as_mut()),
+            }
             for (i, r) in residual.iter_mut().enumerate() {
                 *r += (0..task).map(|j| a[(i, j)] * y[j]).sum::<f64>();
             }
@@ -92,20 +112,24 @@ impl Factor for MappedFactor {
 /// The prior's factors acting through `map`: the initial factor
 /// `‖m(x_0) − μ0‖²_{Σ0⁻¹}` and one transition factor `‖m(x_{i+1}) − Φ m(x_i) − u‖²_{Q⁻¹}`
 /// per step, kind [`PRIOR_KIND`](super::PRIOR_KIND). The prior must be over the map's
-/// task positions.
+/// task positions. The factors share one [`MapCache`], so each linearisation maps every
+/// state once.
 pub fn mapped_prior_factors(
     prior: &GaussMarkovPrior,
     map: &Arc<dyn TaskMap>,
 ) -> Result<Vec<Box<dyn Factor>>> {
+    let cache = Arc::new(MapCache::new(prior.steps() + 1));
     let mut out: Vec<Box<dyn Factor>> = Vec::with_capacity(prior.steps() + 1);
-    out.push(Box::new(MappedFactor::new(
+    out.push(Box::new(MappedFactor::with_cache(
         initial_factor(prior)?,
         map.clone(),
+        cache.clone(),
     )));
     for i in 0..prior.steps() {
-        out.push(Box::new(MappedFactor::new(
+        out.push(Box::new(MappedFactor::with_cache(
             transition_factor(prior, i)?,
             map.clone(),
+            cache.clone(),
         )));
     }
     Ok(out)

@@ -6,6 +6,7 @@ mod gp_prior;
 mod hinge;
 mod joint_limit;
 mod linear;
+mod map_cache;
 mod mapped;
 mod prior;
 
@@ -14,5 +15,6 @@ pub use gp_prior::{gp_phi, gp_prior_factor, gp_q, GP_PRIOR_KIND};
 pub use hinge::{HingeFactor, COLLISION_KIND};
 pub use joint_limit::{JointLimitFactor, JOINT_LIMIT_KIND};
 pub use linear::{selection, LinearFactor};
+pub use map_cache::MapCache;
 pub use mapped::{mapped_prior_factors, MappedFactor};
 pub use prior::{initial_factor, prior_factors, transition_factor, PRIOR_KIND};
