@@ -128,8 +128,15 @@ fn a_sharded_run_merged_equals_the_unsharded_run() {
         timeless(&json(&merged.join("metrics.json")))
     );
     // The same files: config, metrics, summary, priors (after each update too), weights,
-    // trajectories and every plot; the data files byte for byte.
-    assert_eq!(tree(&full), tree(&merged));
+    // trajectories and every plot; the data files byte for byte. (The records of
+    // finished pairs are a run's own, for --resume.)
+    let outputs = |d: &Path| -> Vec<PathBuf> {
+        tree(d)
+            .into_iter()
+            .filter(|p| !p.starts_with(".clamp-work"))
+            .collect()
+    };
+    assert_eq!(outputs(&full), tree(&merged));
     assert!(tree(&merged).contains(&PathBuf::from("incremental/prior_after_04.json")));
     assert!(tree(&merged).contains(&PathBuf::from("plots/reproduction_displaced.png")));
     for f in [
@@ -149,7 +156,7 @@ fn a_sharded_run_merged_equals_the_unsharded_run() {
     // Merging again into the same folder replaces it.
     let (code, err) = merge(&[&shards[0], &shards[1], &shards[2]], &merged);
     assert_eq!(code, Some(0), "{err}");
-    assert_eq!(tree(&full), tree(&merged));
+    assert_eq!(outputs(&full), tree(&merged));
 }
 
 #[test]

@@ -182,6 +182,7 @@ fn a_rerun_replaces_the_earlier_outputs_and_keeps_foreign_files() {
         names(&out),
         [
             ".clamp-run.json",
+            ".clamp-work",
             "config.toml",
             "metrics.json",
             "notes.txt",

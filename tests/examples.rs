@@ -1,12 +1,15 @@
-//! Every experiment file in `examples/` parses and checks against the registry (plugins,
-//! parameters, keys), so the examples cannot rot.
+//! Every experiment file in `examples/` (and `examples/slurm/`) parses and checks
+//! against the registry (plugins, parameters, keys), so the examples cannot rot.
 
 #[test]
 fn example_experiments_parse() {
     let registry = clamp::registry().unwrap();
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
     let mut seen = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
+    let entries = std::fs::read_dir(&dir)
+        .unwrap()
+        .chain(std::fs::read_dir(dir.join("slurm")).unwrap());
+    for entry in entries {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
             let exp = clamp::experiment::Experiment::read(&path, registry)

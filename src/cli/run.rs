@@ -1,4 +1,5 @@
-//! `clamp run [EXPERIMENT.toml] [--out DIR] [--shard K/N]`: the main job.
+//! `clamp run [EXPERIMENT.toml] [--out DIR] [--shard K/N] [--resume] [--list]`: the main
+//! job.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -6,7 +7,7 @@ use std::process::ExitCode;
 use clamp::api::registry::{spec_word, PluginKind, PluginSpec, Registry};
 use clamp::api::{Error, InputKind, Location, Result};
 use clamp::experiment::{
-    run as run_experiment, slug, Choices, Experiment, Shard, BUILTIN_NAME, BUILTIN_REACHING,
+    run_with, slug, Choices, Experiment, RunOptions, Shard, BUILTIN_NAME, BUILTIN_REACHING,
     NAME_MAX,
 };
 
@@ -25,6 +26,14 @@ pub struct Args {
     /// task each; join the shards with `clamp merge`.
     #[arg(long)]
     shard: Option<String>,
+    /// Continue a run that was stopped: skip the (variant, case) pairs it finished into
+    /// the output folder (same resolved configuration; another one is refused).
+    #[arg(long)]
+    resume: bool,
+    /// Print the variants (a `[sweep]` expanded) and the cases with the shard of each
+    /// (of N with `--shard K/N`, else 1/1), and run nothing.
+    #[arg(long)]
+    list: bool,
 }
 
 /// The plugins of a variant with their resolved parameters, as words the flags take
@@ -77,6 +86,60 @@ fn default_out(exp: &Experiment, shard: Option<Shard>) -> Result<PathBuf> {
     Ok(PathBuf::from("runs").join(name))
 }
 
+/// A position for the listing: `[0.1, -0.2, 0.3]`, or `default`.
+fn position(p: &Option<Vec<f64>>) -> String {
+    match p {
+        Some(v) => format!(
+            "[{}]",
+            v.iter()
+                .map(|x| format!("{x}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        None => "default".into(),
+    }
+}
+
+/// The listing of `--list`: every variant, every case with its shard of `count`, and
+/// how many pairs each shard runs.
+fn listing(exp: &Experiment, count: usize) -> String {
+    use std::fmt::Write as _;
+    let (v, c) = (exp.variants.len(), exp.cases.len());
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{}: {v} variants × {c} cases = {} pairs",
+        exp.name,
+        v * c
+    );
+    let _ = writeln!(s, "\nvariants:");
+    for (k, var) in exp.variants.iter().enumerate() {
+        let _ = writeln!(s, "  {:>4}  {}", k + 1, var.name);
+    }
+    let _ = writeln!(
+        s,
+        "\ncases (shard K of {count} runs cases K, K + {count}, K + {}, ...):",
+        2 * count
+    );
+    for (i, case) in exp.cases.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "  {:>4}  shard {}/{count}  {}  scene {}, start {}, goal {}",
+            i + 1,
+            i % count + 1,
+            case.name,
+            case.scene.as_deref().unwrap_or("none"),
+            position(&case.start),
+            position(&case.goal)
+        );
+    }
+    let per: Vec<String> = (0..count)
+        .map(|k| format!("{}", (c + count - 1 - k) / count * v))
+        .collect();
+    let _ = writeln!(s, "\npairs per shard (1..{count}): {}", per.join(", "));
+    s
+}
+
 /// Run the experiment, write its outputs and print the summary.
 pub fn run(args: Args) -> Result<ExitCode> {
     let registry = clamp::registry()?;
@@ -90,6 +153,10 @@ pub fn run(args: Args) -> Result<ExitCode> {
             registry,
         )?,
     };
+    if args.list {
+        print!("{}", listing(&exp, shard.map_or(1, |s| s.count)));
+        return Ok(ExitCode::SUCCESS);
+    }
     let out = match args.out {
         Some(o) => o,
         None => default_out(&exp, shard)?,
@@ -104,16 +171,27 @@ pub fn run(args: Args) -> Result<ExitCode> {
     for v in &exp.variants {
         eprintln!("clamp run: {}: {}", v.name, used(registry, &v.choices));
     }
-    let outcome = run_experiment(&exp, &out, shard, registry)?;
+    let options = RunOptions {
+        shard,
+        resume: args.resume,
+    };
+    let outcome = run_with(&exp, &out, &options, registry)?;
     print!("{}", clamp::experiment::summary_md(&outcome.metrics));
-    let invalid: Vec<String> = outcome
-        .variants
+    let none = Vec::new();
+    let invalid: Vec<String> = outcome.metrics["variants"]
+        .as_array()
+        .unwrap_or(&none)
         .iter()
         .flat_map(|v| {
-            v.cases
+            v["cases"]
+                .as_array()
+                .unwrap_or(&none)
                 .iter()
-                .filter(|c| !c.assessment.verdict.valid)
-                .map(move |c| format!("{}/{}", v.name, c.case))
+                .filter(|c| c["assessment"]["verdict"]["valid"] != true)
+                .map(move |c| {
+                    let name = |x: &serde_json::Value| x.as_str().unwrap_or("").to_string();
+                    format!("{}/{}", name(&v["name"]), name(&c["case"]))
+                })
         })
         .collect();
     if !invalid.is_empty() {

@@ -16,8 +16,8 @@ pub struct PreparedCase<'a> {
     pub scene: Arc<Scene>,
 }
 
-/// How errors name case `index` (0-based) as reproduced by `variant`:
-/// `variant[2].case[1]`, or `case[1]` for the base variant.
-pub(super) fn case_field(variant: &Variant, index: usize) -> String {
-    variant.field(&format!("case[{}]", index + 1))
+/// How errors name `case` as reproduced by `variant`: `variant[2].case[1]`, or
+/// `case[1]` for the base variant (`case_grid[1][7]` for a generated case).
+pub(super) fn case_field(variant: &Variant, case: &Case) -> String {
+    variant.field(&case.field)
 }

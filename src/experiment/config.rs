@@ -52,6 +52,8 @@ pub const TOP_KEYS: &[&str] = &[
     "case",
     "outputs",
     "variant",
+    "sweep",
+    "case_grid",
 ];
 
 /// Keys a `[[variant]]` may override (besides its `name`).
@@ -122,6 +124,9 @@ pub struct Choices {
 pub struct Case {
     /// Name (unique).
     pub name: String,
+    /// How errors name it: `case[2]` for a `[[case]]` table, `case_grid[1][7]` for the
+    /// 7th case of a `[[case_grid]]`.
+    pub field: String,
     /// A scene of the data by name, or a scene TOML file; `None`: no obstacles.
     pub scene: Option<String>,
     /// Start position; default the prior's mean start.
@@ -203,9 +208,12 @@ pub struct Experiment {
 }
 
 mod choices;
+mod grid;
 mod sections;
+mod sweep;
+mod variants;
 
-use sections::{case, data_source, unique};
+use sections::{cases, data_source, unique};
 
 /// A bad-input error at `field` of an experiment file.
 pub(crate) fn err(origin: &str, field: &str, kind: InputKind, msg: impl Into<String>) -> Error {
@@ -238,67 +246,12 @@ impl Experiment {
         let mut base_choices = Choices::defaults(origin);
         base_choices.apply(&t, origin, "")?;
         base_choices.body = crate::body::with_paths_from(&base_choices.body, base);
-        let mut variants = Vec::new();
-        if let Some(v) = t.get("variant") {
-            let arr = v.as_array().ok_or_else(|| {
-                err(
-                    origin,
-                    "variant",
-                    InputKind::WrongType,
-                    "expected [[variant]] tables",
-                )
-            })?;
-            for (k, item) in arr.iter().enumerate() {
-                let field = format!("variant[{}]", k + 1);
-                let vt = table(item, origin, &field)?;
-                let mut accepted = vec!["name"];
-                accepted.extend_from_slice(VARIANT_KEYS);
-                deny_unknown(vt, &accepted, origin, &field)?;
-                let name = match vt.get("name") {
-                    Some(n) => string(n, origin, &format!("{field}.name"))?,
-                    None => format!("variant-{}", k + 1),
-                };
-                let mut choices = base_choices.clone();
-                choices.apply(vt, origin, &field)?;
-                choices.body = crate::body::with_paths_from(&choices.body, base);
-                variants.push(Variant {
-                    name,
-                    index: Some(k + 1),
-                    choices,
-                });
-            }
-        }
-        if variants.is_empty() {
-            variants.push(Variant {
-                name: "base".into(),
-                index: None,
-                choices: base_choices,
-            });
-        }
+        let variants = variants::variants(&t, origin, base, &base_choices)?;
         for v in &variants {
             v.choices.check(registry)?;
         }
         unique(variants.iter().map(|v| v.name.as_str()), origin, "variant")?;
-        let cases = match t.get("case") {
-            None => Vec::new(),
-            Some(v) => {
-                let arr = v.as_array().ok_or_else(|| {
-                    err(
-                        origin,
-                        "case",
-                        InputKind::WrongType,
-                        "expected [[case]] tables",
-                    )
-                })?;
-                arr.iter()
-                    .enumerate()
-                    .map(|(k, c)| {
-                        let field = format!("case[{}]", k + 1);
-                        case(table(c, origin, &field)?, origin, &field)
-                    })
-                    .collect::<Result<Vec<_>>>()?
-            }
-        };
+        let cases = cases(&t, origin)?;
         unique(cases.iter().map(|c| c.name.as_str()), origin, "case")?;
         for c in &cases {
             for e in &c.events {

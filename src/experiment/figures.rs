@@ -6,8 +6,9 @@
 //! of its shards, at the paths of the run's [`PlotFiles`].
 
 use super::data::Data;
+use super::finished::FinishedCase;
 use super::layout::PlotFiles;
-use super::outcome::{CaseOutcome, VariantOutcome};
+use super::outcome::VariantOutcome;
 use crate::api::{Error, GaussMarkovPrior, Result, Scene, Trajectory};
 use crate::jaco2::Robot;
 use crate::plot;
@@ -43,29 +44,16 @@ pub struct Drawn<'a> {
 }
 
 impl<'a> Drawn<'a> {
-    /// The view of a run's outcome.
-    pub fn of(v: &'a VariantOutcome) -> Drawn<'a> {
+    /// The view of a run's learned variant `v` and its finished cases `cases`.
+    pub fn of(v: &'a VariantOutcome, cases: &'a [FinishedCase]) -> Drawn<'a> {
         Drawn {
             name: &v.name,
             demos: &v.trajectories,
             weights: &v.weights,
             priors: &v.priors,
-            cases: v.cases.iter().map(drawn_case).collect(),
+            cases: cases.iter().map(FinishedCase::drawn).collect(),
             robot: v.robot.as_ref(),
         }
-    }
-}
-
-fn drawn_case(c: &CaseOutcome) -> DrawnCase<'_> {
-    DrawnCase {
-        start: &c.start,
-        goal: &c.goal,
-        marks: plot::Marks {
-            closest: c.assessment.clearance.as_ref().map(|x| x.closest.clone()),
-            via: c.via.clone(),
-        },
-        trajectory: &c.trajectory,
-        end_effector: c.end_effector.as_ref(),
     }
 }
 

@@ -192,29 +192,48 @@ impl Folder {
         ))
     }
 
-    /// Write a run's outputs: make the layout's folders, list the earlier and the new
-    /// files in the marker, run `write` (which writes every file of `layout`), remove the
-    /// earlier files the new run did not write again (never one that is now a new output
-    /// or one of `inputs`, by any name), the earlier folders left empty, and list the new
-    /// files in the marker.
+    /// Begin writing a run's outputs: make the layout's folders and list the earlier and
+    /// the new files in the marker, so that whatever the run writes from now on (the
+    /// records of its finished pairs, then its outputs) is covered by the marker even if
+    /// the run is killed.
+    pub fn begin(&self, layout: &Layout) -> Result<()> {
+        let mk = |d: &Path| std::fs::create_dir_all(d).map_err(|e| Error::io(d, &e));
+        mk(&layout.root)?;
+        for d in layout.folders() {
+            mk(&d)?;
+        }
+        let mut all = self.previous.clone();
+        all.extend(relative(layout, layout.files()));
+        let mut all_folders = self.previous_folders.clone();
+        all_folders.extend(relative(layout, layout.folders()));
+        write_atomic(&layout.marker, marker_text(&all, &all_folders).as_bytes())
+    }
+
+    /// Write a run's outputs: [`begin`](Folder::begin), then [`finish`](Folder::finish).
     pub fn write(
         self,
         layout: &Layout,
         inputs: &[PathBuf],
         write: impl FnOnce() -> Result<()>,
     ) -> Result<()> {
-        let mk = |d: &Path| std::fs::create_dir_all(d).map_err(|e| Error::io(d, &e));
-        mk(&layout.root)?;
-        for d in layout.folders() {
-            mk(&d)?;
-        }
+        self.begin(layout)?;
+        self.finish(layout, inputs, write)
+    }
+
+    /// Finish writing a run's outputs once [`begin`](Folder::begin) listed them: run
+    /// `write` (which writes every file of `layout`), remove the earlier files the new
+    /// run did not write again (never one that is now a new output or one of `inputs`,
+    /// by any name), the earlier folders left empty, and list the new files in the
+    /// marker.
+    pub fn finish(
+        self,
+        layout: &Layout,
+        inputs: &[PathBuf],
+        write: impl FnOnce() -> Result<()>,
+    ) -> Result<()> {
         let files = relative(layout, layout.files());
         let folders = relative(layout, layout.folders());
-        let mut all = self.previous.clone();
-        all.extend(files.iter().cloned());
-        let mut all_folders = self.previous_folders.clone();
-        all_folders.extend(folders.iter().cloned());
-        write_atomic(&layout.marker, marker_text(&all, &all_folders).as_bytes())?;
+        let new: HashSet<&PathBuf> = files.iter().collect();
         write()?;
         let keep: HashSet<(u64, u64)> = layout
             .files()
@@ -223,7 +242,7 @@ impl Folder {
             .chain(inputs.iter().map(PathBuf::as_path))
             .filter_map(identity)
             .collect();
-        for rel in self.previous.iter().filter(|p| !files.contains(p)) {
+        for rel in self.previous.iter().filter(|p| !new.contains(p)) {
             let p = self.root.join(rel);
             let Ok(m) = std::fs::symlink_metadata(&p) else {
                 continue;

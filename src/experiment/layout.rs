@@ -80,6 +80,17 @@ pub struct PlotFiles {
     pub variants: Vec<VariantPlots>,
 }
 
+/// The records of a run's finished pairs ([`WORK_DIR`](super::records::WORK_DIR)).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorkFiles {
+    /// The folder of the records.
+    pub dir: PathBuf,
+    /// The resolved configuration of the run that writes the records.
+    pub config: PathBuf,
+    /// Per variant, its folder and the record of each case of the run, in case order.
+    pub variants: Vec<(PathBuf, Vec<PathBuf>)>,
+}
+
 /// What the layout needs of the data.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Facts {
@@ -108,6 +119,9 @@ pub struct Layout {
     pub variants: Vec<VariantFiles>,
     /// The figures, when the experiment writes plots.
     pub plots: Option<PlotFiles>,
+    /// The records of finished pairs, for a run ([`Layout::with_work`]); `None` for a
+    /// merge.
+    pub work: Option<WorkFiles>,
 }
 
 /// Who makes a path: the run itself, a variant, a case, or a case of a variant.
@@ -230,9 +244,35 @@ impl Layout {
             cases: cases.to_vec(),
             variants,
             plots,
+            work: None,
         };
         layout.check(exp)?;
         Ok(layout)
+    }
+
+    /// The layout with the records of its finished pairs (a run's; module
+    /// [`records`](super::records)): `<WORK_DIR>/<variant>/<case>.json`.
+    pub fn with_work(mut self, exp: &Experiment) -> Layout {
+        let dir = self.root.join(super::records::WORK_DIR);
+        let variants = exp
+            .variants
+            .iter()
+            .map(|v| {
+                let vd = dir.join(slug(&v.name));
+                let records = self
+                    .cases
+                    .iter()
+                    .map(|&c| vd.join(format!("{}.json", slug(&exp.cases[c].name))))
+                    .collect();
+                (vd, records)
+            })
+            .collect();
+        self.work = Some(WorkFiles {
+            config: dir.join("config.toml"),
+            dir,
+            variants,
+        });
+        self
     }
 
     /// Every path with its owner, the run's own first (so that a collision blames the
@@ -284,6 +324,14 @@ impl Layout {
                     for f in svg_png(stem) {
                         add(&f, o, "its figure", false);
                     }
+                }
+            }
+        }
+        if let Some(w) = &self.work {
+            add(&w.config, Owner::Run, "the records' configuration", false);
+            for (k, (_, records)) in w.variants.iter().enumerate() {
+                for (r, &c) in records.iter().zip(&self.cases) {
+                    add(r, Owner::Pair(k, c), "its record", false);
                 }
             }
         }
@@ -374,6 +422,10 @@ impl Layout {
         if let Some(p) = &self.plots {
             f.push(p.dir.clone());
         }
+        if let Some(w) = &self.work {
+            f.push(w.dir.clone());
+            f.extend(w.variants.iter().map(|(d, _)| d.clone()));
+        }
         f
     }
 }
@@ -396,19 +448,16 @@ fn check_names(exp: &Experiment) -> Result<()> {
             return Err(empty(v.field("name"), v.label()));
         }
     }
-    for (i, c) in exp.cases.iter().enumerate() {
+    for c in &exp.cases {
         if slug(&c.name).is_empty() {
-            return Err(empty(
-                format!("case[{}].name", i + 1),
-                format!("case[{}]", i + 1),
-            ));
+            return Err(empty(format!("{}.name", c.field), c.field.clone()));
         }
     }
     Ok(())
 }
 
 fn case_label(exp: &Experiment, c: usize) -> String {
-    format!("case[{}] `{}`", c + 1, exp.cases[c].name)
+    format!("{} `{}`", exp.cases[c].field, exp.cases[c].name)
 }
 
 fn describe(exp: &Experiment, owner: Owner) -> String {
@@ -424,7 +473,7 @@ fn describe(exp: &Experiment, owner: Owner) -> String {
 fn blame(exp: &Experiment, owner: Owner, msg: String) -> Error {
     let field = match owner {
         Owner::Variant(k) => exp.variants[k].field("name"),
-        Owner::Case(c) | Owner::Pair(_, c) => format!("case[{}].name", c + 1),
+        Owner::Case(c) | Owner::Pair(_, c) => format!("{}.name", exp.cases[c].field),
         Owner::Run => "name".into(),
     };
     Error::input(

@@ -6,7 +6,9 @@ mod builtin;
 mod case;
 mod config;
 mod data;
+mod difference;
 mod figures;
+mod finished;
 mod folder;
 mod layout;
 mod learn;
@@ -15,6 +17,7 @@ mod metrics;
 mod outcome;
 mod outputs;
 mod pipeline;
+mod records;
 mod reproduce;
 mod resolved;
 mod run;
@@ -26,14 +29,16 @@ pub use config::{
 };
 pub use data::Data;
 pub use figures::{write_figures, Drawn, DrawnCase};
+pub use finished::FinishedCase;
 pub use folder::{Folder, MARKER_FORMAT};
 pub use layout::{
-    CaseFiles, Facts, Layout, PlotFiles, VariantFiles, VariantPlots, MARKER, NAME_MAX,
+    CaseFiles, Facts, Layout, PlotFiles, VariantFiles, VariantPlots, WorkFiles, MARKER, NAME_MAX,
 };
 pub use learn::weigh_in_rooms;
 pub use merge::merge;
 pub use metrics::{path_metrics, PathMetrics};
 pub use outcome::{CaseOutcome, PriorMetrics, VariantOutcome};
 pub use outputs::{metrics_json, slug, summary_md, weights_csv, write_outputs, METRICS_FORMAT};
+pub use records::{config_hash, RECORD_FORMAT, WORK_DIR};
 pub use resolved::resolved_toml;
-pub use run::{run, RunOutcome, Shard};
+pub use run::{run, run_with, RunOptions, RunOutcome, Shard};

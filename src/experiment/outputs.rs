@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 
 use serde_json::{json, Value};
 
+use super::finished::FinishedCase;
 use super::layout::Layout;
 use super::outcome::VariantOutcome;
 use crate::api::io::{write_atomic, write_prior, write_trajectory};
@@ -28,26 +29,19 @@ pub fn slug(name: &str) -> String {
 }
 
 /// `metrics.json` as a value: per variant, the learner's report, the metrics of every
-/// prior (after each update), and every case.
+/// prior (after each update), and every finished case of `finished` (per variant, in
+/// case order).
 pub fn metrics_json(
     experiment: &str,
     shard: Option<(usize, usize)>,
     outcomes: &[VariantOutcome],
-    case_index: &[usize],
+    finished: &[Vec<FinishedCase>],
 ) -> Value {
     let variants: Vec<Value> = outcomes
         .iter()
-        .map(|v| {
-            let cases: Vec<Value> = v
-                .cases
-                .iter()
-                .zip(case_index)
-                .map(|(c, i)| {
-                    let mut o = serde_json::to_value(c).expect("case outcome serialises");
-                    o["index"] = json!(i);
-                    o
-                })
-                .collect();
+        .zip(finished)
+        .map(|(v, done)| {
+            let cases: Vec<Value> = done.iter().map(|c| c.entry.clone()).collect();
             json!({
                 "name": v.name,
                 "learn": v.report,
@@ -195,19 +189,21 @@ fn mismatch(what: &str, layout: usize, produced: usize) -> Error {
     ))
 }
 
-/// Write the priors, weights and trajectories of `outcomes` and the run's `metrics.json`,
-/// `summary.md` and `config.toml` (`resolved`) to the paths of `layout` (its folders
-/// exist). Every file is written whole or not at all.
+/// Write the priors and weights of `outcomes`, the trajectories of `finished` (per
+/// variant, in case order) and the run's `metrics.json`, `summary.md` and `config.toml`
+/// (`resolved`) to the paths of `layout` (its folders exist). Every file is written
+/// whole or not at all.
 pub fn write_outputs(
     layout: &Layout,
     resolved: &str,
     metrics: &Value,
     outcomes: &[VariantOutcome],
+    finished: &[Vec<FinishedCase>],
 ) -> Result<()> {
-    if layout.variants.len() != outcomes.len() {
+    if layout.variants.len() != outcomes.len() || finished.len() != outcomes.len() {
         return Err(mismatch("variants", layout.variants.len(), outcomes.len()));
     }
-    for (files, v) in layout.variants.iter().zip(outcomes) {
+    for ((files, v), done) in layout.variants.iter().zip(outcomes).zip(finished) {
         write_prior(&files.prior, v.priors.last().expect("a prior"))?;
         let after = if v.priors.len() > 1 {
             v.priors.len()
@@ -221,10 +217,10 @@ pub fn write_outputs(
             write_prior(path, p)?;
         }
         write_atomic(&files.weights, weights_csv(&v.weights).as_bytes())?;
-        if files.cases.len() != v.cases.len() {
-            return Err(mismatch("cases", files.cases.len(), v.cases.len()));
+        if files.cases.len() != done.len() {
+            return Err(mismatch("cases", files.cases.len(), done.len()));
         }
-        for (cf, c) in files.cases.iter().zip(&v.cases) {
+        for (cf, c) in files.cases.iter().zip(done) {
             write_trajectory(&cf.trajectory, &c.trajectory)?;
             match (&cf.end_effector, &c.end_effector) {
                 (Some(path), Some(ee)) => write_trajectory(path, ee)?,

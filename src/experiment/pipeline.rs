@@ -84,7 +84,7 @@ pub(super) fn setup(
 ) -> Result<reproduce::CaseSetup> {
     let (start, goal) = endpoints(data, prior, pc.case);
     reproduce::setup(exp, variant, body, prior, pc, start, goal, registry)
-        .map_err(|e| in_case(e, exp, &case_field(variant, pc.index)))
+        .map_err(|e| in_case(e, exp, &case_field(variant, pc.case)))
 }
 
 /// Reproduce a case with the variant's learned `prior` and `body`: set it up and solve.

@@ -22,7 +22,7 @@ fn other_events(
     pc: &PreparedCase<'_>,
     registry: &Registry,
 ) -> Result<Vec<Box<dyn Likelihood>>> {
-    let field = case_field(variant, pc.index);
+    let field = case_field(variant, pc.case);
     let mut events: Vec<Box<dyn Likelihood>> = Vec::new();
     for (k, (time, pos)) in pc.case.via.iter().enumerate() {
         let event = ViaPointEvent::at(*time, pos, &exp.origin, &format!("{field}.via[{k}]"))?;
@@ -43,7 +43,7 @@ fn ends(
     start: Option<&[f64]>,
     goal: Option<&[f64]>,
 ) -> Result<(Option<End>, Option<End>)> {
-    let field = case_field(variant, pc.index);
+    let field = case_field(variant, pc.case);
     let end = |v: Option<&[f64]>, key: &str| {
         v.map(|v| End::by_count(v.to_vec(), body, &exp.origin, &format!("{field}.{key}")))
             .transpose()
@@ -71,7 +71,7 @@ pub(super) fn check(
         if !pc.case.via.is_empty() {
             return Err(err(
                 &exp.origin,
-                &format!("{}.via", case_field(variant, pc.index)),
+                &format!("{}.via", case_field(variant, pc.case)),
                 InputKind::InvalidValue,
                 "via-points are not supported with a robot body (they would be joint angles)",
             ));

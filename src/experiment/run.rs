@@ -13,13 +13,15 @@ use super::case::PreparedCase;
 use super::config::{Experiment, Variant};
 use super::data::Data;
 use super::figures::{write_figures, Drawn};
+use super::finished::FinishedCase;
 use super::folder::Folder;
-use super::layout::{Facts, Layout};
+use super::layout::{Facts, Layout, WorkFiles};
 use super::learn::{learn, preprocessed};
-use super::outcome::{all_prior_metrics, VariantOutcome};
+use super::outcome::{all_prior_metrics, CaseOutcome, VariantOutcome};
 use super::outputs::{metrics_json, write_outputs};
 use super::pipeline::{check_case, reproduce, setup};
-use crate::api::io::FilePlan;
+use super::records::{self, config_hash};
+use crate::api::io::{write_atomic, FilePlan};
 use crate::api::registry::Registry;
 use crate::api::{Error, InputKind, Location, Result, Scene, Trajectory};
 use crate::body::ReproductionBody;
@@ -61,9 +63,21 @@ impl Shard {
     }
 }
 
+/// How to run an experiment.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct RunOptions {
+    /// Run only the cases of this shard.
+    pub shard: Option<Shard>,
+    /// Skip the pairs an earlier run of the same resolved configuration finished into
+    /// the same folder (their records, module [`records`](super::records)); refuse a
+    /// folder of another configuration.
+    pub resume: bool,
+}
+
 /// What a run produced.
 pub struct RunOutcome {
-    /// Per variant.
+    /// Per variant; its `cases` are those this run solved (a resumed run skips the
+    /// pairs found finished: `metrics` holds every case).
     pub variants: Vec<VariantOutcome>,
     /// `metrics.json` as written.
     pub metrics: serde_json::Value,
@@ -177,7 +191,7 @@ fn check<'e>(
     let data = Data::load(&exp.data)?;
     let mut all = Vec::new();
     for (i, c) in exp.cases.iter().enumerate() {
-        let field = format!("case[{}].scene", i + 1);
+        let field = format!("{}.scene", c.field);
         let scene = data.scene(c.scene.as_deref(), &exp.base, &exp.origin, &field)?;
         all.push(PreparedCase {
             index: i,
@@ -195,7 +209,7 @@ fn check<'e>(
         .into_iter()
         .filter(|&i| shard.is_none_or(|s| s.holds(i)))
         .collect();
-    let layout = Layout::new(exp, &facts, &mine, out, registry)?;
+    let layout = Layout::new(exp, &facts, &mine, out, registry)?.with_work(exp);
     let inputs = inputs(exp, &data);
     check_inputs(&inputs, &layout)?;
     let folder = Folder::claim(out)?;
@@ -231,17 +245,62 @@ fn check<'e>(
     })
 }
 
-/// Run `exp` (the cases of `shard` only, when given) and write its outputs to `out`.
-///
-/// Nothing is learned, solved or written before every check passed: the experiment,
-/// the data and the scenes, the output names and folder, and every case of every
-/// variant against the variant's grid. Once every variant is learned, every case is set
-/// up on its prior (events assembled, the arm's initial guess) before any is solved.
-/// The outputs replace those of an earlier run in `out` ([`Folder`]).
+/// Run `exp` (the cases of `shard` only, when given) and write its outputs to `out`:
+/// [`run_with`] without `--resume`.
 pub fn run(
     exp: &Experiment,
     out: &Path,
     shard: Option<Shard>,
+    registry: &Registry,
+) -> Result<RunOutcome> {
+    let options = RunOptions {
+        shard,
+        resume: false,
+    };
+    run_with(exp, out, &options, registry)
+}
+
+/// The finished pairs an earlier run left in the folder of `layout` (per variant, per
+/// case of the run), when resuming; none otherwise.
+fn resumed(
+    exp: &Experiment,
+    layout: &Layout,
+    resume: bool,
+    hash: &str,
+) -> Result<Vec<Vec<Option<FinishedCase>>>> {
+    let work = layout.work.as_ref().expect("a run's layout has records");
+    if resume {
+        records::check_resume(&work.config, &exp.resolved)?;
+    }
+    exp.variants
+        .iter()
+        .zip(&work.variants)
+        .map(|(v, (_, paths))| {
+            paths
+                .iter()
+                .zip(&layout.cases)
+                .map(|(p, &c)| match resume {
+                    true => records::read_record(p, hash, &v.name, &exp.cases[c].name),
+                    false => Ok(None),
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Run `exp` as `options` say and write its outputs to `out`.
+///
+/// Nothing is learned, solved or written before every check passed: the experiment,
+/// the data and the scenes, the output names and folder, every case of every variant
+/// against the variant's grid, and with `--resume` the records of the pairs already
+/// finished. Once every variant is learned, every case still to solve is set up on its
+/// prior (events assembled, the arm's initial guess) before any is solved, and before
+/// anything is written. Each pair's record is written the moment it is solved; the outputs replace those of an earlier
+/// run in `out` ([`Folder`]) once every pair is finished.
+pub fn run_with(
+    exp: &Experiment,
+    out: &Path,
+    options: &RunOptions,
     registry: &Registry,
 ) -> Result<RunOutcome> {
     let Checked {
@@ -252,29 +311,50 @@ pub fn run(
         inputs,
         demos,
         bodies,
-    } = check(exp, out, shard, registry)?;
-    let progress = Progress::new(exp.variants.len() * (1 + cases.len()));
-    let work = Work {
+    } = check(exp, out, options.shard, registry)?;
+    let hash = config_hash(&exp.resolved);
+    let earlier = resumed(exp, &layout, options.resume, &hash)?;
+    let todo = earlier.iter().flatten().filter(|d| d.is_none()).count();
+    if options.resume {
+        eprintln!(
+            "clamp run: resuming: {} of {} pairs finished earlier",
+            earlier.iter().map(Vec::len).sum::<usize>() - todo,
+            earlier.iter().map(Vec::len).sum::<usize>()
+        );
+    }
+    let work = layout.work.as_ref().expect("a run's layout has records");
+    let begin = || {
+        folder.begin(&layout)?;
+        write_atomic(&work.config, exp.resolved.as_bytes())
+    };
+    let progress = Progress::new(exp.variants.len() + todo);
+    let w = Work {
         exp,
         data: &data,
         bodies: &bodies,
         cases: &cases,
         registry,
+        records: work,
+        hash: &hash,
     };
-    let done = learn_and_reproduce(&work, demos, &progress);
+    let done = learn_and_reproduce(&w, demos, earlier, begin, &progress);
     progress.finish();
-    let variants = done?;
+    let (variants, finished) = done?;
     let metrics = metrics_json(
         &exp.name,
-        shard.map(|s| (s.index, s.count)),
+        options.shard.map(|s| (s.index, s.count)),
         &variants,
-        &layout.cases,
+        &finished,
     );
-    folder.write(&layout, &inputs, || {
-        write_outputs(&layout, &exp.resolved, &metrics, &variants)?;
+    folder.finish(&layout, &inputs, || {
+        write_outputs(&layout, &exp.resolved, &metrics, &variants, &finished)?;
         match &layout.plots {
             Some(files) => {
-                let drawn: Vec<Drawn<'_>> = variants.iter().map(Drawn::of).collect();
+                let drawn: Vec<Drawn<'_>> = variants
+                    .iter()
+                    .zip(&finished)
+                    .map(|(v, f)| Drawn::of(v, f))
+                    .collect();
                 let scenes: Vec<(&str, &Scene)> = cases
                     .iter()
                     .map(|pc| (pc.case.name.as_str(), pc.scene.as_ref()))
@@ -288,21 +368,31 @@ pub fn run(
 }
 
 /// What the work of a run needs: the experiment, its data, every variant's body, the
-/// cases of this run, the registry.
+/// cases of this run, the registry, and where the records of finished pairs go.
 struct Work<'w, 'e> {
     exp: &'e Experiment,
     data: &'w Data,
     bodies: &'w [ReproductionBody],
     cases: &'w [PreparedCase<'e>],
     registry: &'w Registry,
+    /// Where each finished pair's record goes.
+    records: &'w WorkFiles,
+    /// The hash of the resolved configuration, in every record.
+    hash: &'w str,
 }
 
-/// Learn every variant, set every case up on its prior, then reproduce every case.
+/// Learn every variant, set every case still to solve up on its prior, call `begin`
+/// (the first write to the output folder), then solve those cases, writing each one's
+/// record as it finishes; the finished pairs of `earlier` (per variant, per case of the
+/// run) are taken as they are. Returns the variants (with
+/// the cases this run solved) and every finished pair, per variant in case order.
 fn learn_and_reproduce(
     w: &Work<'_, '_>,
     demos: Vec<Vec<Trajectory>>,
+    earlier: Vec<Vec<Option<FinishedCase>>>,
+    begin: impl FnOnce() -> Result<()>,
     progress: &Progress,
-) -> Result<Vec<VariantOutcome>> {
+) -> Result<(Vec<VariantOutcome>, Vec<Vec<FinishedCase>>)> {
     let (exp, data, cases, registry) = (w.exp, w.data, w.cases, w.registry);
     let learned = in_order(
         exp.variants
@@ -319,37 +409,56 @@ fn learn_and_reproduce(
             })
             .collect(),
     )?;
-    let pairs: Vec<(usize, &PreparedCase<'_>)> = (0..exp.variants.len())
-        .flat_map(|k| cases.iter().map(move |pc| (k, pc)))
+    let pairs: Vec<(usize, usize)> = (0..exp.variants.len())
+        .flat_map(|k| (0..cases.len()).map(move |i| (k, i)))
+        .filter(|&(k, i)| earlier[k][i].is_none())
         .collect();
     let prior = |k: usize| learned[k].priors.last().expect("at least one prior");
     in_order(
         pairs
             .par_iter()
-            .map(|&(k, pc)| {
+            .map(|&(k, i)| {
                 let v = &exp.variants[k];
-                setup(exp, data, v, &w.bodies[k], prior(k), pc, registry).map(drop)
+                setup(exp, data, v, &w.bodies[k], prior(k), &cases[i], registry).map(drop)
             })
             .collect(),
     )?;
-    let mut solved = in_order(
+    begin()?;
+    let solved = in_order(
         pairs
             .par_iter()
-            .map(|&(k, pc)| {
-                let v = &exp.variants[k];
+            .map(|&(k, i)| {
+                let (v, pc) = (&exp.variants[k], &cases[i]);
                 let c = reproduce(exp, data, v, &w.bodies[k], prior(k), pc, registry)?;
+                let done = FinishedCase::solved(pc.index, &c);
+                let path = &w.records.variants[k].1[i];
+                records::write_record(path, w.hash, &v.name, &pc.case.name, &done)?;
                 progress.step(&format!("{}: case {}", v.name, pc.case.name));
-                Ok(c)
+                Ok((c, done))
             })
             .collect(),
-    )?
-    .into_iter();
-    Ok(exp
+    )?;
+    let mut finished = earlier;
+    let mut outcomes: Vec<Vec<CaseOutcome>> = vec![Vec::new(); exp.variants.len()];
+    for (&(k, i), (c, done)) in pairs.iter().zip(solved) {
+        finished[k][i] = Some(done);
+        outcomes[k].push(c);
+    }
+    let finished: Vec<Vec<FinishedCase>> = finished
+        .into_iter()
+        .map(|v| {
+            v.into_iter()
+                .map(|d| d.expect("every pair finished"))
+                .collect()
+        })
+        .collect();
+    let variants = exp
         .variants
         .iter()
         .zip(learned)
         .zip(w.bodies)
-        .map(|((v, l), body)| VariantOutcome {
+        .zip(outcomes)
+        .map(|(((v, l), body), cases)| VariantOutcome {
             name: v.name.clone(),
             robot: body.robot().map(|r| r.arm.robot().clone()),
             prior_metrics: all_prior_metrics(&l.priors, l.trajectories.len()),
@@ -357,7 +466,8 @@ fn learn_and_reproduce(
             weights: l.weights,
             priors: l.priors,
             report: l.report,
-            cases: solved.by_ref().take(cases.len()).collect(),
+            cases,
         })
-        .collect())
+        .collect();
+    Ok((variants, finished))
 }

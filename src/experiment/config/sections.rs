@@ -102,6 +102,45 @@ pub(super) fn data_source(t: &toml::Table, origin: &str, base: &Path) -> Result<
     ))
 }
 
+/// The tables of the list `key` of `t` (`[[case]]`, `[[case_grid]]`), with their fields.
+fn tables<'t>(
+    t: &'t toml::Table,
+    key: &str,
+    origin: &str,
+) -> Result<Vec<(&'t toml::Table, String)>> {
+    let Some(v) = t.get(key) else {
+        return Ok(Vec::new());
+    };
+    let arr = v.as_array().ok_or_else(|| {
+        err(
+            origin,
+            key,
+            InputKind::WrongType,
+            format!("expected [[{key}]] tables"),
+        )
+    })?;
+    arr.iter()
+        .enumerate()
+        .map(|(k, c)| {
+            let field = format!("{key}[{}]", k + 1);
+            Ok((table(c, origin, &field)?, field))
+        })
+        .collect()
+}
+
+/// The cases of the experiment table `t`: its `[[case]]` tables, then the cases of its
+/// `[[case_grid]]` tables, in file order.
+pub(super) fn cases(t: &toml::Table, origin: &str) -> Result<Vec<Case>> {
+    let mut out = Vec::new();
+    for (c, field) in tables(t, "case", origin)? {
+        out.push(case(c, origin, &field)?);
+    }
+    for (g, field) in tables(t, "case_grid", origin)? {
+        out.extend(super::grid::grid_cases(g, origin, &field)?);
+    }
+    Ok(out)
+}
+
 pub(super) fn case(t: &toml::Table, origin: &str, field: &str) -> Result<Case> {
     deny_unknown(
         t,
@@ -158,6 +197,7 @@ pub(super) fn case(t: &toml::Table, origin: &str, field: &str) -> Result<Case> {
     }
     Ok(Case {
         name,
+        field: field.to_string(),
         scene: t
             .get("scene")
             .map(|v| string(v, origin, &format!("{field}.scene")))

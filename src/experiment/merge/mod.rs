@@ -189,9 +189,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path, registry: &Registry) -> Result<Value>
     let scenes = exp
         .cases
         .iter()
-        .enumerate()
-        .map(|(i, c)| {
-            let field = format!("case[{}].scene", i + 1);
+        .map(|c| {
+            let field = format!("{}.scene", c.field);
             data.scene(c.scene.as_deref(), &exp.base, &exp.origin, &field)
         })
         .collect::<Result<Vec<_>>>()?;

@@ -1,0 +1,193 @@
+//! `clamp run --resume`: every finished (variant, case) pair is recorded the moment it
+//! is solved, a run killed half way continues where it stopped and ends with the
+//! metrics of an uninterrupted run, a finished run resumed solves nothing, and a folder
+//! of another configuration or with a damaged record is refused with exit code 2.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+mod common;
+use common::{clamp, write};
+
+/// 2 variants × 8 cases (a grid of starts), enough work to be stopped half way.
+const EXP: &str = r#"
+name = "resumable"
+learner = "batch"
+[data]
+scenario = "reaching"
+seed = 5
+demos = 4
+[preprocess]
+steps = 30
+[sweep]
+solver = ["gauss-newton", "clarabel-sqp"]
+[[case_grid]]
+name = "start"
+scene = "room_displaced"
+start = { min = [-0.4, -0.1, 0.15], max = [0.1, -0.05, 0.2], steps = [4, 1, 2] }
+"#;
+
+fn json(p: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+}
+
+fn timeless(v: &serde_json::Value) -> serde_json::Value {
+    match v {
+        serde_json::Value::Object(m) => m
+            .iter()
+            .filter(|(k, _)| k.as_str() != "seconds")
+            .map(|(k, x)| (k.clone(), timeless(x)))
+            .collect(),
+        serde_json::Value::Array(a) => a.iter().map(timeless).collect(),
+        other => other.clone(),
+    }
+}
+
+fn run(exp: &str, out: &Path, extra: &[&str]) -> (Option<i32>, String) {
+    let mut args = vec!["run", exp, "--out", out.to_str().unwrap()];
+    args.extend(extra);
+    let o = clamp(&args);
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// The records below `out`.
+fn records(out: &Path) -> Vec<PathBuf> {
+    let work = out.join(".clamp-work");
+    let mut v = Vec::new();
+    for d in std::fs::read_dir(&work).into_iter().flatten().flatten() {
+        if d.path().is_dir() {
+            for f in std::fs::read_dir(d.path()).unwrap().flatten() {
+                if f.path().extension().is_some_and(|e| e == "json") {
+                    v.push(f.path());
+                }
+            }
+        }
+    }
+    v.sort();
+    v
+}
+
+#[test]
+fn a_killed_run_resumes_where_it_stopped() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write(dir.path(), "exp.toml", EXP);
+    let full = dir.path().join("full");
+    let (code, err) = run(&exp, &full, &[]);
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(records(&full).len(), 16, "every pair recorded");
+    // Killed once the first pairs are recorded.
+    let out = dir.path().join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_clamp"))
+        .args(["run", &exp, "--out", out.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let t = Instant::now();
+    while records(&out).len() < 2 && t.elapsed() < Duration::from_secs(120) {
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+    let finished = records(&out).len();
+    assert!(finished >= 2, "records written as pairs finish");
+    let (code, err) = run(&exp, &out, &["--resume"]);
+    assert_eq!(code, Some(0), "{err}");
+    if finished < 16 {
+        assert!(
+            err.contains(&format!(
+                "resuming: {finished} of 16 pairs finished earlier"
+            )),
+            "{err}"
+        );
+    }
+    assert_eq!(
+        timeless(&json(&full.join("metrics.json"))),
+        timeless(&json(&out.join("metrics.json")))
+    );
+    // No temporary file is left anywhere.
+    let marker = std::fs::read_to_string(out.join(".clamp-run.json")).unwrap();
+    assert!(marker.contains(".clamp-work/"), "{marker}");
+    assert!(records(&out).len() == 16);
+}
+
+#[test]
+fn a_finished_run_resumed_solves_nothing_and_one_lost_pair_is_solved_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write(dir.path(), "exp.toml", EXP);
+    let out = dir.path().join("out");
+    let (code, err) = run(&exp, &out, &[]);
+    assert_eq!(code, Some(0), "{err}");
+    let before = json(&out.join("metrics.json"));
+    let (code, err) = run(&exp, &out, &["--resume"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        err.contains("resuming: 16 of 16 pairs finished earlier"),
+        "{err}"
+    );
+    // Every entry taken as it was, solve times included.
+    assert_eq!(before, json(&out.join("metrics.json")));
+    let lost = &records(&out)[3];
+    std::fs::remove_file(lost).unwrap();
+    let (code, err) = run(&exp, &out, &["--resume"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        err.contains("resuming: 15 of 16 pairs finished earlier"),
+        "{err}"
+    );
+    assert!(lost.is_file());
+    assert_eq!(
+        timeless(&before),
+        timeless(&json(&out.join("metrics.json")))
+    );
+}
+
+#[test]
+fn another_configuration_or_a_damaged_record_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write(dir.path(), "exp.toml", EXP);
+    let out = dir.path().join("out");
+    let (code, err) = run(&exp, &out, &[]);
+    assert_eq!(code, Some(0), "{err}");
+    let metrics = std::fs::read(out.join("metrics.json")).unwrap();
+    let other = write(
+        dir.path(),
+        "other.toml",
+        &EXP.replace("steps = 30", "steps = 30\nband = 5"),
+    );
+    let (code, err) = run(&other, &out, &["--resume"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains(".clamp-work/config.toml")
+            && err.contains("band")
+            && err.contains("another resolved configuration"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(out.join("metrics.json")).unwrap(), metrics);
+    assert_eq!(records(&out).len(), 16, "nothing lost");
+    // A record damaged by hand is named.
+    let damaged = records(&out)[0].clone();
+    std::fs::write(
+        &damaged,
+        "{\"format\": \"clamp-pair\", \"version\": 1, \"x\": 1}",
+    )
+    .unwrap();
+    let (code, err) = run(&exp, &out, &["--resume"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains(&damaged.display().to_string()) && err.contains("`x`"),
+        "{err}"
+    );
+    // Without --resume the run starts over and replaces it.
+    let (code, err) = run(&other, &out, &[]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(std::fs::read_to_string(&damaged)
+        .unwrap()
+        .contains("\"entry\""));
+}
