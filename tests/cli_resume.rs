@@ -142,6 +142,14 @@ fn a_finished_run_resumed_solves_nothing_and_one_lost_pair_is_solved_again() {
         "{err}"
     );
     assert!(lost.is_file());
+    // A record says what it holds.
+    let o = clamp(&["inspect", lost.to_str().unwrap()]);
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{said}");
+    assert!(
+        said.contains("finished pair record") && said.contains("trajectory of 31 states"),
+        "{said}"
+    );
     assert_eq!(
         timeless(&before),
         timeless(&json(&out.join("metrics.json")))

@@ -17,6 +17,7 @@ mod marker;
 mod metrics;
 mod numbers;
 mod prior;
+mod record;
 mod report;
 mod scene;
 mod sniff;
@@ -43,7 +44,7 @@ pub struct Args {
     ///
     /// The kind is told from the content, not the file name: JSON by its `format` field
     /// (`clamp-prior`, `clamp-learner-state`, `clamp-reproduce-report`, `clamp-metrics`,
-    /// `clamp-run-outputs`); CSV by its header (`demo,i,t,d,w` or `demo,i,w`: the weights of
+    /// `clamp-run-outputs`, `clamp-pair`); CSV by its header (`demo,i,t,d,w` or `demo,i,w`: the weights of
     /// `clamp weights` or `clamp run`; `t,...`: a demonstration, a trajectory, or a
     /// joint-space or link recording of `clamp fk` / `clamp ik`); TOML by its keys
     /// (`[[obstacle]]`: a scene; `[[demo]]`: a scenario manifest; `[data]`: an
@@ -79,18 +80,20 @@ fn describe_json(text: &str, origin: &str, path: &Path) -> Result<String> {
         Some(report::FORMAT) => report::describe(&value, origin),
         Some(clamp::experiment::METRICS_FORMAT) => metrics::describe(&value, origin),
         Some(marker::FORMAT) => marker::describe(&value, origin, path),
+        Some(record::FORMAT) => record::describe(&value, origin),
         other => Err(Error::input(
             origin,
             Location::Field("format".into()),
             InputKind::UnknownFormat,
             format!(
-                "found {}, expected one of \"{}\", \"{}\", \"{}\", \"{}\", \"{}\"",
+                "found {}, expected one of \"{}\", \"{}\", \"{}\", \"{}\", \"{}\", \"{}\"",
                 other.map_or("no format".into(), |f| format!("\"{f}\"")),
                 io::PRIOR_FORMAT,
                 clamp::prior::STATE_FORMAT,
                 report::FORMAT,
                 clamp::experiment::METRICS_FORMAT,
-                marker::FORMAT
+                marker::FORMAT,
+                record::FORMAT
             ),
         )),
     }

@@ -174,6 +174,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
     let options = RunOptions {
         shard,
         resume: args.resume,
+        keep_cases: false,
     };
     let outcome = run_with(&exp, &out, &options, registry)?;
     print!("{}", clamp::experiment::summary_md(&outcome.metrics));

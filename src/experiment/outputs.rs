@@ -29,19 +29,18 @@ pub fn slug(name: &str) -> String {
 }
 
 /// `metrics.json` as a value: per variant, the learner's report, the metrics of every
-/// prior (after each update), and every finished case of `finished` (per variant, in
-/// case order).
+/// prior (after each update), and the entries of its finished cases (`entries`, per
+/// variant in case order: [`FinishedCase::entry`]).
 pub fn metrics_json(
     experiment: &str,
     shard: Option<(usize, usize)>,
     outcomes: &[VariantOutcome],
-    finished: &[Vec<FinishedCase>],
+    entries: Vec<Vec<Value>>,
 ) -> Value {
     let variants: Vec<Value> = outcomes
         .iter()
-        .zip(finished)
-        .map(|(v, done)| {
-            let cases: Vec<Value> = done.iter().map(|c| c.entry.clone()).collect();
+        .zip(entries)
+        .map(|(v, cases)| {
             json!({
                 "name": v.name,
                 "learn": v.report,

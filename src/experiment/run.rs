@@ -72,12 +72,17 @@ pub struct RunOptions {
     /// the same folder (their records, module [`records`](super::records)); refuse a
     /// folder of another configuration.
     pub resume: bool,
+    /// Return every solved case's [`CaseOutcome`] in [`RunOutcome::variants`] (memory
+    /// that grows with the number of pairs); without it they are dropped once recorded
+    /// and the cases are in [`RunOutcome::metrics`] only, as the command line needs.
+    pub keep_cases: bool,
 }
 
 /// What a run produced.
 pub struct RunOutcome {
-    /// Per variant; its `cases` are those this run solved (a resumed run skips the
-    /// pairs found finished: `metrics` holds every case).
+    /// Per variant; its `cases` are those this run solved when
+    /// [`RunOptions::keep_cases`] (a resumed run skips the pairs found finished:
+    /// `metrics` holds every case).
     pub variants: Vec<VariantOutcome>,
     /// `metrics.json` as written.
     pub metrics: serde_json::Value,
@@ -246,7 +251,7 @@ fn check<'e>(
 }
 
 /// Run `exp` (the cases of `shard` only, when given) and write its outputs to `out`:
-/// [`run_with`] without `--resume`.
+/// [`run_with`] without `--resume`, keeping every case's outcome.
 pub fn run(
     exp: &Experiment,
     out: &Path,
@@ -256,6 +261,7 @@ pub fn run(
     let options = RunOptions {
         shard,
         resume: false,
+        keep_cases: true,
     };
     run_with(exp, out, &options, registry)
 }
@@ -336,15 +342,21 @@ pub fn run_with(
         registry,
         records: work,
         hash: &hash,
+        keep_cases: options.keep_cases,
     };
     let done = learn_and_reproduce(&w, demos, earlier, begin, &progress);
     progress.finish();
-    let (variants, finished) = done?;
+    let (variants, mut finished) = done?;
+    // The entries move into the metrics (not copied: they are most of a sweep's memory).
+    let entries = finished
+        .iter_mut()
+        .map(|v| v.iter_mut().map(|c| std::mem::take(&mut c.entry)).collect())
+        .collect();
     let metrics = metrics_json(
         &exp.name,
         options.shard.map(|s| (s.index, s.count)),
         &variants,
-        &finished,
+        entries,
     );
     folder.finish(&layout, &inputs, || {
         write_outputs(&layout, &exp.resolved, &metrics, &variants, &finished)?;
@@ -379,6 +391,8 @@ struct Work<'w, 'e> {
     records: &'w WorkFiles,
     /// The hash of the resolved configuration, in every record.
     hash: &'w str,
+    /// Keep each solved case's outcome for the caller.
+    keep_cases: bool,
 }
 
 /// Learn every variant, set every case still to solve up on its prior, call `begin`
@@ -434,7 +448,7 @@ fn learn_and_reproduce(
                 let path = &w.records.variants[k].1[i];
                 records::write_record(path, w.hash, &v.name, &pc.case.name, &done)?;
                 progress.step(&format!("{}: case {}", v.name, pc.case.name));
-                Ok((c, done))
+                Ok((w.keep_cases.then_some(c), done))
             })
             .collect(),
     )?;
@@ -442,7 +456,7 @@ fn learn_and_reproduce(
     let mut outcomes: Vec<Vec<CaseOutcome>> = vec![Vec::new(); exp.variants.len()];
     for (&(k, i), (c, done)) in pairs.iter().zip(solved) {
         finished[k][i] = Some(done);
-        outcomes[k].push(c);
+        outcomes[k].extend(c);
     }
     let finished: Vec<Vec<FinishedCase>> = finished
         .into_iter()
