@@ -157,6 +157,18 @@ fn a_sharded_run_merged_equals_the_unsharded_run() {
     let (code, err) = merge(&[&shards[0], &shards[1], &shards[2]], &merged);
     assert_eq!(code, Some(0), "{err}");
     assert_eq!(outputs(&full), tree(&merged));
+    // A run writes metrics.json and summary.md a pair at a time from its records; the
+    // text is that of a merge, which writes them whole (the unsharded run merged alone).
+    let alone = dir.path().join("alone");
+    let (code, err) = merge(&[&full], &alone);
+    assert_eq!(code, Some(0), "{err}");
+    for f in ["metrics.json", "summary.md"] {
+        assert_eq!(
+            std::fs::read_to_string(full.join(f)).unwrap(),
+            std::fs::read_to_string(alone.join(f)).unwrap(),
+            "{f}"
+        );
+    }
 }
 
 #[test]

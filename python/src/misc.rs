@@ -34,5 +34,5 @@ pub fn run(
     let outcome = py
         .detach(|| run_experiment(&exp, &out, None, registry))
         .py()?;
-    crate::json::to_py(py, &outcome.metrics)
+    crate::json::to_py(py, outcome.metrics.as_ref().expect("run keeps the metrics"))
 }

@@ -174,27 +174,11 @@ pub fn run(args: Args) -> Result<ExitCode> {
     let options = RunOptions {
         shard,
         resume: args.resume,
-        keep_cases: false,
+        keep_results: false,
     };
     let outcome = run_with(&exp, &out, &options, registry)?;
-    print!("{}", clamp::experiment::summary_md(&outcome.metrics));
-    let none = Vec::new();
-    let invalid: Vec<String> = outcome.metrics["variants"]
-        .as_array()
-        .unwrap_or(&none)
-        .iter()
-        .flat_map(|v| {
-            v["cases"]
-                .as_array()
-                .unwrap_or(&none)
-                .iter()
-                .filter(|c| c["assessment"]["verdict"]["valid"] != true)
-                .map(move |c| {
-                    let name = |x: &serde_json::Value| x.as_str().unwrap_or("").to_string();
-                    format!("{}/{}", name(&v["name"]), name(&c["case"]))
-                })
-        })
-        .collect();
+    print!("{}", outcome.summary.text());
+    let invalid = outcome.summary.invalid();
     if !invalid.is_empty() {
         eprintln!(
             "clamp run: warning: not valid: {} (reasons in summary.md)",

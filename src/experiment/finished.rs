@@ -15,8 +15,7 @@ use crate::plot::Marks;
 /// One finished pair.
 #[derive(Debug, Clone)]
 pub struct FinishedCase {
-    /// Its entry of `metrics.json` (with the case's 0-based `index`); a run moves it
-    /// into its metrics, leaving `null`.
+    /// Its entry of `metrics.json` (with the case's 0-based `index`).
     pub entry: Value,
     /// The start used.
     pub start: Vec<f64>,

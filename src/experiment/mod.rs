@@ -21,6 +21,7 @@ mod records;
 mod reproduce;
 mod resolved;
 mod run;
+mod summary;
 
 pub use builtin::{BUILTIN_NAME, BUILTIN_REACHING};
 pub use case::PreparedCase;
@@ -38,7 +39,8 @@ pub use learn::weigh_in_rooms;
 pub use merge::merge;
 pub use metrics::{path_metrics, PathMetrics};
 pub use outcome::{CaseOutcome, PriorMetrics, VariantOutcome};
-pub use outputs::{metrics_json, slug, summary_md, weights_csv, write_outputs, METRICS_FORMAT};
+pub use outputs::{metrics_text, slug, weights_csv, write_outputs, METRICS_FORMAT};
 pub use records::{config_hash, RECORD_FORMAT, WORK_DIR};
 pub use resolved::resolved_toml;
 pub use run::{run, run_with, RunOptions, RunOutcome, Shard};
+pub use summary::{summary_md, Summary};

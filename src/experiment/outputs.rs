@@ -1,15 +1,19 @@
 //! The files of a run besides its figures: priors, trajectories, weights, `metrics.json`,
 //! `summary.md` and the resolved config, at the paths of its [`Layout`]. Every file is
-//! written whole or not at all.
+//! written whole or not at all; the finished pairs are read one at a time, so that a
+//! run's memory does not grow with the number of its pairs.
 
-use std::fmt::Write as _;
+use std::cell::RefCell;
 
-use serde_json::{json, Value};
+use serde::ser::{Error as _, SerializeSeq};
+use serde::{Serialize, Serializer};
+use serde_json::Value;
 
 use super::finished::FinishedCase;
 use super::layout::Layout;
 use super::outcome::VariantOutcome;
-use crate::api::io::{write_atomic, write_prior, write_trajectory};
+use super::summary::Summary;
+use crate::api::io::{write_atomic, write_atomic_with, write_prior, write_trajectory};
 use crate::api::{Error, Result};
 
 /// The `format` of `metrics.json`.
@@ -28,145 +32,9 @@ pub fn slug(name: &str) -> String {
         .collect()
 }
 
-/// `metrics.json` as a value: per variant, the learner's report, the metrics of every
-/// prior (after each update), and the entries of its finished cases (`entries`, per
-/// variant in case order: [`FinishedCase::entry`]).
-pub fn metrics_json(
-    experiment: &str,
-    shard: Option<(usize, usize)>,
-    outcomes: &[VariantOutcome],
-    entries: Vec<Vec<Value>>,
-) -> Value {
-    let variants: Vec<Value> = outcomes
-        .iter()
-        .zip(entries)
-        .map(|(v, cases)| {
-            json!({
-                "name": v.name,
-                "learn": v.report,
-                "priors": v.prior_metrics,
-                "cases": cases,
-            })
-        })
-        .collect();
-    json!({
-        "format": METRICS_FORMAT,
-        "version": 1,
-        "experiment": experiment,
-        "shard": shard.map(|(k, n)| format!("{k}/{n}")),
-        "variants": variants,
-    })
-}
-
-fn num(v: &Value, digits: usize) -> String {
-    match v.as_f64() {
-        Some(x) if x.abs() >= 1e4 || (x != 0.0 && x.abs() < 10f64.powi(-(digits as i32))) => {
-            format!("{x:.2e}")
-        }
-        Some(x) => format!("{x:.digits$}"),
-        None => "–".into(),
-    }
-}
-
-/// `summary.md`: the prior of each variant, then a table of variants × cases.
-pub fn summary_md(metrics: &Value) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "# {}\n",
-        metrics["experiment"].as_str().unwrap_or("experiment")
-    );
-    let empty = Vec::new();
-    let variants = metrics["variants"].as_array().unwrap_or(&empty);
-    let _ = writeln!(
-        s,
-        "## Priors (mean path against the straight line between its ends)\n"
-    );
-    let _ = writeln!(s, "| variant | demos | deviation mean (m) | deviation max (m) | height max (m) | length ratio |");
-    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|");
-    for v in variants {
-        for p in v["priors"].as_array().unwrap_or(&empty) {
-            let m = &p["mean_path"];
-            let _ = writeln!(
-                s,
-                "| {} | {} | {} | {} | {} | {} |",
-                v["name"].as_str().unwrap_or(""),
-                p["demos"],
-                num(&m["deviation_mean"], 4),
-                num(&m["deviation_max"], 4),
-                num(&m["height_max"], 4),
-                num(&m["length_ratio"], 3)
-            );
-        }
-    }
-    let _ = writeln!(s, "\n## Reproductions\n");
-    let _ = writeln!(s, "| variant | case | valid | converged | iterations | solve (ms) | deviation max (m) | length ratio | min clearance (m) | collision | goal error (m) | mean sq. jerk |");
-    let _ = writeln!(
-        s,
-        "|---|---|---|---|---:|---:|---:|---:|---:|---|---:|---:|"
-    );
-    let mut invalid = Vec::new();
-    for v in variants {
-        for c in v["cases"].as_array().unwrap_or(&empty) {
-            let m = &c["metrics"];
-            let r = &c["report"];
-            let verdict = &c["assessment"]["verdict"];
-            let valid = verdict["valid"].as_bool() == Some(true);
-            let (vname, cname) = (
-                v["name"].as_str().unwrap_or(""),
-                c["case"].as_str().unwrap_or(""),
-            );
-            if !valid {
-                let why: Vec<&str> = verdict["why"]
-                    .as_array()
-                    .unwrap_or(&empty)
-                    .iter()
-                    .filter_map(|w| w.as_str())
-                    .collect();
-                invalid.push(format!("- {vname} / {cname}: {}", why.join("; ")));
-            }
-            let _ = writeln!(
-                s,
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-                vname,
-                cname,
-                if valid { "yes" } else { "**no**" },
-                if r["converged"].as_bool() == Some(true) {
-                    "yes"
-                } else {
-                    "**no**"
-                },
-                r["iterations"],
-                num(&json!(r["seconds"].as_f64().unwrap_or(0.0) * 1e3), 2),
-                num(&m["deviation_max"], 4),
-                num(&m["length_ratio"], 3),
-                num(&m["min_clearance"], 4),
-                if m["collision"].as_bool() == Some(true) {
-                    "**yes**"
-                } else {
-                    "no"
-                },
-                num(&m["goal_error"], 4),
-                num(&m["mean_squared_jerk"], 3)
-            );
-        }
-    }
-    let _ = writeln!(
-        s,
-        "\nClearances are certified along the continuous path (the cubic Hermite curve \
-         between states) to 1e-4 m; `valid` is the verdict on it, the motion and the events."
-    );
-    if !invalid.is_empty() {
-        let _ = writeln!(s, "\n### Why not valid\n");
-        for line in invalid {
-            let _ = writeln!(s, "{line}");
-        }
-    }
-    s
-}
-
 /// `weights.csv`: `demo,i,w`, the weight of every state of every demo (1-based demo).
 pub fn weights_csv(weights: &[Vec<f64>]) -> String {
+    use std::fmt::Write as _;
     let mut w = String::from("demo,i,w\n");
     for (k, ws) in weights.iter().enumerate() {
         for (i, x) in ws.iter().enumerate() {
@@ -181,6 +49,60 @@ pub fn metrics_text(metrics: &Value) -> String {
     serde_json::to_string_pretty(metrics).expect("metrics serialise") + "\n"
 }
 
+/// `metrics.json` as it is written: the fields in the order of their names, as
+/// [`metrics_text`] writes a [`Value`] (hence `learn` and `priors` as values), so that a
+/// run's file and a merge's are the same text.
+#[derive(Serialize)]
+struct MetricsFile<'a, 'f> {
+    experiment: &'a str,
+    format: &'static str,
+    shard: Option<String>,
+    variants: Vec<VariantEntry<'a, 'f>>,
+    version: u32,
+}
+
+/// One variant of `metrics.json`: the learner's report, the metrics of every prior
+/// (after each update), and the entries of its finished cases.
+#[derive(Serialize)]
+struct VariantEntry<'a, 'f> {
+    cases: Entries<'a, 'f>,
+    learn: Value,
+    name: &'a str,
+    priors: &'a Value,
+}
+
+/// Where the cases' entries come from: `next(k, i)` the entry of the `i`-th case of the
+/// run of variant `k`, asked for once each, in order; the first error is kept in `failed`.
+struct Source<'f> {
+    next: RefCell<&'f mut dyn FnMut(usize, usize) -> Result<Value>>,
+    failed: RefCell<Option<Error>>,
+}
+
+/// The `cases` of variant `k`: `count` entries, serialised as they come from `source`.
+struct Entries<'a, 'f> {
+    k: usize,
+    count: usize,
+    source: &'a Source<'f>,
+}
+
+impl Serialize for Entries<'_, '_> {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        let mut seq = s.serialize_seq(Some(self.count))?;
+        for i in 0..self.count {
+            let entry = (self.source.next.borrow_mut())(self.k, i);
+            match entry {
+                Ok(e) => seq.serialize_element(&e)?,
+                Err(e) => {
+                    let msg = e.to_string();
+                    *self.source.failed.borrow_mut() = Some(e);
+                    return Err(S::Error::custom(msg));
+                }
+            }
+        }
+        seq.end()
+    }
+}
+
 /// An internal inconsistency between the layout and what a run produced.
 fn mismatch(what: &str, layout: usize, produced: usize) -> Error {
     Error::Numerical(format!(
@@ -188,21 +110,31 @@ fn mismatch(what: &str, layout: usize, produced: usize) -> Error {
     ))
 }
 
-/// Write the priors and weights of `outcomes`, the trajectories of `finished` (per
-/// variant, in case order) and the run's `metrics.json`, `summary.md` and `config.toml`
-/// (`resolved`) to the paths of `layout` (its folders exist). Every file is written
-/// whole or not at all.
+/// Write the priors and weights of `outcomes`, the run's `metrics.json` (of experiment
+/// `experiment`, shard `shard`), `summary.md` and `config.toml` (`resolved`), and the
+/// trajectories of every finished pair, to the paths of `layout` (its folders exist).
+/// `pair(k, i)` gives the `i`-th case of the run of variant `k`, asked for once each and
+/// dropped once written, so that no more than one pair is held at a time. Every file is
+/// written whole or not at all. Returns the summary.
 pub fn write_outputs(
     layout: &Layout,
     resolved: &str,
-    metrics: &Value,
+    (experiment, shard): (&str, Option<(usize, usize)>),
     outcomes: &[VariantOutcome],
-    finished: &[Vec<FinishedCase>],
-) -> Result<()> {
-    if layout.variants.len() != outcomes.len() || finished.len() != outcomes.len() {
+    pair: &mut dyn FnMut(usize, usize) -> Result<FinishedCase>,
+) -> Result<Summary> {
+    if layout.variants.len() != outcomes.len() {
         return Err(mismatch("variants", layout.variants.len(), outcomes.len()));
     }
-    for ((files, v), done) in layout.variants.iter().zip(outcomes).zip(finished) {
+    let priors: Vec<Value> = outcomes
+        .iter()
+        .map(|v| serde_json::to_value(&v.prior_metrics).expect("prior metrics serialise"))
+        .collect();
+    let mut summary = Summary::new(
+        experiment,
+        outcomes.iter().map(|v| v.name.as_str()).zip(&priors),
+    );
+    for (files, v) in layout.variants.iter().zip(outcomes) {
         write_prior(&files.prior, v.priors.last().expect("a prior"))?;
         let after = if v.priors.len() > 1 {
             v.priors.len()
@@ -216,20 +148,59 @@ pub fn write_outputs(
             write_prior(path, p)?;
         }
         write_atomic(&files.weights, weights_csv(&v.weights).as_bytes())?;
-        if files.cases.len() != done.len() {
-            return Err(mismatch("cases", files.cases.len(), done.len()));
-        }
-        for (cf, c) in files.cases.iter().zip(done) {
-            write_trajectory(&cf.trajectory, &c.trajectory)?;
-            match (&cf.end_effector, &c.end_effector) {
-                (Some(path), Some(ee)) => write_trajectory(path, ee)?,
-                (None, None) => {}
-                _ => return Err(mismatch("end-effector paths", 1, 0)),
-            }
+        if files.cases.len() != layout.cases.len() {
+            return Err(mismatch("cases", files.cases.len(), layout.cases.len()));
         }
     }
-    write_atomic(&layout.metrics, metrics_text(metrics).as_bytes())?;
-    write_atomic(&layout.summary, summary_md(metrics).as_bytes())?;
+    let mut next = |k: usize, i: usize| -> Result<Value> {
+        let c = pair(k, i)?;
+        let cf = &layout.variants[k].cases[i];
+        write_trajectory(&cf.trajectory, &c.trajectory)?;
+        match (&cf.end_effector, &c.end_effector) {
+            (Some(path), Some(ee)) => write_trajectory(path, ee)?,
+            (None, None) => {}
+            _ => return Err(mismatch("end-effector paths", 1, 0)),
+        }
+        summary.case(&outcomes[k].name, &c.entry);
+        Ok(c.entry)
+    };
+    let source = Source {
+        next: RefCell::new(&mut next),
+        failed: RefCell::new(None),
+    };
+    let file = MetricsFile {
+        experiment,
+        format: METRICS_FORMAT,
+        shard: shard.map(|(k, n)| format!("{k}/{n}")),
+        variants: outcomes
+            .iter()
+            .zip(&priors)
+            .enumerate()
+            .map(|(k, (v, priors))| VariantEntry {
+                cases: Entries {
+                    k,
+                    count: layout.cases.len(),
+                    source: &source,
+                },
+                learn: serde_json::to_value(&v.report).expect("a learn report serialises"),
+                name: &v.name,
+                priors,
+            })
+            .collect(),
+        version: 1,
+    };
+    write_atomic_with(&layout.metrics, |w| {
+        serde_json::to_writer_pretty(&mut *w, &file).map_err(|e| {
+            source
+                .failed
+                .borrow_mut()
+                .take()
+                .unwrap_or_else(|| Error::io(&layout.metrics, &std::io::Error::other(e)))
+        })?;
+        w.write_all(b"\n")
+            .map_err(|e| Error::io(&layout.metrics, &e))
+    })?;
+    write_atomic(&layout.summary, summary.text().as_bytes())?;
     write_atomic(&layout.config, resolved.as_bytes())?;
-    Ok(())
+    Ok(summary)
 }

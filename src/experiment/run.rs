@@ -18,10 +18,11 @@ use super::folder::Folder;
 use super::layout::{Facts, Layout, WorkFiles};
 use super::learn::{learn, preprocessed};
 use super::outcome::{all_prior_metrics, CaseOutcome, VariantOutcome};
-use super::outputs::{metrics_json, write_outputs};
+use super::outputs::write_outputs;
 use super::pipeline::{check_case, reproduce, setup};
 use super::records::{self, config_hash};
-use crate::api::io::{write_atomic, FilePlan};
+use super::summary::Summary;
+use crate::api::io::{parse_json, read_text, write_atomic, FilePlan};
 use crate::api::registry::Registry;
 use crate::api::{Error, InputKind, Location, Result, Scene, Trajectory};
 use crate::body::ReproductionBody;
@@ -72,20 +73,24 @@ pub struct RunOptions {
     /// the same folder (their records, module [`records`](super::records)); refuse a
     /// folder of another configuration.
     pub resume: bool,
-    /// Return every solved case's [`CaseOutcome`] in [`RunOutcome::variants`] (memory
-    /// that grows with the number of pairs); without it they are dropped once recorded
-    /// and the cases are in [`RunOutcome::metrics`] only, as the command line needs.
-    pub keep_cases: bool,
+    /// Return every solved case's [`CaseOutcome`] in [`RunOutcome::variants`] and
+    /// `metrics.json` in [`RunOutcome::metrics`] (memory that grows with the number of
+    /// pairs); without it each pair is dropped once its record is written, and the
+    /// outputs are written from the records one pair at a time, as the command line
+    /// does.
+    pub keep_results: bool,
 }
 
 /// What a run produced.
 pub struct RunOutcome {
     /// Per variant; its `cases` are those this run solved when
-    /// [`RunOptions::keep_cases`] (a resumed run skips the pairs found finished:
+    /// [`RunOptions::keep_results`] (a resumed run skips the pairs found finished:
     /// `metrics` holds every case).
     pub variants: Vec<VariantOutcome>,
-    /// `metrics.json` as written.
-    pub metrics: serde_json::Value,
+    /// `metrics.json` as written, when [`RunOptions::keep_results`].
+    pub metrics: Option<serde_json::Value>,
+    /// `summary.md` as written, with the pairs that are not valid.
+    pub summary: Summary,
 }
 
 /// Progress reporting: a bar on a terminal, plain lines otherwise.
@@ -261,19 +266,15 @@ pub fn run(
     let options = RunOptions {
         shard,
         resume: false,
-        keep_cases: true,
+        keep_results: true,
     };
     run_with(exp, out, &options, registry)
 }
 
-/// The finished pairs an earlier run left in the folder of `layout` (per variant, per
-/// case of the run), when resuming; none otherwise.
-fn resumed(
-    exp: &Experiment,
-    layout: &Layout,
-    resume: bool,
-    hash: &str,
-) -> Result<Vec<Vec<Option<FinishedCase>>>> {
+/// Which pairs an earlier run left finished in the folder of `layout` (per variant, per
+/// case of the run: a record of this configuration that reads), when resuming; none
+/// otherwise.
+fn resumed(exp: &Experiment, layout: &Layout, resume: bool, hash: &str) -> Result<Vec<Vec<bool>>> {
     let work = layout.work.as_ref().expect("a run's layout has records");
     if resume {
         records::check_resume(&work.config, &exp.resolved)?;
@@ -286,12 +287,34 @@ fn resumed(
                 .iter()
                 .zip(&layout.cases)
                 .map(|(p, &c)| match resume {
-                    true => records::read_record(p, hash, &v.name, &exp.cases[c].name),
-                    false => Ok(None),
+                    true => {
+                        Ok(records::read_record(p, hash, &v.name, &exp.cases[c].name)?.is_some())
+                    }
+                    false => Ok(false),
                 })
                 .collect()
         })
         .collect()
+}
+
+/// The finished pair of variant `k` and the `i`-th case of the run, read back from its
+/// record.
+fn recorded(
+    exp: &Experiment,
+    layout: &Layout,
+    hash: &str,
+    k: usize,
+    i: usize,
+) -> Result<FinishedCase> {
+    let work = layout.work.as_ref().expect("a run's layout has records");
+    let path = &work.variants[k].1[i];
+    let (variant, case) = (&exp.variants[k].name, &exp.cases[layout.cases[i]].name);
+    records::read_record(path, hash, variant, case)?.ok_or_else(|| {
+        Error::Numerical(format!(
+            "the record {} of the finished pair {variant} / {case} is gone or was replaced",
+            path.display()
+        ))
+    })
 }
 
 /// Run `exp` as `options` say and write its outputs to `out`.
@@ -301,8 +324,9 @@ fn resumed(
 /// against the variant's grid, and with `--resume` the records of the pairs already
 /// finished. Once every variant is learned, every case still to solve is set up on its
 /// prior (events assembled, the arm's initial guess) before any is solved, and before
-/// anything is written. Each pair's record is written the moment it is solved; the outputs replace those of an earlier
-/// run in `out` ([`Folder`]) once every pair is finished.
+/// anything is written. Each pair's record is written the moment it is solved; once every
+/// pair is finished, the outputs are written from the records, one pair at a time, over
+/// those of an earlier run in `out` ([`Folder`]).
 pub fn run_with(
     exp: &Experiment,
     out: &Path,
@@ -320,7 +344,7 @@ pub fn run_with(
     } = check(exp, out, options.shard, registry)?;
     let hash = config_hash(&exp.resolved);
     let earlier = resumed(exp, &layout, options.resume, &hash)?;
-    let todo = earlier.iter().flatten().filter(|d| d.is_none()).count();
+    let todo = earlier.iter().flatten().filter(|&&d| !d).count();
     if options.resume {
         eprintln!(
             "clamp run: resuming: {} of {} pairs finished earlier",
@@ -342,26 +366,26 @@ pub fn run_with(
         registry,
         records: work,
         hash: &hash,
-        keep_cases: options.keep_cases,
+        keep_results: options.keep_results,
     };
-    let done = learn_and_reproduce(&w, demos, earlier, begin, &progress);
+    let done = learn_and_reproduce(&w, demos, &earlier, begin, &progress);
     progress.finish();
-    let (variants, mut finished) = done?;
-    // The entries move into the metrics (not copied: they are most of a sweep's memory).
-    let entries = finished
-        .iter_mut()
-        .map(|v| v.iter_mut().map(|c| std::mem::take(&mut c.entry)).collect())
-        .collect();
-    let metrics = metrics_json(
-        &exp.name,
-        options.shard.map(|s| (s.index, s.count)),
-        &variants,
-        entries,
-    );
+    let variants = done?;
+    let pair = |k: usize, i: usize| recorded(exp, &layout, &hash, k, i);
+    let mut summary = None;
     folder.finish(&layout, &inputs, || {
-        write_outputs(&layout, &exp.resolved, &metrics, &variants, &finished)?;
+        summary = Some(write_outputs(
+            &layout,
+            &exp.resolved,
+            (&exp.name, options.shard.map(|s| (s.index, s.count))),
+            &variants,
+            &mut |k, i| pair(k, i),
+        )?);
         match &layout.plots {
             Some(files) => {
+                let finished = (0..variants.len())
+                    .map(|k| (0..cases.len()).map(|i| pair(k, i)).collect())
+                    .collect::<Result<Vec<Vec<FinishedCase>>>>()?;
                 let drawn: Vec<Drawn<'_>> = variants
                     .iter()
                     .zip(&finished)
@@ -376,7 +400,19 @@ pub fn run_with(
             None => Ok(()),
         }
     })?;
-    Ok(RunOutcome { variants, metrics })
+    let metrics = match options.keep_results {
+        true => Some(parse_json(
+            &read_text(&layout.metrics)?,
+            &layout.metrics.display().to_string(),
+        )?),
+        false => None,
+    };
+    let summary = summary.expect("written");
+    Ok(RunOutcome {
+        variants,
+        metrics,
+        summary,
+    })
 }
 
 /// What the work of a run needs: the experiment, its data, every variant's body, the
@@ -392,21 +428,21 @@ struct Work<'w, 'e> {
     /// The hash of the resolved configuration, in every record.
     hash: &'w str,
     /// Keep each solved case's outcome for the caller.
-    keep_cases: bool,
+    keep_results: bool,
 }
 
 /// Learn every variant, set every case still to solve up on its prior, call `begin`
 /// (the first write to the output folder), then solve those cases, writing each one's
-/// record as it finishes; the finished pairs of `earlier` (per variant, per case of the
-/// run) are taken as they are. Returns the variants (with
-/// the cases this run solved) and every finished pair, per variant in case order.
+/// record as it finishes; the pairs `earlier` marks finished (per variant, per case of
+/// the run) are skipped. Returns the variants, with the cases this run solved when the
+/// caller keeps them (each pair is otherwise dropped once its record is written).
 fn learn_and_reproduce(
     w: &Work<'_, '_>,
     demos: Vec<Vec<Trajectory>>,
-    earlier: Vec<Vec<Option<FinishedCase>>>,
+    earlier: &[Vec<bool>],
     begin: impl FnOnce() -> Result<()>,
     progress: &Progress,
-) -> Result<(Vec<VariantOutcome>, Vec<Vec<FinishedCase>>)> {
+) -> Result<Vec<VariantOutcome>> {
     let (exp, data, cases, registry) = (w.exp, w.data, w.cases, w.registry);
     let learned = in_order(
         exp.variants
@@ -425,7 +461,7 @@ fn learn_and_reproduce(
     )?;
     let pairs: Vec<(usize, usize)> = (0..exp.variants.len())
         .flat_map(|k| (0..cases.len()).map(move |i| (k, i)))
-        .filter(|&(k, i)| earlier[k][i].is_none())
+        .filter(|&(k, i)| !earlier[k][i])
         .collect();
     let prior = |k: usize| learned[k].priors.last().expect("at least one prior");
     in_order(
@@ -448,24 +484,14 @@ fn learn_and_reproduce(
                 let path = &w.records.variants[k].1[i];
                 records::write_record(path, w.hash, &v.name, &pc.case.name, &done)?;
                 progress.step(&format!("{}: case {}", v.name, pc.case.name));
-                Ok((w.keep_cases.then_some(c), done))
+                Ok(w.keep_results.then_some(c))
             })
             .collect(),
     )?;
-    let mut finished = earlier;
     let mut outcomes: Vec<Vec<CaseOutcome>> = vec![Vec::new(); exp.variants.len()];
-    for (&(k, i), (c, done)) in pairs.iter().zip(solved) {
-        finished[k][i] = Some(done);
+    for (&(k, _), c) in pairs.iter().zip(solved) {
         outcomes[k].extend(c);
     }
-    let finished: Vec<Vec<FinishedCase>> = finished
-        .into_iter()
-        .map(|v| {
-            v.into_iter()
-                .map(|d| d.expect("every pair finished"))
-                .collect()
-        })
-        .collect();
     let variants = exp
         .variants
         .iter()
@@ -483,5 +509,5 @@ fn learn_and_reproduce(
             cases,
         })
         .collect();
-    Ok((variants, finished))
+    Ok(variants)
 }

@@ -17,7 +17,11 @@ pub(super) fn describe(value: &Value, origin: &str) -> Result<String> {
     let r = Field::root(value, origin);
     let entry = r.get("entry")?;
     let report = entry.get("report")?;
-    let valid = entry.get("assessment")?.get("verdict")?.get("valid")?.bool()?;
+    let valid = entry
+        .get("assessment")?
+        .get("verdict")?
+        .get("valid")?
+        .bool()?;
     let trajectory = parse_trajectory(r.get("trajectory")?.str()?, origin)?;
     Ok(format!(
         "finished pair record (`clamp run`, read by --resume): variant `{}`, case `{}` \

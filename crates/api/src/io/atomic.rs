@@ -105,30 +105,45 @@ fn temporary_path(target: &Path) -> PathBuf {
     target.with_file_name(format!(".{kept}.{}.{n}.tmp", std::process::id()))
 }
 
-/// Write `bytes` to a new temporary file beside `target`; never opens an existing file
-/// (a stale temporary of a dead process with the same name is skipped).
-fn write_temporary(target: &Path, bytes: &[u8]) -> std::io::Result<PathBuf> {
+/// Write what `fill` writes (through a buffer) to a new temporary file beside `target`;
+/// never opens an existing file (a stale temporary of a dead process with the same name
+/// is skipped). Errors name `given`; on one nothing is left behind.
+fn write_temporary(
+    given: &Path,
+    target: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> Result<()>,
+) -> Result<PathBuf> {
     loop {
         let tmp = temporary_path(target);
-        let mut f = match fs::OpenOptions::new()
+        let f = match fs::OpenOptions::new()
             .write(true)
             .create_new(true)
             .open(&tmp)
         {
             Ok(f) => f,
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-            Err(e) => return Err(e),
+            Err(e) => return Err(Error::io(given, &e)),
         };
         track(&tmp);
-        let written = f.write_all(bytes).and_then(|()| f.sync_all());
+        let mut w = std::io::BufWriter::new(f);
+        let written = fill(&mut w).and_then(|()| {
+            let f = w.into_inner().map_err(|e| Error::io(given, e.error()))?;
+            f.sync_all().map_err(|e| Error::io(given, &e))
+        });
         if let Err(e) = written {
-            drop(f);
             let _ = fs::remove_file(&tmp);
             untrack(&tmp);
             return Err(e);
         }
         return Ok(tmp);
     }
+}
+
+/// What `fill` writes, in memory.
+fn in_memory(fill: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    fill(&mut bytes)?;
+    Ok(bytes)
 }
 
 /// The outputs of one command, written whole and together: [`stage`](Self::stage) each
@@ -148,10 +163,23 @@ impl Transaction {
     /// Stage `bytes` for `path` (see the module doc for symlinks, special files and `-`).
     /// On failure nothing of this output is left behind.
     pub fn stage(&mut self, path: &Path, bytes: &[u8]) -> Result<()> {
+        self.stage_with(path, |w| {
+            w.write_all(bytes).map_err(|e| Error::io(path, &e))
+        })
+    }
+
+    /// Stage for `path` what `fill` writes into the writer it is given, so that a large
+    /// output is never held in memory whole (it is, for `-` and special files, which are
+    /// written at the commit). On failure, of `fill` too, nothing of this output is left
+    /// behind.
+    pub fn stage_with(
+        &mut self,
+        path: &Path,
+        fill: impl FnOnce(&mut dyn Write) -> Result<()>,
+    ) -> Result<()> {
         if path.as_os_str() == "-" {
-            self.staged.push(Staged::Stdout {
-                bytes: bytes.to_vec(),
-            });
+            let bytes = in_memory(fill)?;
+            self.staged.push(Staged::Stdout { bytes });
             return Ok(());
         }
         let target = resolve_target(path)?;
@@ -162,13 +190,14 @@ impl Transaction {
             ));
         }
         if is_special(&target) {
+            let bytes = in_memory(fill)?;
             self.staged.push(Staged::Direct {
                 given: path.to_path_buf(),
-                bytes: bytes.to_vec(),
+                bytes,
             });
             return Ok(());
         }
-        let tmp = write_temporary(&target, bytes).map_err(|e| Error::io(path, &e))?;
+        let tmp = write_temporary(path, &target, fill)?;
         self.staged.push(Staged::Rename {
             given: path.to_path_buf(),
             target,
@@ -240,6 +269,18 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     t.commit()
 }
 
+/// Write to `path`, whole or not at all, what `fill` writes into the (buffered) writer it
+/// is given: [`write_atomic`] for an output too large to be held in memory first. An
+/// error of `fill` leaves `path` as it was.
+pub fn write_atomic_with(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> Result<()>,
+) -> Result<()> {
+    let mut t = Transaction::new();
+    t.stage_with(path, fill)?;
+    t.commit()
+}
+
 /// Read a whole text file; a missing or unreadable file is a bad-input error naming it.
 pub fn read_text(path: &Path) -> Result<String> {
     // A regular file's text must fit the memory budget (a FIFO or device is read as it
@@ -277,6 +318,22 @@ mod tests {
         write_atomic(&p, b"one").unwrap();
         write_atomic(&p, b"two").unwrap();
         assert_eq!(fs::read_to_string(&p).unwrap(), "two");
+        assert_eq!(names(dir.path()), ["a.txt"]);
+    }
+
+    #[test]
+    fn a_streamed_write_that_fails_leaves_the_file_as_it_was() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.txt");
+        write_atomic_with(&p, |w| w.write_all(b"one").map_err(|e| Error::io(&p, &e))).unwrap();
+        assert_eq!(fs::read_to_string(&p).unwrap(), "one");
+        let e = write_atomic_with(&p, |w| {
+            w.write_all(b"half").map_err(|e| Error::io(&p, &e))?;
+            Err(Error::Numerical("stopped".into()))
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("stopped"), "{e}");
+        assert_eq!(fs::read_to_string(&p).unwrap(), "one");
         assert_eq!(names(dir.path()), ["a.txt"]);
     }
 
