@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 mod common;
-use common::{clamp, write};
+use common::{clamp, json, timeless, write};
 
 /// Three cases, so that three shards hold one each; an incremental variant, so that the
 /// priors after each update are merged too.
@@ -81,23 +81,6 @@ fn tree(dir: &Path) -> Vec<PathBuf> {
     walk(dir, dir, &mut v);
     v.sort();
     v
-}
-
-/// `v` without the solve times (they differ between any two runs).
-fn timeless(v: &serde_json::Value) -> serde_json::Value {
-    match v {
-        serde_json::Value::Object(m) => m
-            .iter()
-            .filter(|(k, _)| k.as_str() != "seconds")
-            .map(|(k, x)| (k.clone(), timeless(x)))
-            .collect(),
-        serde_json::Value::Array(a) => a.iter().map(timeless).collect(),
-        other => other.clone(),
-    }
-}
-
-fn json(p: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
 }
 
 /// The full run, its three shards, and the experiment's path.

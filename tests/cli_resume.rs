@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 mod common;
-use common::{clamp, write};
+use common::{clamp, json, timeless, write};
 
 /// 2 variants × 8 cases (a grid of starts), enough work to be stopped half way.
 const EXP: &str = r#"
@@ -26,22 +26,6 @@ name = "start"
 scene = "room_displaced"
 start = { min = [-0.4, -0.1, 0.15], max = [0.1, -0.05, 0.2], steps = [4, 1, 2] }
 "#;
-
-fn json(p: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
-}
-
-fn timeless(v: &serde_json::Value) -> serde_json::Value {
-    match v {
-        serde_json::Value::Object(m) => m
-            .iter()
-            .filter(|(k, _)| k.as_str() != "seconds")
-            .map(|(k, x)| (k.clone(), timeless(x)))
-            .collect(),
-        serde_json::Value::Array(a) => a.iter().map(timeless).collect(),
-        other => other.clone(),
-    }
-}
 
 fn run(exp: &str, out: &Path, extra: &[&str]) -> (Option<i32>, String) {
     let mut args = vec!["run", exp, "--out", out.to_str().unwrap()];

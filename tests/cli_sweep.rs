@@ -5,7 +5,7 @@
 
 use std::path::Path;
 mod common;
-use common::{clamp, write};
+use common::{clamp, json, timeless, write};
 
 /// Two solvers × two hinge widths over a grid of 3 starts and one fixed case.
 const SWEEP: &str = r#"
@@ -31,23 +31,6 @@ name = "start"
 scene = "room_displaced"
 start = { min = [-0.4, -0.1, 0.15], max = [0.1, -0.1, 0.15], steps = [3, 1, 1] }
 "#;
-
-fn json(p: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
-}
-
-/// `v` without the solve times (they differ between any two runs).
-fn timeless(v: &serde_json::Value) -> serde_json::Value {
-    match v {
-        serde_json::Value::Object(m) => m
-            .iter()
-            .filter(|(k, _)| k.as_str() != "seconds")
-            .map(|(k, x)| (k.clone(), timeless(x)))
-            .collect(),
-        serde_json::Value::Array(a) => a.iter().map(timeless).collect(),
-        other => other.clone(),
-    }
-}
 
 fn ok(args: &[&str]) -> String {
     let o = clamp(args);

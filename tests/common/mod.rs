@@ -19,6 +19,24 @@ pub fn write(dir: &Path, name: &str, text: &str) -> String {
     p.display().to_string()
 }
 
+/// The JSON file at `p`.
+pub fn json(p: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+}
+
+/// `v` without the solve times (they differ between any two runs).
+pub fn timeless(v: &serde_json::Value) -> serde_json::Value {
+    match v {
+        serde_json::Value::Object(m) => m
+            .iter()
+            .filter(|(k, _)| k.as_str() != "seconds")
+            .map(|(k, x)| (k.clone(), timeless(x)))
+            .collect(),
+        serde_json::Value::Array(a) => a.iter().map(timeless).collect(),
+        other => other.clone(),
+    }
+}
+
 /// Write a constant-velocity prior in 3-D, from the origin along +x at 1 m/s for
 /// `length` m in `n` steps, to `dir/prior.json`; its path as a string.
 pub fn write_line_prior(dir: &Path, n: usize, length: f64) -> String {

@@ -19,33 +19,20 @@ use rand::{Rng, SeedableRng};
 use super::err;
 use super::sections::case;
 use super::Case;
-use crate::api::io::{deny_unknown, float_list, string};
+use crate::api::io::{deny_unknown, float_list};
 use crate::api::{InputKind, Result};
-
-/// Keys of a `[[case_grid]]` table.
-const GRID_KEYS: &[&str] = &["name", "scene", "start", "goal", "via", "events"];
 
 /// The most cases one `[[case_grid]]` may make.
 const MAX_CASES: usize = 100_000;
 
 /// The cases of the `[[case_grid]]` table `t`, at `field` of `origin`.
 pub(super) fn grid_cases(t: &toml::Table, origin: &str, field: &str) -> Result<Vec<Case>> {
-    deny_unknown(t, GRID_KEYS, origin, field)?;
-    let name = match t.get("name") {
-        Some(v) => string(v, origin, &format!("{field}.name"))?,
-        None => {
-            return Err(err(
-                origin,
-                field,
-                InputKind::MissingField,
-                "a case grid needs a `name`, the stem of its cases' names",
-            ))
-        }
-    };
+    // Every key of a [[case]], checked as one (the name is the stem of the cases').
     let mut template = t.clone();
     template.remove("start");
     template.remove("goal");
     let template = case(&template, origin, field)?;
+    let name = template.name.clone();
     let points = |key: &str| -> Result<Vec<Option<Vec<f64>>>> {
         match t.get(key) {
             None => Ok(vec![None]),
