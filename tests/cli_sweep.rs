@@ -3,7 +3,6 @@
 //! of each case, a sharded sweep merged into the unsharded run, and bad sweeps refused
 //! with exit code 2 naming the field.
 
-use std::path::Path;
 mod common;
 use common::{clamp, json, timeless, write};
 
