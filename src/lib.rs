@@ -29,6 +29,7 @@ pub mod arm_tasks;
 pub mod body;
 pub mod experiment;
 pub mod heldout;
+pub mod learner_state;
 pub mod plot;
 pub mod reproduction;
 pub mod scenario;

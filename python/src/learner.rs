@@ -6,12 +6,12 @@
 use std::path::PathBuf;
 use std::sync::Mutex;
 
-use clamp::api::io::{self, matrix, rows};
+use clamp::api::io;
 use clamp::api::registry::PluginSpec;
-use clamp::api::{Error, IncrementalLearner, InputKind, Location, Trajectory};
+use clamp::api::{Error, IncrementalLearner, InputKind, Location, PriorLearner, Trajectory};
+use clamp::learner_state::{assimilate, resume, state_text, Pipeline};
 use clamp::prior::Preprocessing;
 use pyo3::prelude::*;
-use serde::{Deserialize, Serialize};
 
 use crate::errors::{to_py, IntoPy};
 use crate::learn::{default_weight, preprocessing};
@@ -19,22 +19,12 @@ use crate::prior::PyPrior;
 use crate::scene::scene_arg;
 use crate::spec::spec_or;
 
-/// The `pipeline` section of a learner state, as `clamp learn --state` writes it.
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Pipeline {
-    preprocessing: Preprocessing,
-    weight: String,
-    weight_params: toml::Table,
-    weight_textual: bool,
-    reference: Vec<Vec<f64>>,
-}
-
 /// An incremental learner (`learner="incremental"` by default): `update(demos)` assimilates
 /// demonstrations, `prior` is the prior of all so far.
 #[pyclass(name = "Learner", module = "clamp")]
 pub struct PyLearner {
     inc: Mutex<Box<dyn IncrementalLearner>>,
+    learner: Box<dyn PriorLearner>,
     name: String,
     opts: Preprocessing,
     weight: PluginSpec,
@@ -75,6 +65,7 @@ impl PyLearner {
         registry.weight(&weight).py()?;
         Ok(PyLearner {
             inc: Mutex::new(inc),
+            learner: built,
             name: spec.name,
             opts: preprocessing(align, velocity, steps, band, smooth_window, duration)?,
             weight,
@@ -109,10 +100,7 @@ impl PyLearner {
                     &trajectories,
                     &scene,
                 )?;
-                for ((t, w), demo) in trajectories.iter().zip(&weights).zip(&demos) {
-                    inc.assimilate(t, w)
-                        .map_err(|e| e.with_origin(demo.source()))?;
-                }
+                assimilate(inc.as_mut(), &demos, &trajectories, &weights)?;
                 Ok(trajectories.into_iter().next())
             })
             .py()?;
@@ -148,18 +136,8 @@ impl PyLearner {
                 "no demonstrations assimilated yet: nothing to save",
             )));
         };
-        let mut state = self.lock().state();
-        let pipeline = Pipeline {
-            preprocessing: self.opts,
-            weight: self.weight.name.clone(),
-            weight_params: self.weight.table.clone(),
-            weight_textual: self.weight.textual,
-            reference: rows(reference.states()),
-        };
-        state["pipeline"] = serde_json::to_value(&pipeline).expect("pipeline serialises");
-        let mut text = serde_json::to_string(&state).expect("state serialises");
-        text.push('\n');
-        Ok(text)
+        let pipeline = Pipeline::new(self.opts, &self.weight, reference);
+        state_text(self.learner.as_ref(), self.lock().as_ref(), &pipeline).py()
     }
 
     /// Write the state file (`clamp update --state` resumes it).
@@ -171,72 +149,14 @@ impl PyLearner {
     #[staticmethod]
     fn load_state(path: PathBuf) -> PyResult<Self> {
         let origin = path.display().to_string();
-        let value = io::parse_json(&io::read_text(&path).py()?, &origin).py()?;
-        io::check_format(
-            &value,
-            &origin,
-            clamp::prior::STATE_FORMAT,
-            &[clamp::prior::STATE_VERSION],
-        )
-        .py()?;
-        let name = value
-            .get("learner")
-            .and_then(|v| v.as_str())
-            .unwrap_or("incremental")
-            .to_string();
-        let learner = clamp::registry()
-            .py()?
-            .learner(&PluginSpec::named(&name, &origin))
-            .py()?;
-        let inc = learner
-            .resume(&value, &origin)
-            .ok_or_else(|| {
-                to_py(Error::input(
-                    &origin,
-                    Location::Field("learner".into()),
-                    InputKind::InvalidValue,
-                    format!("learner `{name}` cannot resume a state"),
-                ))
-            })?
-            .py()?;
-        let Some(pipeline) = value.get("pipeline") else {
-            return Err(to_py(Error::input(
-                &origin,
-                Location::Field("pipeline".into()),
-                InputKind::MissingField,
-                "expected the pipeline section that `clamp learn --state` writes",
-            )));
-        };
-        let pipeline: Pipeline = io::from_value(pipeline.clone(), &origin).py()?;
-        let before = inc.prior().py()?;
-        let m = matrix(&pipeline.reference, &origin, "pipeline.reference").py()?;
-        let reference = Trajectory::new(
-            before.prior.names().to_vec(),
-            before.prior.times().to_vec(),
-            m,
-        )
-        .map_err(|e| {
-            Error::input(
-                &origin,
-                Location::Field("pipeline.reference".into()),
-                InputKind::WrongShape,
-                e.to_string(),
-            )
-        })
-        .py()?;
-        let weight = PluginSpec {
-            name: pipeline.weight,
-            table: pipeline.weight_params,
-            origin: origin.clone(),
-            prefix: "pipeline.weight_params".into(),
-            textual: pipeline.weight_textual,
-        };
+        let r = resume(&io::read_text(&path).py()?, &origin).py()?;
         Ok(PyLearner {
-            inc: Mutex::new(inc),
-            name,
-            opts: pipeline.preprocessing,
-            weight,
-            reference: Some(reference),
+            inc: Mutex::new(r.inc),
+            learner: r.learner,
+            name: r.name,
+            opts: r.pipeline.preprocessing,
+            weight: r.pipeline.weight_spec(&origin),
+            reference: Some(r.reference),
         })
     }
 

@@ -39,3 +39,19 @@ def test_learner_bad_input(tmp_path):
     bad.write_text('{"format": "clamp-prior", "version": 1}')
     with pytest.raises(clamp.InputError):
         clamp.Learner.load_state(bad)
+
+
+def test_learner_saved_and_resumed_equals_one_fed_all_demos(reaching, tmp_path):
+    demos = demo_paths(reaching)
+    room = str(reaching / "room.toml")
+    whole = clamp.Learner(steps=20, weight="obstacle-hinge:epsilon=0.2")
+    whole.update(demos, scene=room)
+    first = clamp.Learner(steps=20, weight="obstacle-hinge:epsilon=0.2")
+    first.update(demos[:2], scene=room)
+    first.save_state(tmp_path / "state.json")
+    resumed = clamp.Learner.load_state(tmp_path / "state.json")
+    for demo in demos[2:]:
+        resumed.update([demo], scene=room)
+    assert resumed.count == whole.count == len(demos)
+    assert resumed.prior.to_json() == whole.prior.to_json()
+    assert resumed.state_json() == whole.state_json()

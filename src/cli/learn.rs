@@ -17,14 +17,11 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clamp::api::io::{self, matrix, rows};
+use clamp::api::io;
 use clamp::api::registry::{spec_word, PluginKind, PluginSpec};
-use clamp::api::{
-    Demonstration, Error, IncrementalLearner, InputKind, LearnReport, Location, Result, Scene,
-    Trajectory, WeightFunction,
-};
+use clamp::api::{Demonstration, Error, InputKind, LearnReport, Location, Result, Scene};
+use clamp::learner_state::{assimilate, state_text, Pipeline};
 use clamp::prior::{Align, Duration, Preprocessing, VelocitySource};
-use serde::{Deserialize, Serialize};
 
 /// Arguments of `clamp learn`.
 #[derive(clap::Args)]
@@ -72,54 +69,6 @@ pub struct Args {
     state: Option<PathBuf>,
 }
 
-/// The part of a learner state file that the command line owns.
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Pipeline {
-    /// Preprocessing options.
-    pub preprocessing: Preprocessing,
-    /// The weight plugin's name.
-    pub weight: String,
-    /// Its parameters as given.
-    pub weight_params: toml::Table,
-    /// Whether the parameters are command-line text.
-    pub weight_textual: bool,
-    /// The reference demo on the grid: row-major `D × (N+1)` states.
-    pub reference: Vec<Vec<f64>>,
-}
-
-impl Pipeline {
-    /// The weight plugin it names, with its parameters as given; `origin` is the state
-    /// file.
-    pub fn weight_spec(&self, origin: &str) -> PluginSpec {
-        PluginSpec {
-            name: self.weight.clone(),
-            table: self.weight_params.clone(),
-            origin: origin.to_string(),
-            prefix: "pipeline.weight_params".into(),
-            textual: self.weight_textual,
-        }
-    }
-
-    /// The weight function it names; `origin` is the state file.
-    pub fn weight(&self, origin: &str) -> Result<Box<dyn WeightFunction>> {
-        clamp::registry()?.weight(&self.weight_spec(origin))
-    }
-
-    /// The reference trajectory on the grid of `names` and `times`.
-    pub fn reference(&self, names: &[String], times: &[f64], origin: &str) -> Result<Trajectory> {
-        let m = matrix(&self.reference, origin, "pipeline.reference")?;
-        Trajectory::new(names.to_vec(), times.to_vec(), m).map_err(|e| {
-            Error::input(
-                origin,
-                Location::Field("pipeline.reference".into()),
-                InputKind::WrongShape,
-                e.to_string(),
-            )
-        })
-    }
-}
-
 /// Read demos and attach nothing: the scene is given once for all.
 pub fn read_demos(paths: &[PathBuf]) -> Result<Vec<Demonstration>> {
     if paths.is_empty() {
@@ -139,20 +88,6 @@ pub fn read_scene(path: Option<&Path>) -> Result<Scene> {
         Some(p) => io::read_scene(p),
         None => io::parse_scene("", "empty scene"),
     }
-}
-
-/// Assimilate every preprocessed demo into `inc`; a refused one is named by its file.
-pub fn assimilate(
-    inc: &mut dyn IncrementalLearner,
-    demos: &[Demonstration],
-    trajectories: &[Trajectory],
-    weights: &[Vec<f64>],
-) -> Result<()> {
-    for ((t, w), demo) in trajectories.iter().zip(weights).zip(demos) {
-        inc.assimilate(t, w)
-            .map_err(|e| e.with_origin(demo.source()))?;
-    }
-    Ok(())
 }
 
 /// The default learner.
@@ -368,25 +303,6 @@ fn files(args: &Args, output: &Path) -> io::FilePlan {
     plan
 }
 
-/// Refuse to write a learner state that `clamp update` could not read back (numbers that
-/// overflowed while assimilating): the learner resumes it first, as `update` will.
-pub fn reads_back(learner: &dyn clamp::api::PriorLearner, state: &serde_json::Value) -> Result<()> {
-    match learner.resume(state, "the new learner state") {
-        Some(Err(e)) => Err(Error::Numerical(format!(
-            "the learner state after assimilating the demos would not read back ({e}); \
-             nothing written"
-        ))),
-        _ => Ok(()),
-    }
-}
-
-/// A learner state as its file holds it: one line of JSON.
-pub fn state_text(state: &serde_json::Value) -> String {
-    let mut text = serde_json::to_string(state).expect("state serialises");
-    text.push('\n');
-    text
-}
-
 /// Learn and write.
 pub fn run(args: Args) -> Result<ExitCode> {
     let (args, cfg_learner, cfg_weight) = resolve(args)?;
@@ -471,16 +387,8 @@ pub fn run(args: Args) -> Result<ExitCode> {
                 ));
             };
             assimilate(inc.as_mut(), &demos, &trajectories, &weights)?;
-            let mut state = inc.state();
-            reads_back(learner.as_ref(), &state)?;
-            let pipeline = Pipeline {
-                preprocessing: opts,
-                weight: weight_spec.name.clone(),
-                weight_params: weight_spec.table.clone(),
-                weight_textual: weight_spec.textual,
-                reference: rows(trajectories[0].states()),
-            };
-            state["pipeline"] = serde_json::to_value(&pipeline).expect("pipeline serialises");
+            let pipeline = Pipeline::new(opts, &weight_spec, &trajectories[0]);
+            let state = state_text(learner.as_ref(), inc.as_ref(), &pipeline)?;
             (inc.prior()?, Some(state))
         }
     };
@@ -489,7 +397,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
     let mut outputs = io::Transaction::new();
     outputs.stage(&output, io::format_prior(prior).as_bytes())?;
     if let (Some(path), Some(state)) = (&args.state, &state) {
-        outputs.stage(path, state_text(state).as_bytes())?;
+        outputs.stage(path, state.as_bytes())?;
         written.push(path.as_path());
     }
     outputs.commit()?;

@@ -11,12 +11,10 @@ use std::process::ExitCode;
 
 use clamp::api::io;
 use clamp::api::registry::{PluginKind, PluginSpec};
-use clamp::api::{Error, InputKind, Location, Result};
+use clamp::api::Result;
+use clamp::learner_state::{assimilate, resume, state_text, Resumed};
 
-use super::learn::{
-    assimilate, print_report, read_demos, read_scene, reads_back, state_text, used_plugin,
-    used_preprocessing, Pipeline,
-};
+use super::learn::{print_report, read_demos, read_scene, used_plugin, used_preprocessing};
 
 /// The learner as the state records it: its name and its `params` section, as a spec
 /// (`params` is read as written; a state without it names the learner's defaults).
@@ -76,37 +74,13 @@ pub fn run(args: Args) -> Result<ExitCode> {
         &state_out,
     );
     plan.check()?;
-    let value = io::parse_json(&io::read_text(&args.state)?, &origin)?;
-    io::check_format(
-        &value,
-        &origin,
-        clamp::prior::STATE_FORMAT,
-        &[clamp::prior::STATE_VERSION],
-    )?;
-    let name = value
-        .get("learner")
-        .and_then(|v| v.as_str())
-        .unwrap_or("incremental");
-    let learner = clamp::registry()?.learner(&PluginSpec::named(name, &origin))?;
-    let mut inc = learner.resume(&value, &origin).ok_or_else(|| {
-        Error::input(
-            &origin,
-            Location::Field("learner".into()),
-            InputKind::InvalidValue,
-            format!("learner `{name}` cannot resume a state"),
-        )
-    })??;
-    let Some(pipeline) = value.get("pipeline") else {
-        return Err(Error::input(
-            &origin,
-            Location::Field("pipeline".into()),
-            InputKind::MissingField,
-            "expected the pipeline section that `clamp learn --state` writes",
-        ));
-    };
-    let pipeline: Pipeline = io::from_value(pipeline.clone(), &origin)?;
-    let before = inc.prior()?;
-    let reference = pipeline.reference(before.prior.names(), before.prior.times(), &origin)?;
+    let Resumed {
+        name,
+        learner,
+        mut inc,
+        pipeline,
+        reference,
+    } = resume(&io::read_text(&args.state)?, &origin)?;
     let weight = pipeline.weight(&origin)?;
     let demos = read_demos(&args.demos)?;
     let scene = read_scene(args.scene.as_deref())?;
@@ -117,7 +91,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
             PluginKind::Learner,
             // The parameters as the learner read them (a state of an older version
             // leaves out some, which read as that version's values).
-            &learner_spec(&inc.state(), name, &origin),
+            &learner_spec(&inc.state(), &name, &origin),
             Some("from the state"),
         )
         .unwrap_or_else(|_| format!("{name} (from the state)")),
@@ -128,7 +102,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         )?,
         used_preprocessing(
             &pipeline.preprocessing,
-            before.prior.steps(),
+            reference.len() - 1,
             Some("the state's grid"),
         ),
     );
@@ -136,13 +110,11 @@ pub fn run(args: Args) -> Result<ExitCode> {
         clamp::weights::weigh_preprocessed(weight.as_ref(), &demos, &trajectories, &scene)?;
     assimilate(inc.as_mut(), &demos, &trajectories, &weights)?;
     let learned = inc.prior()?;
-    let mut state = inc.state();
-    reads_back(learner.as_ref(), &state)?;
-    state["pipeline"] = serde_json::to_value(&pipeline).expect("pipeline serialises");
+    let state = state_text(learner.as_ref(), inc.as_ref(), &pipeline)?;
     // Both or neither: a failed write of the prior must not advance the state.
     let mut outputs = io::Transaction::new();
     outputs.stage(&args.output, io::format_prior(&learned.prior).as_bytes())?;
-    outputs.stage(&state_out, state_text(&state).as_bytes())?;
+    outputs.stage(&state_out, state.as_bytes())?;
     outputs.commit()?;
     print_report(
         &learned.report,
