@@ -1,12 +1,19 @@
-"""Calling overhead of `clamp.reproduce` at N = 100: the wall time of the Python call
-against the solve time Rust measures inside it (`report["solve"]["seconds"]`,
-the number `clamp reproduce --repeat` reports), over repeated calls.
+"""Calling overhead of `clamp.reproduce` at N = 100 (issue 18: within 10 % or 50 µs of
+the same solve in Rust).
 
-    python python/benches/reproduce_overhead.py [--repeat 200]
+The reproduction is the one `benches/reproduce_call.rs` times through the library: a
+prior learned from six closed-form demos (the same floating-point operations as the
+Rust bench, so the same bits), two obstacles, the default collision hinge,
+`gauss-newton`. Run it against a release build of the package, then the Rust bench:
 
-The difference is everything the call does besides the solve: reading the arguments,
-building the events and the problem (`Setup::new`, which a Rust caller pays too), the
-certificate, the report, and the arrays out.
+    maturin develop --release --manifest-path python/Cargo.toml   # in a virtual environment
+    python python/benches/reproduce_overhead.py --rounds 5
+    cargo bench --bench reproduce_call -- --warm-up-time 1 --measurement-time 5
+
+Each round times `--calls` calls and reports their median; the line `cost ...,
+iterations ...` must equal the Rust bench's (the same solve). The solve time Rust
+measures inside each call (`report["solve"]["seconds"]`) is printed too: the difference
+to the call is the setup, the certificate, the report and the crossing into Python.
 """
 
 import argparse
@@ -18,25 +25,47 @@ import numpy as np
 import clamp
 
 
-def main():
-    p = argparse.ArgumentParser()
-    p.add_argument("--repeat", type=int, default=200)
-    args = p.parse_args()
-    t = np.linspace(0.0, 2.0, 101)
-    demos = [(t, np.column_stack([0.5 - 0.25 * t, -0.3 * t + 0.01 * k, 0.2 + 0.02 * k * t])) for k in range(6)]
+def problem():
+    """The prior, scene and keywords of the reproduction (see `benches/reproduce_call.rs`)."""
+    t = 0.02 * np.arange(101)
+    demos = [(t, np.column_stack([0.5 - 0.25 * t, -0.3 * t + 0.01 * k, 0.2 + 0.02 * k * t]))
+             for k in range(6)]
     prior = clamp.learn(demos, steps=100)
-    kwargs = dict(start=[0.5, 0.0, 0.2], goal=[0.0, -0.6, 0.25], solver="gauss-newton")
-    clamp.reproduce(prior, **kwargs)  # warm up
+    scene = clamp.Scene([clamp.Box([0.1, 0.1, 0.1], [0.25, -0.3, 0.1]),
+                         clamp.Sphere(0.05, [0.12, -0.45, 0.35])])
+    kwargs = dict(scene=scene, start=[0.5, 0.0, 0.2], goal=[0.0, -0.6, 0.25], solver="gauss-newton")
+    return prior, kwargs
+
+
+def round_(prior, kwargs, calls):
+    """The median wall time of `calls` calls, and the median solve time inside them (s)."""
     wall, solve = [], []
-    for _ in range(args.repeat):
+    for _ in range(calls):
         t0 = time.perf_counter()
         r = clamp.reproduce(prior, **kwargs)
         wall.append(time.perf_counter() - t0)
         solve.append(r.report["solve"]["seconds"])
-    w, s = statistics.median(wall), statistics.median(solve)
-    print(f"N = {prior.steps}, {args.repeat} calls: median call {1e6 * w:.0f} us, "
-          f"median solve (Rust) {1e6 * s:.0f} us, difference {1e6 * (w - s):.0f} us "
-          f"({100 * (w - s) / s:.0f} % of the solve)")
+    return statistics.median(wall), statistics.median(solve)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--calls", type=int, default=500, help="calls per round (default 500)")
+    p.add_argument("--rounds", type=int, default=3, help="rounds (default 3)")
+    args = p.parse_args()
+    prior, kwargs = problem()
+    r = clamp.reproduce(prior, **kwargs)
+    print(f"N = {prior.steps}: cost {r.cost!r}, {r.report['solve']['iterations']} iterations, valid {r.valid}")
+    for _ in range(50):  # warm up
+        clamp.reproduce(prior, **kwargs)
+    medians = []
+    for k in range(args.rounds):
+        w, s = round_(prior, kwargs, args.calls)
+        medians.append(w)
+        print(f"round {k + 1}: median call {1e6 * w:.1f} us over {args.calls} calls "
+              f"(median solve inside {1e6 * s:.1f} us)")
+    print(f"median of the rounds {1e6 * statistics.median(medians):.1f} us, "
+          f"spread {1e6 * min(medians):.1f} .. {1e6 * max(medians):.1f} us")
 
 
 if __name__ == "__main__":

@@ -2,6 +2,7 @@
 //! covariance rollouts, its transitions `x_{i+1} = Φ x_i + u + w, w ~ N(0, Q)` as arrays,
 //! seeded samples, and the prior JSON file `clamp learn` writes.
 
+use std::borrow::Cow;
 use std::path::PathBuf;
 
 use clamp::api::{io, GaussMarkovPrior, InputKind, LearnReport};
@@ -170,13 +171,14 @@ impl PyPrior {
     }
 }
 
-/// The prior an argument gives: a [`PyPrior`] or a path to a prior JSON file.
-pub fn prior_arg(obj: &Bound<'_, PyAny>) -> PyResult<GaussMarkovPrior> {
+/// The prior an argument gives: a [`PyPrior`] (borrowed: it is immutable) or a path to a
+/// prior JSON file (read).
+pub fn prior_arg<'a>(obj: &'a Bound<'_, PyAny>) -> PyResult<Cow<'a, GaussMarkovPrior>> {
     if let Ok(p) = obj.cast::<PyPrior>() {
-        return Ok(p.get().prior.clone());
+        return Ok(Cow::Borrowed(&p.get().prior));
     }
     if let Ok(path) = obj.extract::<PathBuf>() {
-        return io::read_prior(&path).py();
+        return io::read_prior(&path).map(Cow::Owned).py();
     }
     Err(input(
         "prior",

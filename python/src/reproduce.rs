@@ -11,7 +11,7 @@ use clamp::api::{Error, InputKind, Location, Trajectory};
 use clamp::arm::{check_velocity_scale, InitialGuess};
 use clamp::body::{is_robot, ReproductionBody};
 use clamp::reproduction::{
-    parse_thresholds, report_json, thresholds_from_table, ArmOptions, Checks, End, ReportInfo,
+    parse_thresholds, report_value, thresholds_from_table, ArmOptions, Checks, End, ReportInfo,
     Reproduction, Request, Setup,
 };
 use clamp::solvers::problem::coarse::Coarsening;
@@ -356,8 +356,7 @@ pub fn reproduce(
                 end_effector: None,
                 seconds: vec![done.report.solve.seconds],
             };
-            let text = report_json(&done, &info)?;
-            let mut report: serde_json::Value = serde_json::from_str(&text).expect("report JSON");
+            let mut report = report_value(&done, &info);
             report["outputs"] = serde_json::Value::Null;
             Ok((done, report))
         })

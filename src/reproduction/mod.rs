@@ -13,7 +13,7 @@ mod report;
 mod setup;
 
 pub use end::{End, EndValue};
-pub use report::{report_json, ReportInfo, REPORT_FORMAT, REPORT_VERSION};
+pub use report::{report_json, report_value, ReportInfo, REPORT_FORMAT, REPORT_VERSION};
 pub use setup::{end_events, ArmOptions, Reproduction, Request, Setup};
 
 use std::sync::Arc;

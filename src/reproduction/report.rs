@@ -44,9 +44,15 @@ pub(crate) fn median(mut v: Vec<f64>) -> f64 {
 
 /// The report of `r` as pretty JSON.
 pub fn report_json(r: &Reproduction, info: &ReportInfo<'_>) -> Result<String> {
+    serde_json::to_string_pretty(&report_value(r, info))
+        .map_err(|e| Error::Numerical(format!("report: {e}")))
+}
+
+/// The report of `r` as a JSON value (what [`report_json`] writes).
+pub fn report_value(r: &Reproduction, info: &ReportInfo<'_>) -> serde_json::Value {
     let a = &r.assessment;
     let robot = info.body.robot().map(|b| b.robot.clone());
-    let report = json!({
+    json!({
         "format": REPORT_FORMAT,
         "version": REPORT_VERSION,
         "body": info.body.describe(),
@@ -83,6 +89,5 @@ pub fn report_json(r: &Reproduction, info: &ReportInfo<'_>) -> Result<String> {
         "motion": a.motion,
         "events": a.events,
         "thresholds": a.thresholds,
-    });
-    serde_json::to_string_pretty(&report).map_err(|e| Error::Numerical(format!("report: {e}")))
+    })
 }
