@@ -22,18 +22,20 @@ use clamp::prior::Preprocessing;
 use clamp::reproduction::{report_value, Checks, End, ReportInfo, Reproduction, Request, Setup};
 use criterion::{criterion_group, criterion_main, Criterion};
 
-/// The script's demos: `t = 0.02 i`, `i = 0..=100`; demo `k` at
-/// `(0.5 − 0.25 t, −0.3 t + 0.01 k, 0.2 + 0.02 k t)`.
+/// The script's demos: `t = 0.02 i`, `i = 0..=100`; demo `k = 0..6` at
+/// `(0.5 − 0.25 t + 0.01 (k mod 3) t (2 − t), −0.3 t + 0.004 (k − 2.5) (2 − t) t,
+/// 0.2 + 0.025 t + 0.01 k t (2 − t))`: one start and one end, spread between.
 fn demos() -> Vec<Demonstration> {
     let t: Vec<f64> = (0..=100).map(|i| 0.02 * i as f64).collect();
     (0..6)
-        .map(|k| {
+        .map(|k: usize| {
+            let m = (k % 3) as f64;
             let k = k as f64;
             let mut x = DMatrix::zeros(3, t.len());
             for (i, &t) in t.iter().enumerate() {
-                x[(0, i)] = 0.5 - 0.25 * t;
-                x[(1, i)] = -0.3 * t + 0.01 * k;
-                x[(2, i)] = 0.2 + 0.02 * k * t;
+                x[(0, i)] = 0.5 - 0.25 * t + 0.01 * m * t * (2.0 - t);
+                x[(1, i)] = -0.3 * t + 0.004 * (k - 2.5) * (2.0 - t) * t;
+                x[(2, i)] = 0.2 + 0.025 * t + 0.01 * k * t * (2.0 - t);
             }
             let names = ["x", "y", "z"].map(String::from).to_vec();
             Demonstration::new(format!("demos[{k}]"), names, t.clone(), x, None).unwrap()
@@ -61,13 +63,13 @@ fn prior(registry: &Registry) -> GaussMarkovPrior {
     learner.learn(&trajectories, &weights).unwrap().prior
 }
 
-/// The script's scene: a 0.1 m box at (0.25, −0.3, 0.1) and a 0.05 m sphere at
-/// (0.12, −0.45, 0.35).
+/// The script's scene: a 0.1 m box at (0.25, −0.3, 0.14) and a 0.05 m sphere at
+/// (0.12, −0.45, 0.3), both close enough to the demos that the collision hinge acts.
 fn scene() -> Arc<Scene> {
     let place = |shape, p: [f64; 3]| Obstacle::new(None, shape, Vector3::from(p), Vector3::zeros());
     Arc::new(Scene::new(vec![
-        place(Shape::Box { size: [0.1; 3] }, [0.25, -0.3, 0.1]).unwrap(),
-        place(Shape::Sphere { radius: 0.05 }, [0.12, -0.45, 0.35]).unwrap(),
+        place(Shape::Box { size: [0.1; 3] }, [0.25, -0.3, 0.14]).unwrap(),
+        place(Shape::Sphere { radius: 0.05 }, [0.12, -0.45, 0.3]).unwrap(),
     ]))
 }
 
@@ -116,7 +118,6 @@ impl Call {
     fn report(&self, done: &Reproduction) -> serde_json::Value {
         let info = ReportInfo {
             body: &self.body,
-            initial: None,
             qc: None,
             trajectory: Path::new(""),
             end_effector: None,

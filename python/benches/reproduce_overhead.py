@@ -28,11 +28,13 @@ import clamp
 def problem():
     """The prior, scene and keywords of the reproduction (see `benches/reproduce_call.rs`)."""
     t = 0.02 * np.arange(101)
-    demos = [(t, np.column_stack([0.5 - 0.25 * t, -0.3 * t + 0.01 * k, 0.2 + 0.02 * k * t]))
+    demos = [(t, np.column_stack([0.5 - 0.25 * t + 0.01 * (k % 3) * t * (2.0 - t),
+                                  -0.3 * t + 0.004 * (k - 2.5) * (2.0 - t) * t,
+                                  0.2 + 0.025 * t + 0.01 * k * t * (2.0 - t)]))
              for k in range(6)]
     prior = clamp.learn(demos, steps=100)
-    scene = clamp.Scene([clamp.Box([0.1, 0.1, 0.1], [0.25, -0.3, 0.1]),
-                         clamp.Sphere(0.05, [0.12, -0.45, 0.35])])
+    scene = clamp.Scene([clamp.Box([0.1, 0.1, 0.1], [0.25, -0.3, 0.14]),
+                         clamp.Sphere(0.05, [0.12, -0.45, 0.3])])
     kwargs = dict(scene=scene, start=[0.5, 0.0, 0.2], goal=[0.0, -0.6, 0.25], solver="gauss-newton")
     return prior, kwargs
 
