@@ -32,8 +32,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::api::certificate::{Assessment, Limits};
 use crate::api::{
-    Body, Error, EventContext, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location,
-    MapSolver, Result, Scene, SignedDistance, SolveReport, TaskMap, Trajectory,
+    Error, EventContext, FactorGraph, GaussMarkovPrior, InputKind, Likelihood, Location, MapSolver,
+    Result, Scene, SolveReport, TaskMap, Trajectory, WeightContext,
 };
 use crate::jaco2::{
     mean_path_ik, straight_joint_path, ArmBody, Endpoint, Ik, IkOptions, IkTarget, JACO2_HOME,
@@ -315,12 +315,7 @@ fn is_clear(body: &ArmBody, scene: &Scene, joints: &Joints, q: &[f64], margin: f
     if !within {
         return false;
     }
-    let mut centres = vec![Vector3::zeros(); body.sphere_count()];
-    body.centres(q, &mut centres, None);
-    centres
-        .iter()
-        .enumerate()
-        .all(|(k, c)| scene.distance(c) > body.radius(k))
+    crate::weights::clearance(q, &WeightContext { sdf: scene, body }) > 0.0
 }
 
 /// The least time (s) joints at their velocity limits take from `a` to `b`.

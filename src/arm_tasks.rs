@@ -15,7 +15,7 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
 use crate::api::registry::{PluginSpec, Registry};
-use crate::api::{Body, GaussMarkovPrior, Result, Scene, SignedDistance};
+use crate::api::{GaussMarkovPrior, Result, Scene, WeightContext};
 use crate::arm::{ArmProblem, ArmSetup};
 use crate::experiment::weigh_in_rooms;
 use crate::jaco2::{home_configuration, ArmBody, Endpoint, Pose};
@@ -54,12 +54,7 @@ pub fn reaching_prior(steps: usize) -> Result<(GaussMarkovPrior, Arc<Scene>)> {
 /// The tip position of configuration `q`, when every sphere clears `scene` by
 /// [`TASK_CLEARANCE`] and the tip lies in [`REGION`].
 fn task_point(body: &ArmBody, scene: &Scene, q: &[f64]) -> Option<Vector3<f64>> {
-    let mut centres = vec![Vector3::zeros(); body.sphere_count()];
-    body.centres(q, &mut centres, None);
-    let clear = centres
-        .iter()
-        .enumerate()
-        .all(|(k, c)| scene.distance(c) - body.radius(k) > TASK_CLEARANCE);
+    let clear = crate::weights::clearance(q, &WeightContext { sdf: scene, body }) > TASK_CLEARANCE;
     let robot = body.robot();
     let mut frames = vec![Pose::identity(); robot.frame_count()];
     let tip = robot.tip_pose(q, &mut frames).translation.vector;
