@@ -54,6 +54,20 @@ fn records(out: &Path) -> Vec<PathBuf> {
     v
 }
 
+/// Every file below `dir`, hidden ones included.
+fn walk(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            out.extend(walk(&p));
+        } else {
+            out.push(p);
+        }
+    }
+    out
+}
+
 #[test]
 fn a_killed_run_resumes_where_it_stopped() {
     let dir = tempfile::tempdir().unwrap();
@@ -71,7 +85,7 @@ fn a_killed_run_resumes_where_it_stopped() {
         .spawn()
         .unwrap();
     let t = Instant::now();
-    while records(&out).len() < 2 && t.elapsed() < Duration::from_secs(120) {
+    while records(&out).is_empty() && t.elapsed() < Duration::from_secs(120) {
         if child.try_wait().unwrap().is_some() {
             break;
         }
@@ -80,22 +94,28 @@ fn a_killed_run_resumes_where_it_stopped() {
     let _ = child.kill();
     let _ = child.wait();
     let finished = records(&out).len();
-    assert!(finished >= 2, "records written as pairs finish");
+    assert!(
+        (1..16).contains(&finished),
+        "records written as pairs finish, the run killed before the last: {finished}"
+    );
     let (code, err) = run(&exp, &out, &["--resume"]);
     assert_eq!(code, Some(0), "{err}");
-    if finished < 16 {
-        assert!(
-            err.contains(&format!(
-                "resuming: {finished} of 16 pairs finished earlier"
-            )),
-            "{err}"
-        );
-    }
+    assert!(
+        err.contains(&format!(
+            "resuming: {finished} of 16 pairs finished earlier"
+        )),
+        "{err}"
+    );
     assert_eq!(
         timeless(&json(&full.join("metrics.json"))),
         timeless(&json(&out.join("metrics.json")))
     );
     // No temporary file is left anywhere.
+    let left: Vec<PathBuf> = walk(&out)
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "tmp"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
     let marker = std::fs::read_to_string(out.join(".clamp-run.json")).unwrap();
     assert!(marker.contains(".clamp-work/"), "{marker}");
     assert!(records(&out).len() == 16);

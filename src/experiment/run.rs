@@ -22,7 +22,7 @@ use super::outputs::write_outputs;
 use super::pipeline::{check_case, reproduce, setup};
 use super::records::{self, config_hash};
 use super::summary::Summary;
-use crate::api::io::{parse_json, read_text, write_atomic, FilePlan};
+use crate::api::io::{parse_json, read_text, remove_stale_temporaries, write_atomic, FilePlan};
 use crate::api::registry::Registry;
 use crate::api::{Error, InputKind, Location, Result, Scene, Trajectory};
 use crate::body::ReproductionBody;
@@ -277,7 +277,11 @@ pub fn run(
 fn resumed(exp: &Experiment, layout: &Layout, resume: bool, hash: &str) -> Result<Vec<Vec<bool>>> {
     let work = layout.work.as_ref().expect("a run's layout has records");
     if resume {
-        records::check_resume(&work.config, &exp.resolved)?;
+        records::check_resume(&work.config, &exp.resolved, hash)?;
+        // A killed run may have left a record half-written beside its target.
+        for (dir, _) in &work.variants {
+            remove_stale_temporaries(dir);
+        }
     }
     exp.variants
         .iter()

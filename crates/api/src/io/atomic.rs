@@ -41,6 +41,37 @@ pub fn remove_temporaries() {
     }
 }
 
+/// Whether `name` has the shape of a temporary file name of this module
+/// (`.NAME.PID.N.tmp`).
+fn is_temporary_name(name: &str) -> bool {
+    let Some(stem) = name.strip_prefix('.').and_then(|n| n.strip_suffix(".tmp")) else {
+        return false;
+    };
+    let mut parts = stem.rsplitn(3, '.');
+    let digits =
+        |p: Option<&str>| p.is_some_and(|p| !p.is_empty() && p.bytes().all(|b| b.is_ascii_digit()));
+    digits(parts.next()) && digits(parts.next()) && parts.next().is_some_and(|n| !n.is_empty())
+}
+
+/// Remove the temporary files a killed process left in `dir` (not its subfolders): the
+/// files named as this module names its temporaries that this process is not writing.
+/// For a folder only one run writes at a time (a run's records on `--resume`). Returns
+/// how many were removed; unreadable folders and entries are skipped.
+pub fn remove_stale_temporaries(dir: &Path) -> usize {
+    let ours = IN_FLIGHT.lock().map(|l| l.clone()).unwrap_or_default();
+    let mut removed = 0;
+    for entry in fs::read_dir(dir).into_iter().flatten().flatten() {
+        let path = entry.path();
+        let stale = entry.file_type().is_ok_and(|t| t.is_file())
+            && is_temporary_name(&entry.file_name().to_string_lossy())
+            && !ours.contains(&path);
+        if stale && fs::remove_file(&path).is_ok() {
+            removed += 1;
+        }
+    }
+    removed
+}
+
 fn track(tmp: &Path) {
     if let Ok(mut l) = IN_FLIGHT.lock() {
         l.push(tmp.to_path_buf());
@@ -309,6 +340,41 @@ mod tests {
             .collect();
         v.sort();
         v
+    }
+
+    #[test]
+    fn stale_temporaries_are_removed_and_nothing_else() {
+        let dir = tempfile::tempdir().unwrap();
+        for n in [
+            ".start-2.json.10195.3.tmp",
+            ".a.b.1.0.tmp",
+            ".x.tmp",
+            "start-2.json.1.2.tmp",
+            ".start.json.12.x.tmp",
+            "start-2.json",
+        ] {
+            fs::write(dir.path().join(n), "x").unwrap();
+        }
+        fs::create_dir(dir.path().join(".sub.1.2.tmp")).unwrap();
+        assert_eq!(remove_stale_temporaries(dir.path()), 2);
+        assert_eq!(
+            names(dir.path()),
+            [
+                ".start.json.12.x.tmp",
+                ".sub.1.2.tmp",
+                ".x.tmp",
+                "start-2.json",
+                "start-2.json.1.2.tmp"
+            ]
+        );
+        // One this process is writing stays.
+        let target = dir.path().join("out.json");
+        let tmp = temporary_path(&target);
+        fs::write(&tmp, "x").unwrap();
+        track(&tmp);
+        assert_eq!(remove_stale_temporaries(dir.path()), 0);
+        untrack(&tmp);
+        assert_eq!(remove_stale_temporaries(dir.path()), 1);
     }
 
     #[test]

@@ -14,7 +14,8 @@ mod toml_text;
 mod trajectory_csv;
 
 pub use atomic::{
-    read_text, remove_temporaries, resolve_target, write_atomic, write_atomic_with, Transaction,
+    read_text, remove_stale_temporaries, remove_temporaries, resolve_target, write_atomic,
+    write_atomic_with, Transaction,
 };
 pub use demo_csv::{
     format_demonstration, parse_demonstration, read_demonstration, write_demonstration,
