@@ -121,20 +121,23 @@ fn listing(exp: &Experiment, count: usize) -> String {
         "\ncases (shard K of {count} runs cases K, K + {count}, K + {}, ...):",
         2 * count
     );
+    let shards: Vec<Shard> = (1..=count).map(|index| Shard { index, count }).collect();
+    let shard_of = |i: usize| shards.iter().position(|s| s.holds(i)).map_or(0, |k| k + 1);
     for (i, case) in exp.cases.iter().enumerate() {
         let _ = writeln!(
             s,
             "  {:>4}  shard {}/{count}  {}  scene {}, start {}, goal {}",
             i + 1,
-            i % count + 1,
+            shard_of(i),
             case.name,
             case.scene.as_deref().unwrap_or("none"),
             position(&case.start),
             position(&case.goal)
         );
     }
-    let per: Vec<String> = (0..count)
-        .map(|k| format!("{}", (c + count - 1 - k) / count * v))
+    let per: Vec<String> = shards
+        .iter()
+        .map(|shard| format!("{}", (0..c).filter(|&i| shard.holds(i)).count() * v))
         .collect();
     let _ = writeln!(s, "\npairs per shard (1..{count}): {}", per.join(", "));
     s

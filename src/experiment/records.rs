@@ -56,14 +56,14 @@ pub fn config_hash(resolved: &str) -> String {
 }
 
 /// Refuse to resume into a folder whose records come from another configuration than
-/// `resolved` (its `config.toml` at `path`, when there is one), naming the first field
-/// that differs.
-pub(super) fn check_resume(path: &Path, resolved: &str) -> Result<()> {
+/// `resolved` (of hash `hash`; its `config.toml` at `path`, when there is one), naming
+/// the first field that differs.
+pub(super) fn check_resume(path: &Path, resolved: &str, hash: &str) -> Result<()> {
     if !path.is_file() {
         return Ok(());
     }
     let text = read_text(path)?;
-    if config_hash(&text) == config_hash(resolved) {
+    if config_hash(&text) == hash {
         return Ok(());
     }
     let origin = path.display().to_string();
@@ -196,10 +196,20 @@ mod tests {
     fn resuming_another_configuration_names_the_field() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("config.toml");
-        assert!(check_resume(&p, "a = 1\n").is_ok());
+        assert!(check_resume(&p, "a = 1\n", &config_hash("a = 1\n")).is_ok());
         std::fs::write(&p, "# x\n[solver]\nmax_iterations = 7\n").unwrap();
-        assert!(check_resume(&p, "# y\n[solver]\nmax_iterations = 7\n").is_ok());
-        let e = check_resume(&p, "[solver]\nmax_iterations = 9\n").unwrap_err();
+        assert!(check_resume(
+            &p,
+            "# y\n[solver]\nmax_iterations = 7\n",
+            &config_hash("# y\n[solver]\nmax_iterations = 7\n")
+        )
+        .is_ok());
+        let e = check_resume(
+            &p,
+            "[solver]\nmax_iterations = 9\n",
+            &config_hash("[solver]\nmax_iterations = 9\n"),
+        )
+        .unwrap_err();
         let m = e.to_string();
         assert!(e.is_bad_input(), "{m}");
         assert!(
