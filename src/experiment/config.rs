@@ -215,6 +215,25 @@ mod variants;
 
 use sections::{cases, data_source, unique};
 
+/// Every combination of one index per axis, for axes of `sizes` entries, the last axis
+/// varying fastest (a sweep's points, a grid's lattice). No axes: one empty combination.
+pub(crate) fn index_product(sizes: &[usize]) -> Vec<Vec<usize>> {
+    let mut points = vec![Vec::new()];
+    for &n in sizes {
+        points = points
+            .into_iter()
+            .flat_map(|p: Vec<usize>| {
+                (0..n).map(move |i| {
+                    let mut q = p.clone();
+                    q.push(i);
+                    q
+                })
+            })
+            .collect();
+    }
+    points
+}
+
 /// A bad-input error at `field` of an experiment file.
 pub(crate) fn err(origin: &str, field: &str, kind: InputKind, msg: impl Into<String>) -> Error {
     Error::input(origin, Location::Field(field.to_string()), kind, msg)

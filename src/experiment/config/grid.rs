@@ -179,13 +179,12 @@ fn counts(v: &toml::Value, dim: usize, origin: &str, field: &str) -> Result<Vec<
 /// The grid from `min` to `max` with `steps` points per coordinate, the last coordinate
 /// varying fastest.
 fn lattice(min: &[f64], max: &[f64], steps: &[usize]) -> Vec<Vec<f64>> {
-    let mut points = vec![Vec::new()];
-    for ((a, b), &n) in min.iter().zip(max).zip(steps) {
-        points = points
-            .into_iter()
-            .flat_map(|p: Vec<f64>| {
-                (0..n).map(move |i| {
-                    let mut q = p.clone();
+    super::index_product(steps)
+        .into_iter()
+        .map(|p| {
+            p.iter()
+                .zip(min.iter().zip(max).zip(steps))
+                .map(|(&i, ((a, b), &n))| {
                     let f = if n == 1 {
                         0.0
                     } else {
@@ -193,13 +192,11 @@ fn lattice(min: &[f64], max: &[f64], steps: &[usize]) -> Vec<Vec<f64>> {
                     };
                     // Rounded to 1e-12 so that grid points read as written (0.1, not
                     // 0.09999999999999998).
-                    q.push(((a + (b - a) * f) * 1e12).round() / 1e12);
-                    q
+                    ((a + (b - a) * f) * 1e12).round() / 1e12
                 })
-            })
-            .collect();
-    }
-    points
+                .collect()
+        })
+        .collect()
 }
 
 #[cfg(test)]

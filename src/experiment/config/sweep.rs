@@ -109,20 +109,8 @@ fn flatten(t: &toml::Table, prefix: &str, out: &mut Vec<(String, toml::Value)>) 
 /// Every point of the sweep over `axes`: one value index per axis, the last axis
 /// varying fastest. No axes: one point without values.
 pub(super) fn points(axes: &[Axis]) -> Vec<Vec<usize>> {
-    let mut points = vec![Vec::new()];
-    for a in axes {
-        points = points
-            .into_iter()
-            .flat_map(|p| {
-                (0..a.values.len()).map(move |i| {
-                    let mut q = p.clone();
-                    q.push(i);
-                    q
-                })
-            })
-            .collect();
-    }
-    points
+    let sizes: Vec<usize> = axes.iter().map(|a| a.values.len()).collect();
+    super::index_product(&sizes)
 }
 
 /// The overrides of one point as a variant table (`weight.sigma` → `weight = { sigma }`).
