@@ -3,10 +3,17 @@
 //! [`FactorRole::Equality`](clamp_api::FactorRole)) as a measurement with its σ; a prior
 //! that is tight about demonstrations far from the task pulls the solution off it by many
 //! σ. [`Held`] shifts each equality factor's target by its residual at the solution and
-//! solves again from there — the method of multipliers with the factor's own weight as the
-//! penalty — until every equality factor is within `tolerance` σ of its true target, at
-//! most `rounds` times, and only when one misses by more than `trigger` σ. A solver that
-//! holds equalities itself (`clarabel-sqp`) never triggers it.
+//! solves again from there — the method of multipliers, starting with the factor's own
+//! weight as the penalty — until every equality factor is within `tolerance` σ of its true
+//! target, at most `rounds` times, and only when one misses by more than `trigger` σ.
+//!
+//! Each round leaves about `ρ / (ρ + μ)` of a miss, the prior's stiffness against the
+//! penalty's. When a round leaves more than `slow` of a factor's miss (a prior far
+//! stiffer than the event: demonstrations that agree to the regularisation), that
+//! factor's penalty grows by what would have left a tenth, `9c / (1 − c)` for the
+//! fraction `c` left, at most `max_growth` per round and `max_penalty` in all; its
+//! multiplier is kept (the shift divides by the growth). A solver that holds equalities
+//! itself (`clarabel-sqp`) never triggers it.
 
 use std::sync::{Arc, Mutex};
 
@@ -21,32 +28,44 @@ use crate::refine::merged;
 /// When and how hard equality events are held.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HoldParams {
-    /// Re-solves at most (0: off). Default 4.
+    /// Re-solves at most (0: off). Default 8.
     pub rounds: usize,
     /// Hold only when an equality factor misses its target by more than this (σ).
     /// Default 3 (the verdict's default bound on an event's residual).
     pub trigger: f64,
     /// Stop once every equality factor is within this of its target (σ). Default 0.1.
     pub tolerance: f64,
+    /// Grow the penalty after a round that left more than this fraction of the miss.
+    /// Default 0.25.
+    pub slow: f64,
+    /// The most the penalty grows in one round. Default 1e4.
+    pub max_growth: f64,
+    /// The most the penalty grows in all, over the factor's own weight. Default 1e8.
+    pub max_penalty: f64,
 }
 
 impl Default for HoldParams {
     fn default() -> Self {
         HoldParams {
-            rounds: 4,
+            rounds: 8,
             trigger: 3.0,
             tolerance: 0.1,
+            slow: 0.25,
+            max_growth: 1e4,
+            max_penalty: 1e8,
         }
     }
 }
 
-/// An equality factor and the shift of its residual, shared with the graph's wrapper.
+/// An equality factor, the shift of its residual and its penalty over its own weight,
+/// shared with the graph's wrapper.
 struct Slot {
     inner: Option<Box<dyn Factor>>,
     offset: Vec<f64>,
+    penalty: f64,
 }
 
-/// The factor of a [`Slot`] with its residual shifted by the offset.
+/// The factor of a [`Slot`] with its residual shifted by the offset and scaled.
 struct Shifted {
     slot: Arc<Mutex<Slot>>,
     kind: String,
@@ -91,13 +110,22 @@ impl Factor for Shifted {
             .slot
             .lock()
             .expect("no evaluation panics while holding it");
+        let scale = slot.penalty.sqrt();
         if let Some(f) = &slot.inner {
-            f.evaluate(states, residual, jacobians);
+            match jacobians {
+                Some(jacobians) => {
+                    f.evaluate(states, residual, Some(&mut *jacobians));
+                    if scale != 1.0 {
+                        jacobians.iter_mut().for_each(|j| *j *= scale);
+                    }
+                }
+                None => f.evaluate(states, residual, None),
+            }
         }
         residual
             .iter_mut()
             .zip(&slot.offset)
-            .for_each(|(r, o)| *r += o);
+            .for_each(|(r, o)| *r = scale * (*r + o));
     }
 }
 
@@ -107,6 +135,19 @@ pub struct Held {
     slots: Vec<(usize, Arc<Mutex<Slot>>)>,
     /// Re-solves made so far.
     pub rounds: usize,
+}
+
+/// A penalty's growth after a round that left the fraction `c` of its factor's miss:
+/// none when `c ≤ slow` (or undefined), else the growth that would have left a tenth
+/// (`c ≈ ρ / (ρ + μ)`, so `μ' = 9ρ = 9μ·c / (1 − c)`), at most `max_growth`.
+fn growth(c: f64, params: &HoldParams) -> f64 {
+    if c.is_nan() || c <= params.slow {
+        return 1.0;
+    }
+    if c >= 1.0 {
+        return params.max_growth;
+    }
+    (9.0 * c / (1.0 - c)).clamp(1.0, params.max_growth)
 }
 
 /// The structure of an affine or smooth factor as a value that outlives the factor.
@@ -138,6 +179,7 @@ impl Held {
                             structure,
                             slot: Arc::new(Mutex::new(Slot {
                                 offset: vec![0.0; f.dim()],
+                                penalty: 1.0,
                                 inner: Some(f),
                             })),
                         };
@@ -151,11 +193,9 @@ impl Held {
         Held { slots, rounds: 0 }
     }
 
-    /// Every equality factor's unshifted residual at `states`, and the largest miss (σ).
-    fn misses(&self, states: &DMatrix<f64>) -> (Vec<Vec<f64>>, f64) {
-        let mut worst = 0.0f64;
-        let residuals = self
-            .slots
+    /// Every equality factor's unshifted residual at `states` and its miss (σ).
+    fn misses(&self, states: &DMatrix<f64>) -> Vec<(Vec<f64>, f64)> {
+        self.slots
             .iter()
             .map(|(_, slot)| {
                 let slot = slot.lock().expect("not poisoned");
@@ -164,11 +204,18 @@ impl Held {
                 f.evaluate(states, &mut r, None);
                 let mut w = r.clone();
                 f.noise().whiten(&mut w);
-                worst = worst.max(w.iter().map(|v| v * v).sum::<f64>().sqrt());
-                r
+                let miss = w.iter().map(|v| v * v).sum::<f64>().sqrt();
+                (r, miss)
             })
-            .collect();
-        (residuals, worst)
+            .collect()
+    }
+
+    /// The largest of `misses` (NaN if any is).
+    fn worst(misses: &[(Vec<f64>, f64)]) -> f64 {
+        misses
+            .iter()
+            .map(|(_, m)| *m)
+            .fold(0.0, |w, m| if m.is_nan() { m } else { w.max(m) })
     }
 
     /// Re-solve `graph` from `solution` with the targets shifted until every equality
@@ -181,24 +228,47 @@ impl Held {
         solver: &dyn MapSolver,
         params: &HoldParams,
     ) -> Result<Solution> {
-        let (_, worst) = self.misses(&solution.states);
+        let worst = Self::worst(&self.misses(&solution.states));
         if worst.is_nan() || worst <= params.trigger {
             return Ok(solution);
         }
+        let mut previous: Option<Vec<f64>> = None;
         for _ in 0..params.rounds {
-            let (residuals, worst) = self.misses(&solution.states);
+            let misses = self.misses(&solution.states);
+            let worst = Self::worst(&misses);
             if worst.is_nan() || worst <= params.tolerance {
                 break;
             }
-            for ((_, slot), r) in self.slots.iter().zip(&residuals) {
+            for (k, ((_, slot), (r, miss))) in self.slots.iter().zip(&misses).enumerate() {
                 let mut slot = slot.lock().expect("not poisoned");
-                slot.offset.iter_mut().zip(r).for_each(|(o, e)| *o += e);
+                let growth = previous
+                    .as_ref()
+                    .map(|p| growth(miss / p[k], params))
+                    .unwrap_or(1.0)
+                    .min(params.max_penalty / slot.penalty)
+                    .max(1.0);
+                slot.penalty *= growth;
+                // λ = μ·o: the multiplier's update λ += μ·r at the old penalty, then the
+                // shift of the same multiplier at the new one.
+                slot.offset
+                    .iter_mut()
+                    .zip(r)
+                    .for_each(|(o, e)| *o = (*o + e) / growth);
             }
+            previous = Some(misses.iter().map(|(_, m)| *m).collect());
             let next = solver.solve(graph, &solution.states)?;
             solution = merged(solution, next);
             self.rounds += 1;
         }
         Ok(solution)
+    }
+
+    /// The largest penalty now, over the factors' own weights (1: never grown).
+    pub fn penalty(&self) -> f64 {
+        self.slots
+            .iter()
+            .map(|(_, slot)| slot.lock().expect("not poisoned").penalty)
+            .fold(1.0, f64::max)
     }
 
     /// Put the original factors back into `graph`.

@@ -2,7 +2,9 @@
 //! start 1 m from the task's pulls the soft start off by ~10 σ; shifting the targets by
 //! the residuals and re-solving holds start and goal within 0.1 σ, the graph gets its
 //! factors back unshifted, and `clarabel-sqp`, which holds equalities itself, never
-//! triggers it.
+//! triggers it. A prior far stiffer than the events (a process noise at the learners'
+//! variance floor, here initial state and transitions) needs the penalty to grow: with it the hold reaches `clarabel-sqp`'s
+//! solution, without it four rounds leave the start many σ off.
 
 mod common;
 
@@ -27,7 +29,13 @@ fn misses(graph: &FactorGraph, x: &DMatrix<f64>) -> Vec<f64> {
 }
 
 fn problem() -> FactorGraph {
-    let prior = constant_velocity(3, 20, &[0.0; 3], &[0.0; 3], 1.0);
+    stiff_problem(1.0, 1e-4)
+}
+
+/// Start and goal 1 m from a constant-velocity prior at rest with spectral density `qc`
+/// and initial variance `initial`.
+fn stiff_problem(qc: f64, initial: f64) -> FactorGraph {
+    let prior = constant_velocity_from(3, 20, &[0.0; 3], &[0.0; 3], qc, initial);
     let events = vec![event("start:position=1;0;0"), event("goal:position=1;1;0")];
     graph(&prior, Scene::empty(), 0.0, &events)
 }
@@ -83,4 +91,35 @@ fn a_start_within_its_trigger_or_a_solver_that_holds_it_is_left_alone() {
     let sol = held.enforce(&g, soft.clone(), gn.as_ref(), &off).unwrap();
     held.release(&mut g);
     assert_eq!(sol.states, soft.states);
+}
+
+#[test]
+fn a_prior_far_stiffer_than_the_events_is_held_by_a_growing_penalty() {
+    let x0 = DMatrix::zeros(6, 21);
+    let gn = solver("gauss-newton");
+    let held_with = |params: &HoldParams| {
+        let mut g = stiff_problem(1e-7, 1e-10);
+        let soft = gn.solve(&g, &x0).unwrap();
+        let mut held = Held::new(&mut g);
+        let sol = held.enforce(&g, soft, gn.as_ref(), params).unwrap();
+        let penalty = held.penalty();
+        held.release(&mut g);
+        (misses(&g, &sol.states), sol.states, penalty)
+    };
+    // The fixed penalty (never grown) contracts by ρ / (ρ + μ) ≈ 1 each round.
+    let fixed = HoldParams {
+        slow: f64::INFINITY,
+        ..HoldParams::default()
+    };
+    let (stuck, _, penalty) = held_with(&fixed);
+    assert_eq!(penalty, 1.0);
+    assert!(stuck[0] > 3.0, "{stuck:?}");
+    let params = HoldParams::default();
+    let (after, states, penalty) = held_with(&params);
+    assert!(after.iter().all(|m| *m <= params.tolerance), "{after:?}");
+    assert!(penalty > 1.0 && penalty <= params.max_penalty, "{penalty}");
+    // The trajectory with start and goal held exactly (a dense KKT solve).
+    let exact = dense_constrained_minimiser(&stiff_problem(1e-7, 1e-10));
+    let gap = (&states - &exact).abs().max();
+    assert!(gap < 1e-3, "{gap}");
 }

@@ -6,14 +6,26 @@ use std::sync::Arc;
 
 use clamp_api::registry::{PluginSpec, Registry};
 use clamp_api::{
-    Factor, FactorGraph, GaussMarkovPrior, Likelihood, MapSolver, Obstacle, PointBody, Scene,
-    Shape, Transition,
+    ConstraintKind, Factor, FactorGraph, GaussMarkovPrior, Likelihood, MapSolver, Obstacle,
+    PointBody, Scene, Shape, Transition,
 };
 use nalgebra::{DMatrix, DVector, Vector3};
 
 /// A constant-velocity (white-noise-acceleration) prior over `n + 1` states in `d`
 /// coordinates, from `p0` with velocity `v0`, total duration 1 s.
 pub fn constant_velocity(d: usize, n: usize, p0: &[f64], v0: &[f64], qc: f64) -> GaussMarkovPrior {
+    constant_velocity_from(d, n, p0, v0, qc, 1e-4)
+}
+
+/// [`constant_velocity`] with the initial state's variance `initial` (each coordinate).
+pub fn constant_velocity_from(
+    d: usize,
+    n: usize,
+    p0: &[f64],
+    v0: &[f64],
+    qc: f64,
+    initial: f64,
+) -> GaussMarkovPrior {
     let dt = 1.0 / n as f64;
     let dd = 2 * d;
     let mut phi = DMatrix::identity(dd, dd);
@@ -40,7 +52,7 @@ pub fn constant_velocity(d: usize, n: usize, p0: &[f64], v0: &[f64], qc: f64) ->
         (0..d).map(|k| format!("x{k}")).collect(),
         (0..=n).map(|i| i as f64 * dt).collect(),
         mean,
-        DMatrix::identity(dd, dd) * 1e-4,
+        DMatrix::identity(dd, dd) * initial,
         vec![tr; n],
     )
     .unwrap()
@@ -130,6 +142,50 @@ pub fn dense_minimiser(graph: &FactorGraph) -> DMatrix<f64> {
     }
     let x = h.cholesky().unwrap().solve(&(-g));
     DMatrix::from_column_slice(d, graph.num_states, x.as_slice())
+}
+
+/// The dense reference with the equality factors ([`FactorRole::Equality`]) held at zero:
+/// the KKT system `[H Cᵀ; C 0] [x; λ] = [−g; −c(0)]` of the other factors' normal
+/// equations and the equality factors' (unwhitened) affine rows, solved by LU.
+pub fn dense_constrained_minimiser(graph: &FactorGraph) -> DMatrix<f64> {
+    let d = graph.state_dim;
+    let n = d * graph.num_states;
+    let zero = DMatrix::zeros(d, graph.num_states);
+    let mut h = DMatrix::zeros(n, n);
+    let mut g = DVector::zeros(n);
+    let mut rows: Vec<(DMatrix<f64>, DVector<f64>)> = Vec::new();
+    for f in &graph.factors {
+        if f.structure().constraint_kind() == Some(ConstraintKind::Equality) {
+            let m = f.dim();
+            let mut r = vec![0.0; m];
+            let mut jac = vec![DMatrix::zeros(m, d); f.keys().len()];
+            f.evaluate(&zero, &mut r, Some(&mut jac));
+            let mut full = DMatrix::zeros(m, n);
+            for (j, &k) in jac.iter().zip(f.keys()) {
+                full.view_mut((0, k * d), (m, d)).copy_from(j);
+            }
+            rows.push((full, DVector::from_vec(r)));
+        } else {
+            let (full_j, r) = whitened_dense(f.as_ref(), &zero, n, d);
+            h += full_j.transpose() * &full_j;
+            g += full_j.transpose() * r;
+        }
+    }
+    let m: usize = rows.iter().map(|(c, _)| c.nrows()).sum();
+    let mut kkt = DMatrix::zeros(n + m, n + m);
+    let mut rhs = DVector::zeros(n + m);
+    kkt.view_mut((0, 0), (n, n)).copy_from(&h);
+    rhs.rows_mut(0, n).copy_from(&(-g));
+    let mut at = n;
+    for (c, r) in &rows {
+        kkt.view_mut((at, 0), (c.nrows(), n)).copy_from(c);
+        kkt.view_mut((0, at), (n, c.nrows()))
+            .copy_from(&c.transpose());
+        rhs.rows_mut(at, c.nrows()).copy_from(&(-r));
+        at += c.nrows();
+    }
+    let x = kkt.lu().solve(&rhs).expect("a regular KKT system");
+    DMatrix::from_column_slice(d, graph.num_states, &x.as_slice()[..n])
 }
 
 fn whitened_dense(
