@@ -48,6 +48,11 @@ fn tasks(c: &mut Criterion) {
                 it[it.len() / 2]
             }
         );
+        let retried = outcomes.iter().filter(|o| o.attempts > 1).count();
+        let alternative = outcomes.iter().filter(|o| o.endpoints > 0).count();
+        eprintln!(
+            "  retried {retried} (of them solved between other start and goal configurations: {alternative})"
+        );
         for (k, o) in outcomes.iter().enumerate().filter(|(_, o)| !o.valid) {
             eprintln!(
                 "  task {k} {:?}: {}",

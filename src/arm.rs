@@ -110,8 +110,9 @@ pub struct ArmProblem {
     /// The initial guess. Default [`InitialGuess::Straight`].
     pub initial: InitialGuess,
     /// When the solution from `initial` is not valid (its verdict), solve again from the
-    /// other guess ([`InitialGuess::other`]) and keep the valid one, or of two invalid
-    /// ones the cheaper. Default `true`.
+    /// other guess ([`InitialGuess::other`]), then from straight lines between the
+    /// alternative start and goal configurations ([`ALTERNATIVE_ENDPOINTS`]), until one
+    /// is valid; keep the valid one, or of invalid ones the cheapest. Default `true`.
     pub retry: bool,
     /// Seed of the inverse kinematics when the start is an end-effector position.
     /// Default [`JACO2_HOME`].
@@ -165,9 +166,12 @@ pub struct ArmReproduction {
     pub assessment: Assessment,
     /// The initial guess this solution was solved from.
     pub initial: InitialGuess,
-    /// How many solves it took: 1, or 2 when the first was invalid and retried
+    /// How many solves it took: 1, or more when the first was invalid and retried
     /// ([`ArmProblem::retry`]); the report's `seconds` are those of all of them.
     pub attempts: usize,
+    /// Which start and goal configurations it was solved between: 0 the quickest pair,
+    /// `k` the `k`-th alternative ([`ALTERNATIVE_ENDPOINTS`]).
+    pub endpoints: usize,
 }
 
 impl ArmReproduction {
@@ -198,6 +202,9 @@ struct GuessInputs {
     start: Vec<f64>,
     goal: Vec<f64>,
     ik_seed: Vec<f64>,
+    /// The other start and goal configuration pairs, quickest first (straight guesses
+    /// between them are solved from when both guesses of the first pair fail).
+    alternatives: Vec<(Vec<f64>, Vec<f64>)>,
 }
 
 impl GuessInputs {
@@ -373,11 +380,16 @@ fn candidates(
     Ok(out)
 }
 
+/// How many start and goal configuration pairs besides the quickest a whole-arm
+/// reproduction keeps to solve from when the quickest one's solutions are invalid.
+pub const ALTERNATIVE_ENDPOINTS: usize = 2;
+
 /// The start and goal configurations of a whole-arm reproduction: each endpoint's IK
-/// candidates ([`candidates`]), the pair whose arm clears `scene` at both ends (within the
-/// limits less `margin`) and takes the least time at the joints' velocity limits
-/// ([`travel_time`], unlimited joints the shorter way round); with no clear pair, the
-/// solutions from the seeds (`ik_seed` for the start, the start for the goal).
+/// candidates ([`candidates`]), the pairs whose arm clears `scene` at both ends (within
+/// the limits less `margin`), quickest first at the joints' velocity limits
+/// ([`travel_time`], unlimited joints the shorter way round), distinct, at most
+/// `1 + ALTERNATIVE_ENDPOINTS`; with no clear pair, the solutions from the seeds
+/// (`ik_seed` for the start, the start for the goal).
 #[allow(clippy::too_many_arguments)]
 fn endpoint_configurations(
     ik: &mut Ik<'_>,
@@ -388,7 +400,7 @@ fn endpoint_configurations(
     (start, start_origin): (&Endpoint, &str),
     (goal, goal_origin): (&Endpoint, &str),
     ik_seed: &[f64],
-) -> Result<(Vec<f64>, Vec<f64>)> {
+) -> Result<Vec<(Vec<f64>, Vec<f64>)>> {
     let starts = candidates(ik, joints, start, ik_seed, start_origin)?;
     let mut goals = candidates(ik, joints, goal, &starts[0], goal_origin)?;
     let fallback = (starts[0].clone(), goals[0].clone());
@@ -397,18 +409,29 @@ fn endpoint_configurations(
         .filter(|q| is_clear(body, scene, joints, q, margin))
         .collect();
     goals.retain(|q| is_clear(body, scene, joints, q, margin));
-    let mut best: Option<(f64, Vec<f64>, Vec<f64>)> = None;
+    let mut pairs: Vec<(f64, Vec<f64>, Vec<f64>)> = Vec::new();
     for a in &starts {
         for g in &goals {
             let mut b = g.clone();
             unwrap_towards(&mut b, a, body);
-            let t = travel_time(a, &b, joints);
-            if best.as_ref().is_none_or(|(bt, _, _)| t < *bt) {
-                best = Some((t, a.clone(), b));
-            }
+            pairs.push((travel_time(a, &b, joints), a.clone(), b));
         }
     }
-    Ok(best.map_or(fallback, |(_, a, b)| (a, b)))
+    pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let same = |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(u, v)| (u - v).abs() <= 1e-6);
+    let mut kept: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
+    for (_, a, b) in pairs {
+        if kept.len() > ALTERNATIVE_ENDPOINTS {
+            break;
+        }
+        if !kept.iter().any(|(x, y)| same(x, &a) && same(y, &b)) {
+            kept.push((a, b));
+        }
+    }
+    if kept.is_empty() {
+        kept.push(fallback);
+    }
+    Ok(kept)
 }
 
 impl ArmSetup {
@@ -472,7 +495,7 @@ impl ArmSetup {
         )?;
         let robot = body.robot();
         let mut ik = Ik::new(robot, IkOptions::default())?;
-        let (q0, qn) = endpoint_configurations(
+        let mut pairs = endpoint_configurations(
             &mut ik,
             &body,
             &scene,
@@ -481,12 +504,15 @@ impl ArmSetup {
             (&start, &start_origin),
             (&goal, &goal_origin),
             &ik_seed,
-        )?;
+        )?
+        .into_iter();
+        let (q0, qn) = pairs.next().expect("at least one pair");
         let inputs = GuessInputs {
             prior: prior.clone(),
             start: q0,
             goal: qn,
             ik_seed,
+            alternatives: pairs.collect(),
         };
         let first = inputs.guess(robot, initial)?;
         Ok(ArmSetup {
@@ -560,19 +586,46 @@ impl ArmSetup {
         let first = self.solve_from(solver, checks, &initial, self.guess)?;
         let Some(inputs) = self
             .retry
-            .as_ref()
+            .take()
             .filter(|_| !first.assessment.verdict.valid)
         else {
             return Ok(first);
         };
+        // The other guess between the same configurations, then straight lines between
+        // the alternative ones, until one is valid.
+        let body = self.body.clone();
         let other = self.guess.other();
-        let x = inputs.guess(self.body.robot(), other)?;
-        let second = self.solve_from(solver, checks, &x, other)?;
-        let seconds = first.report.seconds + second.report.seconds;
-        let better = second.assessment.verdict.valid || second.total_cost() < first.total_cost();
-        let mut kept = if better { second } else { first };
+        let mut tries = vec![(inputs.guess(body.robot(), other), other, 0)];
+        tries.extend(inputs.alternatives.iter().enumerate().map(|(k, (a, b))| {
+            let x = straight_joint_path(body.robot(), a, b, inputs.prior.times());
+            (x, InitialGuess::Straight, k + 1)
+        }));
+        let mut kept = first;
+        let (mut seconds, mut attempts) = (kept.report.seconds, 1);
+        let mut outcome = Ok(());
+        for (x, guess, endpoints) in tries {
+            if kept.assessment.verdict.valid {
+                break;
+            }
+            let next = x.and_then(|x| self.solve_from(solver, checks, &x, guess));
+            let mut next = match next {
+                Ok(n) => n,
+                Err(e) => {
+                    outcome = Err(e);
+                    break;
+                }
+            };
+            next.endpoints = endpoints;
+            seconds += next.report.seconds;
+            attempts += 1;
+            if next.assessment.verdict.valid || next.total_cost() < kept.total_cost() {
+                kept = next;
+            }
+        }
+        self.retry = Some(inputs);
+        outcome?;
         kept.report.seconds = seconds;
-        kept.attempts = 2;
+        kept.attempts = attempts;
         Ok(kept)
     }
 
@@ -615,6 +668,7 @@ impl ArmSetup {
             assessment: done.assessment,
             initial: guess,
             attempts: 1,
+            endpoints: 0,
         })
     }
 }

@@ -111,6 +111,11 @@ pub struct TaskOutcome {
     pub seconds: f64,
     /// Solver iterations.
     pub iterations: usize,
+    /// Solves it took (more than 1 when retried: [`crate::arm::ArmProblem::retry`]).
+    pub attempts: usize,
+    /// The start and goal configurations solved between (0: the quickest pair;
+    /// [`crate::arm::ArmReproduction::endpoints`]).
+    pub endpoints: usize,
 }
 
 /// Reproduce `prior` with `body` on `task` in `scene` (the default `gauss-newton`, the
@@ -140,6 +145,8 @@ pub fn run_task(
                 why: Some(format!("error: {e}")),
                 seconds,
                 iterations: 0,
+                attempts: 0,
+                endpoints: 0,
             })
         }
     };
@@ -162,6 +169,8 @@ pub fn run_task(
         why,
         seconds,
         iterations: r.report.iterations,
+        attempts: r.attempts,
+        endpoints: r.endpoints,
     })
 }
 

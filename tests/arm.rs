@@ -13,7 +13,7 @@ use std::sync::Arc;
 use clamp::api::nalgebra::{DMatrix, DVector, Vector3};
 use clamp::api::registry::{PluginSpec, Registry};
 use clamp::api::{GaussMarkovPrior, Likelihood, Scene, TaskMap, Transition};
-use clamp::arm::{ArmProblem, ArmSetup, InitialGuess};
+use clamp::arm::{ArmProblem, ArmSetup, InitialGuess, ALTERNATIVE_ENDPOINTS};
 use clamp::jaco2::{Endpoint, JACO2_HOME};
 use clamp::reproduction::obstacle_clearances;
 use clamp::solvers::problem::ArmParams;
@@ -240,7 +240,8 @@ fn bad_input_is_refused_naming_its_origin() {
 }
 
 /// An invalid first solution (here: one iteration, not converged) is solved again from the
-/// other initial guess, and the reproduction says so; `retry = false` keeps the first.
+/// other initial guess and between the alternative configurations, and the reproduction
+/// says so; `retry = false` keeps the first.
 #[test]
 fn an_invalid_solution_is_retried_from_the_other_guess() {
     let sweep = Sweep::new(11, true);
@@ -256,7 +257,14 @@ fn an_invalid_solution_is_retried_from_the_other_guess() {
     .unwrap();
     let r = setup.solve(one_step.as_ref()).unwrap();
     assert!(!r.assessment.verdict.valid);
-    assert_eq!(r.attempts, 2);
+    // Both guesses between the quickest configurations, then straight lines between
+    // each alternative pair.
+    assert!(
+        (2..=2 + ALTERNATIVE_ENDPOINTS).contains(&r.attempts),
+        "{}",
+        r.attempts
+    );
+    assert!(r.endpoints < r.attempts - 1);
     let mut p = problem(&sweep, InitialGuess::Ik);
     p.retry = false;
     let mut setup = ArmSetup::new(&sweep.prior, sweep.scene.clone(), p).unwrap();
@@ -272,8 +280,13 @@ fn an_invalid_solution_is_retried_from_the_other_guess() {
     } else {
         InitialGuess::Ik
     };
-    assert_eq!(r.initial, cheaper);
-    assert!((r.total_cost() - first.total_cost().min(other.total_cost())).abs() < 1e-9);
+    // The kept one of the invalid solutions is the cheapest.
+    let cheapest = first.total_cost().min(other.total_cost());
+    assert!(r.total_cost() <= cheapest + 1e-9);
+    if r.endpoints == 0 {
+        assert_eq!(r.initial, cheaper);
+        assert!((r.total_cost() - cheapest).abs() < 1e-9);
+    }
     // A valid first solution is kept without a second solve.
     let mut setup = ArmSetup::new(
         &sweep.prior,

@@ -77,3 +77,18 @@ fn the_benchmarks_first_ten_tasks_end_valid_on_both_arms() {
         assert_eq!(summary(&outcomes).0, 1.0);
     }
 }
+
+/// The UR5 tasks of the benchmark (seed 7) whose quickest start and goal configurations
+/// fail from both initial guesses — task 23 (q3 would leave its range), 33 and 59 (a
+/// forearm sphere stuck inside a thin box) — end valid between other configurations.
+#[test]
+fn tasks_the_quickest_configurations_fail_end_valid_between_others() {
+    let (prior, room) = reaching_prior(50).unwrap();
+    let body = ur5();
+    let tasks = random_tasks(&body, &room, 60, 7);
+    for k in [23, 33, 59] {
+        let o = run_task(&body, &prior, &room, &tasks[k]).unwrap();
+        assert!(o.valid, "task {k}: {o:?}");
+        assert!(o.endpoints >= 1 && o.attempts >= 3, "task {k}: {o:?}");
+    }
+}

@@ -59,6 +59,7 @@ pub fn report_value(r: &Reproduction, info: &ReportInfo<'_>) -> serde_json::Valu
         "robot": robot,
         "initial": r.initial,
         "attempts": r.attempts,
+        "endpoints": r.endpoints,
         "qc": info.qc,
         "outputs": {
             "trajectory": info.trajectory.display().to_string(),

@@ -30,8 +30,8 @@ pub struct ArmOptions {
     pub params: ArmParams,
     /// The initial guess (default: the straight joint line).
     pub initial: InitialGuess,
-    /// Solve an invalid solution again from the other guess ([`ArmProblem::retry`];
-    /// default `true`).
+    /// Solve an invalid solution again from the other guess, then between other start
+    /// and goal configurations ([`ArmProblem::retry`]; default `true`).
     pub retry: bool,
     /// The IK seed; default the robot's home configuration.
     pub ik_seed: Option<Vec<f64>>,
@@ -95,8 +95,11 @@ pub struct Reproduction {
     /// An arm's initial guess this solution was solved from (`None` in task space).
     pub initial: Option<InitialGuess>,
     /// How many solves it took (an arm retries an invalid solution from its other
-    /// initial guess: 2; else 1).
+    /// initial guess, then between other start and goal configurations; else 1).
     pub attempts: usize,
+    /// An arm's start and goal configurations: 0 the quickest pair, `k` the `k`-th
+    /// alternative (`None` in task space; [`crate::arm::ArmReproduction::endpoints`]).
+    pub endpoints: Option<usize>,
 }
 
 impl Reproduction {
@@ -175,6 +178,7 @@ impl Setup {
         let scene = self.scene.clone();
         let mut arm_initial = None;
         let mut attempts = 1;
+        let mut endpoints = None;
         let (trajectory, end_effector, report, refine, assessment, cost_by_kind) =
             match &mut self.problem {
                 Problem::Task(task) => {
@@ -216,6 +220,7 @@ impl Setup {
                     let r = setup.solve_checked(solver, checks)?;
                     arm_initial = Some(r.initial);
                     attempts = r.attempts;
+                    endpoints = Some(r.endpoints);
                     let report = StagedReport {
                         solve: r.report,
                         coarse: None,
@@ -240,6 +245,7 @@ impl Setup {
             clearances,
             initial: arm_initial,
             attempts,
+            endpoints,
         })
     }
 

@@ -62,7 +62,8 @@ pub struct ArmArgs {
     qc: Option<f64>,
     /// Initial guess: the `straight` line in joint space from the start to the goal
     /// configuration (the default), or `ik` of the prior's mean end-effector path; an
-    /// invalid solution is solved again from the other (`--no-retry`: not).
+    /// invalid solution is solved again from the other, then between other start and
+    /// goal configurations (`--no-retry`: not).
     #[arg(long, requires = "robot", value_parser = ["ik", "straight"])]
     initial: Option<String>,
     /// Output CSV of the end-effector path `t,x,y,z,dx,dy,dz`; default `<stem>_ee.csv`
