@@ -201,8 +201,8 @@ fn joint_velocities_over_their_limits_are_invalid_and_exit_1() {
     let r = report(&f.report);
     assert_eq!(r["valid"], false);
     assert_eq!(
-        (&r["initial"], &r["attempts"]),
-        (&"straight".into(), &1.into())
+        (&r["initial"], &r["attempts"], &r["endpoints"]),
+        (&"straight".into(), &1.into(), &0.into())
     );
     let reasons = r["verdict"]["reasons"].as_array().unwrap();
     assert!(
