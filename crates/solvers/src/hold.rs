@@ -241,8 +241,10 @@ impl Held {
             }
             for (k, ((_, slot), (r, miss))) in self.slots.iter().zip(&misses).enumerate() {
                 let mut slot = slot.lock().expect("not poisoned");
+                // Only a factor still missing by more than the tolerance grows.
                 let growth = previous
                     .as_ref()
+                    .filter(|_| *miss > params.tolerance)
                     .map(|p| growth(miss / p[k], params))
                     .unwrap_or(1.0)
                     .min(params.max_penalty / slot.penalty)
@@ -278,6 +280,30 @@ impl Held {
             if let Some(f) = inner {
                 graph.factors[k] = f;
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_penalty_grows_to_leave_a_tenth_and_no_more_than_its_cap() {
+        let p = HoldParams::default();
+        // Within `slow`, or undefined: no growth.
+        for c in [0.0, 0.1, 0.25, f64::NAN] {
+            assert_eq!(growth(c, &p), 1.0, "{c}");
+        }
+        // c = ρ / (ρ + μ) → ρ = μ c / (1 − c); 9ρ leaves a tenth: ρ / (ρ + 9ρ).
+        for c in [0.5, 0.9, 0.99] {
+            let g = growth(c, &p);
+            assert!((g - 9.0 * c / (1.0 - c)).abs() < 1e-9 * g, "{c}: {g}");
+            let rho = c / (1.0 - c);
+            assert!((rho / (rho + g) - 0.1).abs() < 1e-12, "{c}");
+        }
+        for c in [0.99999, 1.0, 2.0, f64::INFINITY] {
+            assert_eq!(growth(c, &p), p.max_growth, "{c}");
         }
     }
 }
