@@ -71,6 +71,13 @@ fn run_writes_every_output() {
     let m = json(&out.join("metrics.json"));
     assert_eq!(m["variants"].as_array().unwrap().len(), 2);
     assert_eq!(m["variants"][0]["cases"].as_array().unwrap().len(), 3);
+    // A point in task space: one solve, no initial guess or endpoint configurations.
+    let c = &m["variants"][0]["cases"][0];
+    assert_eq!(c["attempts"], 1);
+    assert!(
+        c.get("initial").is_none() && c.get("endpoints").is_none(),
+        "{c}"
+    );
     let summary = std::fs::read_to_string(out.join("summary.md")).unwrap();
     assert!(
         summary.contains("| weighted | displaced |") && summary.contains("| plain | empty |"),

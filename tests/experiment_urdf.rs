@@ -59,6 +59,13 @@ fn the_ur5_example_reproduces_every_case_valid_with_six_joints() {
             assert_eq!(c["metrics"]["collision"], false, "{at}");
             assert!(c["metrics"]["goal_error"].as_f64().unwrap() < 1e-3, "{at}");
             assert!(c["metrics"]["length_ratio"].as_f64().unwrap() < 1.1, "{at}");
+            // What ran, as `clamp reproduce --robot`'s report says it.
+            assert!(c["attempts"].as_u64().unwrap() >= 1, "{at}");
+            assert!(
+                ["straight", "ik"].contains(&c["initial"].as_str().unwrap()),
+                "{at}"
+            );
+            assert!(c["endpoints"].as_u64().is_some(), "{at}");
         }
         let displaced = &v["cases"][0];
         assert!(displaced["metrics"]["min_clearance"].as_f64().unwrap() > 0.0);

@@ -7,6 +7,7 @@ use super::metrics::{path_metrics, PathMetrics};
 use crate::api::certificate::Assessment;
 use crate::api::nalgebra::{DMatrix, Vector3};
 use crate::api::{GaussMarkovPrior, LearnReport, PointBody, Trajectory};
+use crate::arm::InitialGuess;
 use crate::prior::rollout;
 use crate::solvers::problem::coarse::StagedReport;
 use crate::solvers::refine::RefineReport;
@@ -42,6 +43,15 @@ pub struct CaseOutcome {
     pub assessment: Assessment,
     /// The via-points of the case, `(t, position)`.
     pub via: Vec<(f64, Vec<f64>)>,
+    /// How many solves it took (more than 1 when an arm retried).
+    pub attempts: usize,
+    /// An arm's initial guess the kept solution was solved from (absent in task space).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial: Option<InitialGuess>,
+    /// An arm's start and goal configurations, 0 the quickest pair (absent in task
+    /// space; [`crate::arm::ArmReproduction::endpoints`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub endpoints: Option<usize>,
     /// The reproduced trajectory (joint space for a robot body).
     #[serde(skip)]
     pub trajectory: Trajectory,

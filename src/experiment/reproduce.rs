@@ -157,6 +157,9 @@ pub(super) fn solve(
         refine: r.refine,
         assessment: r.assessment,
         via: pc.case.via.clone(),
+        attempts: r.attempts,
+        initial: r.initial,
+        endpoints: r.endpoints,
         trajectory: r.trajectory,
         end_effector: r.end_effector,
     })
