@@ -8,6 +8,7 @@
 
 use std::path::Path;
 
+use clamp::api::io;
 mod common;
 use common::{clamp, write};
 
@@ -32,17 +33,10 @@ fn demos(dir: &Path) -> Vec<String> {
         .collect()
 }
 
-/// The positions of a trajectory CSV (`t, x, y, z, dx, dy, dz`).
-fn positions(path: &Path) -> Vec<[f64; 3]> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(|l| {
-            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
-            [v[1], v[2], v[3]]
-        })
-        .collect()
+/// The positions of a trajectory CSV.
+fn positions(path: &Path) -> Vec<Vec<f64>> {
+    let t = io::read_trajectory(path).unwrap();
+    (0..t.len()).map(|i| t.position(i).to_vec()).collect()
 }
 
 /// `clamp reproduce` of `prior` from `start` to `goal` with `solver`: its exit code,
@@ -53,7 +47,7 @@ fn reproduce(
     scene: &str,
     (start, goal): (&str, &str),
     solver: &str,
-) -> (Option<i32>, String, Vec<[f64; 3]>) {
+) -> (Option<i32>, String, Vec<Vec<f64>>) {
     let traj = dir.join(format!("{solver}.csv"));
     let out = clamp(&[
         "reproduce",
@@ -74,7 +68,7 @@ fn reproduce(
     (out.status.code(), err, positions(&traj))
 }
 
-fn distance(a: &[f64; 3], b: &[f64]) -> f64 {
+fn distance(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
         .map(|(x, y)| (x - y) * (x - y))
@@ -120,9 +114,9 @@ fn a_prior_at_the_variance_floor_is_reproduced_valid_on_the_sqp_trajectory() {
         let (code, err, sqp) = reproduce(d, &prior, &scene, (start, goal), "clarabel-sqp");
         assert_eq!(code, Some(0), "{start} → {goal}: {err}");
         // Within the hold's tolerance, 0.1 σ of the events' 1 mm.
-        let (first, last) = (gn[0], gn[gn.len() - 1]);
-        assert!(distance(&first, &s) <= 1e-4, "{start}: {first:?}");
-        assert!(distance(&last, &g) <= 1e-4, "{goal}: {last:?}");
+        let (first, last) = (&gn[0], &gn[gn.len() - 1]);
+        assert!(distance(first, &s) <= 1e-4, "{start}: {first:?}");
+        assert!(distance(last, &g) <= 1e-4, "{goal}: {last:?}");
         let gap = gn
             .iter()
             .zip(&sqp)
