@@ -130,18 +130,33 @@ pub fn graph(
 /// The dense reference: minimiser of the (affine) graph by a dense solve of the full
 /// normal equations `(Σ JᵀWᵀWJ) x = −Σ JᵀWᵀW h(0)`.
 pub fn dense_minimiser(graph: &FactorGraph) -> DMatrix<f64> {
+    let (h, g) = dense_normal_equations(graph, |_| true);
+    let x = h.cholesky().unwrap().solve(&(-g));
+    DMatrix::from_column_slice(graph.state_dim, graph.num_states, x.as_slice())
+}
+
+/// Whether `f` is an equality factor ([`FactorRole::Equality`]).
+fn is_equality(f: &dyn Factor) -> bool {
+    f.structure().constraint_kind() == Some(ConstraintKind::Equality)
+}
+
+/// The dense normal equations `(H, g)` of the (affine) factors of `graph` that `keep`
+/// selects, linearised at zero.
+fn dense_normal_equations(
+    graph: &FactorGraph,
+    keep: impl Fn(&dyn Factor) -> bool,
+) -> (DMatrix<f64>, DVector<f64>) {
     let d = graph.state_dim;
     let n = d * graph.num_states;
     let mut h = DMatrix::zeros(n, n);
     let mut g = DVector::zeros(n);
     let zero = DMatrix::zeros(d, graph.num_states);
-    for f in &graph.factors {
+    for f in graph.factors.iter().filter(|f| keep(f.as_ref())) {
         let (full_j, r) = whitened_dense(f.as_ref(), &zero, n, d);
         h += full_j.transpose() * &full_j;
         g += full_j.transpose() * r;
     }
-    let x = h.cholesky().unwrap().solve(&(-g));
-    DMatrix::from_column_slice(d, graph.num_states, x.as_slice())
+    (h, g)
 }
 
 /// The dense reference with the equality factors ([`FactorRole::Equality`]) held at zero:
@@ -151,25 +166,18 @@ pub fn dense_constrained_minimiser(graph: &FactorGraph) -> DMatrix<f64> {
     let d = graph.state_dim;
     let n = d * graph.num_states;
     let zero = DMatrix::zeros(d, graph.num_states);
-    let mut h = DMatrix::zeros(n, n);
-    let mut g = DVector::zeros(n);
+    let (h, g) = dense_normal_equations(graph, |f| !is_equality(f));
     let mut rows: Vec<(DMatrix<f64>, DVector<f64>)> = Vec::new();
-    for f in &graph.factors {
-        if f.structure().constraint_kind() == Some(ConstraintKind::Equality) {
-            let m = f.dim();
-            let mut r = vec![0.0; m];
-            let mut jac = vec![DMatrix::zeros(m, d); f.keys().len()];
-            f.evaluate(&zero, &mut r, Some(&mut jac));
-            let mut full = DMatrix::zeros(m, n);
-            for (j, &k) in jac.iter().zip(f.keys()) {
-                full.view_mut((0, k * d), (m, d)).copy_from(j);
-            }
-            rows.push((full, DVector::from_vec(r)));
-        } else {
-            let (full_j, r) = whitened_dense(f.as_ref(), &zero, n, d);
-            h += full_j.transpose() * &full_j;
-            g += full_j.transpose() * r;
+    for f in graph.factors.iter().filter(|f| is_equality(f.as_ref())) {
+        let m = f.dim();
+        let mut r = vec![0.0; m];
+        let mut jac = vec![DMatrix::zeros(m, d); f.keys().len()];
+        f.evaluate(&zero, &mut r, Some(&mut jac));
+        let mut full = DMatrix::zeros(m, n);
+        for (j, &k) in jac.iter().zip(f.keys()) {
+            full.view_mut((0, k * d), (m, d)).copy_from(j);
         }
+        rows.push((full, DVector::from_vec(r)));
     }
     let m: usize = rows.iter().map(|(c, _)| c.nrows()).sum();
     let mut kkt = DMatrix::zeros(n + m, n + m);
@@ -185,7 +193,7 @@ pub fn dense_constrained_minimiser(graph: &FactorGraph) -> DMatrix<f64> {
         at += c.nrows();
     }
     let x = kkt.lu().solve(&rhs).expect("a regular KKT system");
-    DMatrix::from_column_slice(d, graph.num_states, &x.as_slice()[..n])
+    DMatrix::from_column_slice(d, n / d, &x.as_slice()[..n])
 }
 
 fn whitened_dense(
