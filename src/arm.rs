@@ -584,37 +584,48 @@ impl ArmSetup {
     ) -> Result<ArmReproduction> {
         let initial = self.initial.clone();
         let first = self.solve_from(solver, checks, &initial, self.guess)?;
-        let Some(inputs) = self
-            .retry
-            .take()
-            .filter(|_| !first.assessment.verdict.valid)
-        else {
+        if first.assessment.verdict.valid {
+            return Ok(first);
+        }
+        // Taken out while the retries borrow it, and put back for the next solve.
+        let Some(inputs) = self.retry.take() else {
             return Ok(first);
         };
-        // The other guess between the same configurations, then straight lines between
-        // the alternative ones, until one is valid.
+        let retried = self.retried(solver, checks, &inputs, first);
+        self.retry = Some(inputs);
+        retried
+    }
+
+    /// After the invalid `first`: the other guess between the same configurations, then
+    /// straight lines between the alternative ones, until one is valid; the valid
+    /// solution, or of invalid ones the cheapest, with the seconds and attempts of all.
+    fn retried(
+        &mut self,
+        solver: &dyn MapSolver,
+        checks: &Checks,
+        inputs: &GuessInputs,
+        first: ArmReproduction,
+    ) -> Result<ArmReproduction> {
         let body = self.body.clone();
         let other = self.guess.other();
-        let mut tries = vec![(inputs.guess(body.robot(), other), other, 0)];
-        tries.extend(inputs.alternatives.iter().enumerate().map(|(k, (a, b))| {
-            let x = straight_joint_path(body.robot(), a, b, inputs.prior.times());
-            (x, InitialGuess::Straight, k + 1)
-        }));
+        let tries = std::iter::once((other, 0, None)).chain(
+            inputs
+                .alternatives
+                .iter()
+                .enumerate()
+                .map(|(k, pair)| (InitialGuess::Straight, k + 1, Some(pair))),
+        );
         let mut kept = first;
         let (mut seconds, mut attempts) = (kept.report.seconds, 1);
-        let mut outcome = Ok(());
-        for (x, guess, endpoints) in tries {
+        for (guess, endpoints, pair) in tries {
             if kept.assessment.verdict.valid {
                 break;
             }
-            let next = x.and_then(|x| self.solve_from(solver, checks, &x, guess));
-            let mut next = match next {
-                Ok(n) => n,
-                Err(e) => {
-                    outcome = Err(e);
-                    break;
-                }
+            let x = match pair {
+                None => inputs.guess(body.robot(), guess)?,
+                Some((a, b)) => straight_joint_path(body.robot(), a, b, inputs.prior.times())?,
             };
+            let mut next = self.solve_from(solver, checks, &x, guess)?;
             next.endpoints = endpoints;
             seconds += next.report.seconds;
             attempts += 1;
@@ -622,8 +633,6 @@ impl ArmSetup {
                 kept = next;
             }
         }
-        self.retry = Some(inputs);
-        outcome?;
         kept.report.seconds = seconds;
         kept.attempts = attempts;
         Ok(kept)

@@ -301,4 +301,7 @@ fn an_invalid_solution_is_retried_from_the_other_guess() {
         good.assessment.verdict.why
     );
     assert_eq!((good.attempts, good.initial), (1, InitialGuess::Ik));
+    // The same set-up solved again still retries an invalid solution.
+    let again = setup.solve(one_step.as_ref()).unwrap();
+    assert!(again.attempts >= 2, "{}", again.attempts);
 }
